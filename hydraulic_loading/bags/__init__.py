@@ -1,0 +1,1 @@
+"""Recording, reading and recovering runs as rosbag2 (MCAP) bags."""

@@ -1,0 +1,193 @@
+"""The ``hydraulic-loading`` command: simulate, paper, and (with ROS) run, param, record and analysis."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+from .core.params import ParameterError
+from .scenarios import ScenarioError, load_scenario
+
+DAMPING_CHOICES = ("fixed", "variable")
+
+
+class CliError(Exception):
+    """A user error: printed as one line, exit code 2."""
+
+
+def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    if getattr(args, "damping", None):
+        out["outer.damping_mode"] = args.damping
+    if getattr(args, "duration", None) is not None:
+        out["duration"] = args.duration
+    if getattr(args, "control_period", None) is not None:
+        out["control_period"] = args.control_period
+    for item in getattr(args, "set", None) or []:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise CliError(f"--set expects NAME=VALUE, got '{item}'")
+        out[name] = _parse_value(value)
+    return out
+
+
+def _parse_value(text: str) -> Any:
+    import yaml
+
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def _prepare_out(path: str | None) -> Path | None:
+    if path is None:
+        return None
+    out = Path(path)
+    if out.exists() and any(out.iterdir()):
+        raise CliError(f"output directory '{out}' is not empty; choose a new one or remove it")
+    return out
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from .offline import simulate
+    from .progress import Progress
+    from .tables import run_table
+
+    config, _ = load_scenario(args.scenario, _overrides(args))
+    out = _prepare_out(args.out)
+    bar = Progress(f"simulate {config.run.scenario}", enabled=None if not args.json else False)
+    result = simulate(config, progress=bar.update)
+    bar.close()
+    summary = result.summary()
+    if out is not None:
+        from .bags.offline_bag import write_run
+
+        summary["bag"] = str(write_run(result, out))
+    if args.json:
+        print(json.dumps(summary, default=_json_default))
+    else:
+        print(run_table(summary))
+        if out is not None:
+            print(f"\nwrote {out}")
+    return 0
+
+
+def _paper_job(job: tuple[str, str, dict[str, Any]]) -> tuple[str, str, Any]:
+    from .offline import simulate
+
+    case, law, overrides = job
+    config, _ = load_scenario(case, {"outer.damping_mode": law, **overrides})
+    return case, law, simulate(config)
+
+
+def run_paper_cases(
+    laws: list[str], overrides: dict[str, Any], progress: Callable[[float, float, str], None] | None = None
+) -> dict[str, dict[str, Any]]:
+    """All four cases under each law, in parallel over the cores; case -> law -> RunResult."""
+    from .paper import CASES
+
+    jobs = [(case, law, overrides) for case in CASES for law in laws]
+    results: dict[str, dict[str, Any]] = {}
+    workers = min(len(jobs), os.cpu_count() or 1)
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for i, (case, law, res) in enumerate(pool.map(_paper_job, jobs), start=1):
+            results.setdefault(case, {})[law] = res
+            if progress:
+                progress(i, len(jobs), "runs")
+    return results
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    from .core.params import PlantParams
+    from .paper import compare_case
+    from .progress import Progress
+    from .tables import paper_table
+
+    out = _prepare_out(args.out)
+    laws = list(DAMPING_CHOICES)
+    bar = Progress("paper", enabled=None if not args.json else False)
+    results = run_paper_cases(laws, _overrides(args), bar.update)
+    bar.close()
+    comparison = {
+        case: compare_case(case, {law: r.metrics for law, r in by_law.items()}, PlantParams())
+        for case, by_law in results.items()
+    }
+    if out is not None:
+        from .bags.offline_bag import write_run
+
+        for case, by_law in results.items():
+            for law, res in by_law.items():
+                write_run(res, out / f"{case}_{law}")
+        (out / "paper.json").write_text(json.dumps(comparison, indent=1, default=_json_default))
+    if args.json:
+        print(json.dumps({"laws": laws, "cases": comparison}, default=_json_default))
+    else:
+        print(paper_table(comparison, laws))
+        if out is not None:
+            print(f"wrote {out}")
+    return 0
+
+
+def _json_default(o: Any) -> Any:
+    import numpy as np
+
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="hydraulic-loading",
+        description="Servo-hydraulic loading rig with compliance control: simulate, run, record, analyse.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    def run_options(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--damping", choices=DAMPING_CHOICES, help="damping law of the outer loop")
+        p.add_argument("--duration", type=float, help="simulated duration in s (default: the scenario's)")
+        p.add_argument("--control-period", type=float, help="control period in s (default: the scenario's)")
+        p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter, e.g. outer.damping_range=1e5")
+        p.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
+        p.add_argument("--out", help="write the run (bag, metrics) into this new directory")
+
+    p = sub.add_parser("simulate", help="run a scenario offline (the whole loop in one process)")
+    p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
+    run_options(p)
+    p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("paper", help="the paper's four cases under both damping laws, next to Tables 2-5")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--out", help="write one bag per run and paper.json into this new directory")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter in every case")
+    p.set_defaults(func=cmd_paper)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (CliError, ScenarioError, ParameterError) as exc:
+        print(f"hydraulic-loading: error: {exc}", file=sys.stderr)
+        return 2
+    except FloatingPointError as exc:
+        print(f"hydraulic-loading: error: {exc}; reduce the control period or the gains", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("hydraulic-loading: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

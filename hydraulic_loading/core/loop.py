@@ -1,0 +1,80 @@
+"""One control step in the canonical order, shared by the offline runner and mirrored by the node graph.
+
+Sample k at t_k (period T_s):
+  1. plant -> sensor sample y_k = (x_p, F_1, P_A, P_B)              (bench_simulator)
+  2. outer loop(y_k) -> raw position command, F_r, K_m_hat, x_e_hat  (impedance_controller)
+  3. observer(x_p,k, U_{k-1}) -> x_hat_k                             (rbf_observer)
+     U_{k-1} = u_{k-1} sqrt(P_s - sign(u_{k-1}) P_L,k-1)
+  4. inner loop(x_p,k, x_hat_k, raw command_k, P_L,k) -> u_k         (position_controller)
+  5. plant integrates [t_k, t_k+1] with u_k held                      (bench_simulator)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .inner import BacksteppingController, ValveCommand
+from .observer import RBFObserver, StateEstimate, load_flow_input
+from .outer import ImpedanceController, OuterOutput
+from .params import RigConfig
+from .plant import BenchPlant, GroundTruth, SensorSample
+from .spectra import LoadSpectrum, build_spectrum
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """Everything one step produced (for recording and analysis)."""
+
+    sample: SensorSample
+    truth: GroundTruth
+    outer: OuterOutput
+    estimate: StateEstimate
+    valve: ValveCommand
+
+
+class ObserverStage:
+    """The observer plus the bookkeeping of the last applied valve input (what rbf_observer does)."""
+
+    def __init__(self, config: RigConfig) -> None:
+        self.observer = RBFObserver(config.observer, config.plant.initial_position)
+        self.supply_pressure = config.inner.supply_pressure
+        self.last_voltage = 0.0
+        self.last_load_pressure = 0.0
+
+    def step(self, dt: float, position: float) -> StateEstimate:
+        """Estimate at this sample from x_p and the input applied over the last period."""
+        flow = load_flow_input(self.last_voltage, self.last_load_pressure, self.supply_pressure)
+        return self.observer.step(dt, position, flow)
+
+    def applied(self, voltage: float, load_pressure: float) -> None:
+        """Remember the valve voltage applied from this sample on, and P_L measured at it."""
+        self.last_voltage = voltage
+        self.last_load_pressure = load_pressure
+
+
+class RigLoop:
+    """Plant and controllers wired in the canonical order; ``step()`` runs one control period."""
+
+    def __init__(self, config: RigConfig, spectrum: LoadSpectrum | None = None) -> None:
+        self.config = config
+        self.dt = config.run.control_period
+        self.plant = BenchPlant(config.plant)
+        self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
+        self.observer = ObserverStage(config)
+        self.inner = BacksteppingController(config.inner, config.plant.initial_position)
+        self.k = 0
+
+    def step(self) -> StepRecord:
+        dt = self.dt
+        y = self.plant.measure()
+        truth = self.plant.truth()
+        t = self.k * dt
+        out = self.outer.step(dt, t, y.position, y.force)
+        est = self.observer.step(dt, y.position)
+        p_l = y.pressure_a - y.pressure_b
+        valve = self.inner.step(dt, y.position, est, out.position_command, p_l)
+        self.observer.applied(valve.voltage, p_l)
+        self.plant.step(dt, valve.voltage)
+        self.k += 1
+        self.plant.time = self.k * dt  # sample times exactly k * T_s, as the node graph stamps them
+        return StepRecord(y, truth, out, est, valve)

@@ -1,0 +1,203 @@
+"""Every reported number is computed here, once (offline runs, node-graph runs and bags alike).
+
+Definitions (E18: the paper gives none):
+- load event: the initial approach at t = 0 (0 -> F_r), each step of F_r, each stiffness change;
+- overshoot: largest excursion beyond the new level, % of the step size (stiffness change: % of the level);
+- rise time: 10 % -> 90 % of the step, from the event (not defined for a stiffness change);
+- settling time: from the event until the force enters and stays within +-2 % of the step size
+  (stiffness change: +-2 % of the level) up to the next event or the end;
+- steady-state error: mean |F_r - F_1| over the last 1 s before the next event or the end;
+- sine: max |e|, mean |e| and std(e) of e = F_r - F_1 for t >= sine_start;
+- first contact: first sample with the true piston beyond x_e; impact velocity there; peak contact
+  force above the reference within 0.5 s after it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+SETTLING_BAND = 0.02
+STEADY_WINDOW = 1.0
+CONTACT_WINDOW = 0.5
+
+
+@dataclass(frozen=True)
+class LoadEvent:
+    """A change the force loop must answer: kind 'approach', 'step' or 'stiffness_change'."""
+
+    kind: str
+    time: float
+    level_before: float
+    level_after: float
+
+
+@dataclass(frozen=True)
+class EventMetrics:
+    kind: str
+    time: float
+    level_before: float
+    level_after: float
+    overshoot_pct: float | None
+    rise_time_s: float | None
+    settling_time_s: float | None
+    steady_state_error_n: float | None
+
+
+def _none(x: float) -> float | None:
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def event_metrics(t: np.ndarray, force: np.ndarray, ref: np.ndarray, ev: LoadEvent, t_end: float) -> EventMetrics:
+    """Metrics of one event over [ev.time, t_end)."""
+    sel = (t >= ev.time - 1e-12) & (t < t_end - 1e-12)
+    ts, fs = t[sel], force[sel]
+    if ts.size == 0:
+        return EventMetrics(ev.kind, ev.time, ev.level_before, ev.level_after, None, None, None, None)
+    a, b = ev.level_before, ev.level_after
+    if ev.kind == "stiffness_change":
+        scale = abs(b) if b else 1.0
+        overshoot = float(np.max(np.abs(fs - b)) / scale * 100.0)
+        rise = None
+    else:
+        scale = abs(b - a) if b != a else 1.0
+        direction = 1.0 if b >= a else -1.0
+        overshoot = max(0.0, float(np.max(direction * (fs - b))) / scale * 100.0)
+        rise = None
+        lo, hi = a + 0.1 * (b - a), a + 0.9 * (b - a)
+        i10 = np.flatnonzero(direction * (fs - lo) >= 0)
+        i90 = np.flatnonzero(direction * (fs - hi) >= 0)
+        if i10.size and i90.size:
+            rise = float(ts[i90[0]] - ts[i10[0]])
+    outside = np.flatnonzero(np.abs(fs - b) > SETTLING_BAND * scale)
+    if outside.size == 0:
+        settling = 0.0
+    elif outside[-1] == fs.size - 1:
+        settling = math.inf
+    else:
+        settling = float(ts[outside[-1] + 1] - ev.time)
+    win = (ts >= t_end - STEADY_WINDOW) & (ts >= ev.time)
+    sse = float(np.mean(np.abs(ref[sel][win] - fs[win]))) if np.any(win) else None
+    return EventMetrics(ev.kind, ev.time, a, b, overshoot, rise, _none(settling), sse)
+
+
+def sine_metrics(t: np.ndarray, force: np.ndarray, ref: np.ndarray, start: float) -> dict[str, float | None]:
+    """max |e|, mean |e|, std(e) of e = F_r - F_1 for t >= start."""
+    sel = t >= start
+    if not np.any(sel):
+        return {"max_error_n": None, "mean_error_n": None, "std_error_n": None}
+    e = ref[sel] - force[sel]
+    return {
+        "max_error_n": float(np.max(np.abs(e))),
+        "mean_error_n": float(np.mean(np.abs(e))),
+        "std_error_n": float(np.std(e)),
+    }
+
+
+def contact_metrics(series: dict[str, np.ndarray]) -> dict[str, float | None]:
+    """First contact: its time, impact velocity, peak force above the reference within 0.5 s."""
+    t = series["time"]
+    inside = np.flatnonzero(series["position"] > series["contact_position_true"])
+    if inside.size == 0:
+        return {"contact_time_s": None, "impact_velocity_m_s": None, "peak_contact_overshoot_n": None}
+    i = int(inside[0])
+    win = (t >= t[i]) & (t <= t[i] + CONTACT_WINDOW)
+    peak = float(np.max(series["force"][win] - series["force_reference"][win]))
+    return {
+        "contact_time_s": float(t[i]),
+        "impact_velocity_m_s": float(series["velocity"][i]),
+        "peak_contact_overshoot_n": max(0.0, peak),
+    }
+
+
+def rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(x)))) if x.size else float("nan")
+
+
+def compute_metrics(
+    series: dict[str, np.ndarray], events: list[LoadEvent], sine_start: float | None, headline: dict[str, Any]
+) -> dict[str, Any]:
+    """The full metrics record of a run: events, sine, contact, estimator, observer, headline."""
+    t = series["time"]
+    force, ref = series["force"], series["force_reference"]
+    t_last = float(t[-1]) + (float(t[1] - t[0]) if t.size > 1 else 0.0)
+    evs = sorted(events, key=lambda e: e.time)
+    rows = []
+    for i, ev in enumerate(evs):
+        end = evs[i + 1].time if i + 1 < len(evs) else t_last
+        rows.append(event_metrics(t, force, ref, ev, end))
+    sine = sine_metrics(t, force, ref, sine_start) if sine_start is not None else None
+    contact = contact_metrics(series)
+    estimator = {
+        "stiffness_estimate_n_m": float(series["stiffness_estimate"][-1]),
+        "stiffness_true_n_m": float(series["stiffness_true"][-1]),
+        "stiffness_error_pct": float(
+            (series["stiffness_estimate"][-1] - series["stiffness_true"][-1]) / series["stiffness_true"][-1] * 100
+        ),
+        "contact_position_estimate_m": float(series["contact_position_estimate"][-1]),
+        "contact_position_true_m": float(series["contact_position_true"][-1]),
+        "contact_position_error_m": float(
+            series["contact_position_estimate"][-1] - series["contact_position_true"][-1]
+        ),
+    }
+    observer = {
+        "velocity_rms_error_m_s": rms(series["velocity_estimate"] - series["velocity"]),
+        "acceleration_rms_error_m_s2": rms(series["acceleration_estimate"] - series["acceleration"]),
+    }
+    valve = {
+        "max_abs_voltage_v": float(np.max(np.abs(series["valve_voltage"]))),
+        "all_finite": bool(np.all(np.isfinite(series["valve_voltage"]))),
+    }
+    head = headline_metrics(rows, sine, contact, headline)
+    return {
+        "headline": head,
+        "events": [asdict(r) for r in rows],
+        "sine": sine,
+        "contact": contact,
+        "estimator": estimator,
+        "observer": observer,
+        "valve": valve,
+    }
+
+
+HEADLINE_KEYS = (
+    "overshoot_pct", "rise_time_s", "settling_time_s", "steady_state_error_n",
+    "max_error_n", "mean_error_n", "std_error_n", "peak_contact_overshoot_n", "impact_velocity_m_s",
+)
+
+
+def headline_metrics(
+    rows: list[EventMetrics], sine: dict[str, Any] | None, contact: dict[str, Any], headline: dict[str, Any]
+) -> dict[str, Any]:
+    """The paper's table metrics for this case: ``headline = {'event': kind, 'time': t}``."""
+    out: dict[str, Any] = dict.fromkeys(HEADLINE_KEYS)
+    out["peak_contact_overshoot_n"] = contact["peak_contact_overshoot_n"]
+    out["impact_velocity_m_s"] = contact["impact_velocity_m_s"]
+    kind = headline.get("event", "approach")
+    if kind == "sine":
+        out.update(sine or {})
+        return out
+    at = float(headline.get("time", 0.0))
+    match = [r for r in rows if r.kind == kind and abs(r.time - at) < 1e-6]
+    if match:
+        r = match[0]
+        out.update(
+            overshoot_pct=r.overshoot_pct, rise_time_s=r.rise_time_s,
+            settling_time_s=r.settling_time_s, steady_state_error_n=r.steady_state_error_n,
+        )
+    return out
+
+
+def load_events(spectrum_value: Any, step_times: list[float], stiffness_times: list[float]) -> list[LoadEvent]:
+    """The run's events from the spectrum (a callable F_r(t)), its step times and stiffness changes."""
+    eps = 1e-9
+    evs = [LoadEvent("approach", 0.0, 0.0, spectrum_value(0.0))]
+    for ts in step_times:
+        evs.append(LoadEvent("step", ts, spectrum_value(ts - eps), spectrum_value(ts)))
+    for ts in stiffness_times:
+        f = spectrum_value(ts)
+        evs.append(LoadEvent("stiffness_change", ts, f, f))
+    return evs

@@ -1,0 +1,122 @@
+"""RBF neural-network state observer, eqs. (13)-(17) with ERRATA 5-6.
+
+    x1_hat' = x2_hat + omega_1 l0   e            e = x_p - x1_hat (the measured position error)
+    x2_hat' = x3_hat + omega_2 l0^2 e            (E5: l0^2, not l0^-2)
+    x3_hat' = f(x_hat) + p_1 U + omega_3 l0^3 e  (E5: l0^3)
+    W'      = eta_1 h(x_hat) e - rho_1 |e| W     (17)
+
+f(x_hat) estimates beta^T psi_1 + Delta_1. We write it as a nominal model plus the network,
+f = -beta_nom^T [x2_hat, x3_hat] + W^T h(x2_hat, x3_hat): the network learns what the nominal
+model misses (contact stiffness, leakage of the load, the disturbance). Without the nominal part
+the network would have to represent beta_1 x_2 ~ 3e5 m/s^3 at 1 m/s; a high-gain observer with
+l0 = 1000 leaves a static velocity error of 3 d / l0^2 for an unmodelled d, i.e. ~1 m/s.
+
+Network (E6): Gaussian nodes on a ``nodes_per_axis`` x ``nodes_per_axis`` grid over velocity
+(+-velocity_range) and acceleration (+-acceleration_range), widths equal to the grid spacing, so
+neighbouring nodes overlap at exp(-1/2). The learning loop is an integral action on e feeding x3';
+with the error polynomial s^4 + 3 l0 s^3 + 3 l0^2 s^2 + l0^3 s + eta |h|^2 Routh-Hurwitz needs
+eta |h|^2 < (8/9) l0^4, so eta_1 = learning_rate_scale * l0^4 (default 0.05) keeps |h|^2 <= ~2 far
+inside that limit while the micrometre-sized e still moves the weights at useful speed.
+
+Integration: forward Euler at the control period, using the newest position sample and the
+load-flow input U applied over the period that just ended.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .params import ObserverParams
+
+
+class ObserverInputError(ValueError):
+    """The observer was given a non-finite input."""
+
+
+@dataclass(frozen=True)
+class StateEstimate:
+    """Observer output at one sample."""
+
+    position: float  # x1_hat, m
+    velocity: float  # x2_hat, m/s
+    acceleration: float  # x3_hat, m/s^2
+
+
+def load_flow_input(u: float, load_pressure: float, supply_pressure: float) -> float:
+    """U = u sqrt(P_s - sign(u) P_L), eq. (7); the root's argument floored at zero."""
+    arg = supply_pressure - load_pressure if u >= 0.0 else supply_pressure + load_pressure
+    return u * math.sqrt(arg) if arg > 0.0 else 0.0
+
+
+class RBFObserver:
+    """The observer; ``step(dt, position, flow_input)`` advances it one control period."""
+
+    def __init__(self, params: ObserverParams, initial_position: float = 0.0) -> None:
+        self.params = params
+        self.x1 = initial_position
+        self.x2 = 0.0
+        self.x3 = 0.0
+        n = params.nodes_per_axis
+        self.weights = [0.0] * (n * n)
+        self._configure()
+
+    def _configure(self) -> None:
+        p = self.params
+        n = p.nodes_per_axis
+        if n * n != len(self.weights):
+            self.weights = [0.0] * (n * n)
+
+        def axis(r: float) -> list[float]:
+            return [0.0] if n == 1 else [-r + 2.0 * r * i / (n - 1) for i in range(n)]
+
+        vc, ac = axis(p.velocity_range), axis(p.acceleration_range)
+        wv = 2.0 * p.velocity_range / max(n - 1, 1)
+        wa = 2.0 * p.acceleration_range / max(n - 1, 1)
+        self._centres = [(v, a) for v in vc for a in ac]
+        self._inv_v = 1.0 / (2.0 * wv * wv)
+        self._inv_a = 1.0 / (2.0 * wa * wa)
+        l0 = p.bandwidth
+        self._g1 = p.omega_1 * l0
+        self._g2 = p.omega_2 * l0 * l0
+        self._g3 = p.omega_3 * l0 * l0 * l0
+        self._eta = p.learning_rate_scale * l0**4
+
+    def set_params(self, params: ObserverParams) -> None:
+        """New parameters, applied at the next step; the state and weights are kept."""
+        self.params = params
+        self._configure()
+
+    def basis(self, v: float, a: float) -> list[float]:
+        """h(x_hat): Gaussian node outputs at velocity v, acceleration a."""
+        iv, ia = self._inv_v, self._inv_a
+        return [math.exp(-(v - cv) ** 2 * iv - (a - ca) ** 2 * ia) for cv, ca in self._centres]
+
+    def network_output(self) -> float:
+        """W^T h(x_hat) at the current estimate."""
+        return sum(w * h for w, h in zip(self.weights, self.basis(self.x2, self.x3)))
+
+    def step(self, dt: float, position: float, flow_input: float) -> StateEstimate:
+        """Advance one period with the newest position sample and the U applied over it."""
+        if not (math.isfinite(position) and math.isfinite(flow_input)):
+            raise ObserverInputError(f"non-finite observer input: position={position!r}, U={flow_input!r}")
+        p = self.params
+        e = position - self.x1
+        h = self.basis(self.x2, self.x3)
+        w = self.weights
+        nn = 0.0
+        for wi, hi in zip(w, h):
+            nn += wi * hi
+        f = nn - p.nominal_beta_1 * self.x2 - p.nominal_beta_2 * self.x3
+        x1 = self.x1 + dt * (self.x2 + self._g1 * e)
+        x2 = self.x2 + dt * (self.x3 + self._g2 * e)
+        x3 = self.x3 + dt * (f + p.input_gain * flow_input + self._g3 * e)
+        ge = dt * self._eta * e
+        leak = dt * p.leakage_rate * abs(e)
+        self.weights = [wi + ge * hi - leak * wi for wi, hi in zip(w, h)]
+        self.x1, self.x2, self.x3 = x1, x2, x3
+        return StateEstimate(x1, x2, x3)
+
+    def estimate(self) -> StateEstimate:
+        """The current estimate."""
+        return StateEstimate(self.x1, self.x2, self.x3)

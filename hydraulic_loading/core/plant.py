@@ -1,0 +1,171 @@
+"""Bench physics: valve-controlled double-acting cylinder pushing a specimen through an SEA spring.
+
+States (x_p, v, P_L): piston position, velocity and load pressure. Equations, with ERRATA 1-4:
+
+    m_p v'          = A_p P_L - B_p v - F_1                       (2) with the contact force (E1)
+    V_t/(4 beta_e) P_L' = -A_p v - C_t P_L + q(t) + Q_L            (3)
+    Q_L             = k_t u sqrt(P_s - sign(u) P_L)                (5), (6)
+    F_1             = K_m (x_p - x_e) if x_p > x_e else 0          (27), K_m from (1)
+    q(t)            = -Delta_1(t) m_p V_t / (4 A_p beta_e)         so that (40) enters (7) as written (E3)
+
+The valve input u is held over each control period; the plant is integrated with fixed-step RK4,
+sub-steps no longer than ``max_substep``. The environment (K_m, x_e) is sampled once per control
+period, at its start. The valve's square-root argument is floored at zero (no reverse flow through
+a valve edge when |P_L| > P_s, which Assumption (8) excludes in normal work).
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass
+
+from .params import PlantParams, series_stiffness
+
+
+class PlantInputError(ValueError):
+    """The plant was given a non-finite or out-of-range input."""
+
+
+@dataclass(frozen=True)
+class SensorSample:
+    """What the rig's sensors measure at one instant."""
+
+    time: float
+    position: float  # x_p, LVDT, m
+    force: float  # F_1, load cell, N
+    pressure_a: float  # P_A, cap-side chamber, Pa
+    pressure_b: float  # P_B, rod-side chamber, Pa
+
+    @property
+    def load_pressure(self) -> float:
+        """P_L = P_A - P_B."""
+        return self.pressure_a - self.pressure_b
+
+
+@dataclass(frozen=True)
+class GroundTruth:
+    """The plant's true state, for analysis only (a controller never sees it)."""
+
+    time: float
+    position: float
+    velocity: float
+    acceleration: float
+    load_pressure: float
+    force: float
+    stiffness: float  # K_m, N/m
+    contact_position: float  # x_e, m
+
+
+class BenchPlant:
+    """The simulated rig. ``step(dt, u)`` integrates one control period with u held."""
+
+    def __init__(self, params: PlantParams) -> None:
+        self.params = params
+        self.time = 0.0
+        self.position = params.initial_position
+        self.velocity = 0.0
+        self.load_pressure = 0.0
+        self._rng = random.Random(params.seed)
+        self._configure()
+
+    def _configure(self) -> None:
+        p = self.params
+        self._inv_m = 1.0 / p.piston_mass
+        self._c_p = 4.0 * p.bulk_modulus / p.total_volume
+        self._q_scale = -p.piston_mass * p.total_volume / (4.0 * p.piston_area * p.bulk_modulus)
+        self._omega_d = 2.0 * math.pi * p.disturbance_frequency
+
+    def set_params(self, params: PlantParams) -> None:
+        """Apply new physical parameters at a step boundary (state is kept)."""
+        self.params = params
+        self._configure()
+
+    # -- environment -------------------------------------------------------------------------
+    def specimen_stiffness(self, t: float) -> float:
+        """K_1(t): initial value, optional sudden step, optional linear degradation."""
+        p = self.params
+        k = p.stiffness_step_value if t >= p.stiffness_step_time else p.specimen_stiffness
+        if t > p.stiffness_degradation_start:
+            k = max(0.01 * k, k - p.stiffness_degradation_rate * (t - p.stiffness_degradation_start))
+        return k
+
+    def environment(self, t: float) -> tuple[float, float]:
+        """(K_m, x_e) at time t, K_m from eq. (1)."""
+        return series_stiffness(self.params.sea_stiffness, self.specimen_stiffness(t)), self.params.contact_position
+
+    def contact_force(self, x: float, t: float) -> float:
+        """F_1 by eq. (27)."""
+        k_m, x_e = self.environment(t)
+        return k_m * (x - x_e) if x > x_e else 0.0
+
+    # -- dynamics ----------------------------------------------------------------------------
+    def derivatives(self, t: float, x: float, v: float, p_l: float, u: float) -> tuple[float, float, float]:
+        """(x_p', v', P_L') at state (x, v, P_L) and valve input u (environment sampled at t)."""
+        k_m, x_e = self.environment(t)
+        return self._deriv(t, x, v, p_l, u, k_m, x_e)
+
+    def _deriv(self, t, x, v, p_l, u, k_m, x_e):  # noqa: ANN001, ANN202 - hot path, plain floats
+        p = self.params
+        f1 = k_m * (x - x_e) if x > x_e else 0.0
+        acc = (p.piston_area * p_l - p.viscous_damping * v - f1) * self._inv_m
+        arg = p.supply_pressure - p_l if u >= 0.0 else p.supply_pressure + p_l
+        q_l = p.valve_flow_gain * u * math.sqrt(arg) if arg > 0.0 else 0.0
+        q = self._q_scale * p.disturbance_amplitude * math.sin(self._omega_d * t) if p.disturbance_amplitude else 0.0
+        dp = self._c_p * (q_l + q - p.piston_area * v - p.leakage_coefficient * p_l)
+        return v, acc, dp
+
+    def step(self, dt: float, u: float) -> None:
+        """Integrate [t, t + dt] with valve input u held (RK4, sub-steps <= max_substep)."""
+        if not (dt > 0.0 and math.isfinite(dt)):
+            raise PlantInputError(f"time step must be positive and finite, got {dt!r}")
+        if not math.isfinite(u):
+            raise PlantInputError(f"valve input must be finite, got {u!r}")
+        lim = self.params.valve_input_limit
+        u = lim if u > lim else (-lim if u < -lim else u)
+        n = max(1, math.ceil(dt / self.params.max_substep - 1e-9))
+        h = dt / n
+        k_m, x_e = self.environment(self.time)
+        x, v, pl, t = self.position, self.velocity, self.load_pressure, self.time
+        f = self._deriv
+        for _ in range(n):
+            a1, b1, c1 = f(t, x, v, pl, u, k_m, x_e)
+            th = t + 0.5 * h
+            a2, b2, c2 = f(th, x + 0.5 * h * a1, v + 0.5 * h * b1, pl + 0.5 * h * c1, u, k_m, x_e)
+            a3, b3, c3 = f(th, x + 0.5 * h * a2, v + 0.5 * h * b2, pl + 0.5 * h * c2, u, k_m, x_e)
+            a4, b4, c4 = f(t + h, x + h * a3, v + h * b3, pl + h * c3, u, k_m, x_e)
+            h6 = h / 6.0
+            x += h6 * (a1 + 2.0 * (a2 + a3) + a4)
+            v += h6 * (b1 + 2.0 * (b2 + b3) + b4)
+            pl += h6 * (c1 + 2.0 * (c2 + c3) + c4)
+            t += h
+        self.position, self.velocity, self.load_pressure, self.time = x, v, pl, t
+
+    # -- outputs -----------------------------------------------------------------------------
+    def measure(self) -> SensorSample:
+        """The sensor readings now, with the configured seeded Gaussian noise."""
+        p = self.params
+        f1 = self.contact_force(self.position, self.time)
+        mean = 0.5 * (p.supply_pressure + p.return_pressure)
+        pa = mean + 0.5 * self.load_pressure
+        pb = mean - 0.5 * self.load_pressure
+        x = self.position
+        if p.position_noise_std:
+            x += self._rng.gauss(0.0, p.position_noise_std)
+        if p.force_noise_std:
+            f1 += self._rng.gauss(0.0, p.force_noise_std)
+        if p.pressure_noise_std:
+            pa += self._rng.gauss(0.0, p.pressure_noise_std)
+            pb += self._rng.gauss(0.0, p.pressure_noise_std)
+        return SensorSample(self.time, x, f1, pa, pb)
+
+    def truth(self) -> GroundTruth:
+        """The true state now."""
+        k_m, x_e = self.environment(self.time)
+        _, acc, _ = self._deriv(self.time, self.position, self.velocity, self.load_pressure, 0.0, k_m, x_e)
+        f1 = k_m * (self.position - x_e) if self.position > x_e else 0.0
+        return GroundTruth(self.time, self.position, self.velocity, acc, self.load_pressure, f1, k_m, x_e)
+
+    def kinetic_energy(self) -> float:
+        """1/2 m_p v^2."""
+        return 0.5 * self.params.piston_mass * self.velocity**2
