@@ -11,10 +11,16 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
+from .core.estimator import EstimatorInputError
+from .core.inner import ControllerInputError
+from .core.observer import ObserverInputError
+from .core.outer import OuterInputError
 from .core.params import ParameterError
+from .core.plant import PlantInputError
 from .scenarios import ScenarioError, load_scenario
 
 DAMPING_CHOICES = ("fixed", "variable")
+CORE_INPUT_ERRORS = (EstimatorInputError, ControllerInputError, ObserverInputError, OuterInputError, PlantInputError)
 
 
 class CliError(Exception):
@@ -135,6 +141,11 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_demo(args: argparse.Namespace) -> int:
+    """The paper comparison, offline."""
+    return cmd_paper(args)
+
+
 def _json_default(o: Any) -> Any:
     import numpy as np
 
@@ -165,6 +176,11 @@ def build_parser() -> argparse.ArgumentParser:
     run_options(p)
     p.set_defaults(func=cmd_simulate)
 
+    p = sub.add_parser("demo", help="the main job: run the rig on the simulated bench and show the result")
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--out", help="where to write the demo's runs (default: a new folder under out/)")
+    p.set_defaults(func=cmd_demo, set=None)
+
     p = sub.add_parser("paper", help="the paper's four cases under both damping laws, next to Tables 2-5")
     p.add_argument("--json", action="store_true")
     p.add_argument("--out", help="write one bag per run and paper.json into this new directory")
@@ -181,8 +197,9 @@ def main(argv: list[str] | None = None) -> int:
     except (CliError, ScenarioError, ParameterError) as exc:
         print(f"hydraulic-loading: error: {exc}", file=sys.stderr)
         return 2
-    except FloatingPointError as exc:
-        print(f"hydraulic-loading: error: {exc}; reduce the control period or the gains", file=sys.stderr)
+    except (FloatingPointError, *CORE_INPUT_ERRORS) as exc:
+        print(f"hydraulic-loading: error: the run diverged ({exc}); reduce the control period or the gains",
+              file=sys.stderr)
         return 3
     except KeyboardInterrupt:
         print("hydraulic-loading: interrupted", file=sys.stderr)

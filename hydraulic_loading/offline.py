@@ -14,32 +14,34 @@ from .core.metrics import LoadEvent, compute_metrics, load_events
 from .core.params import RigConfig
 from .core.spectra import LoadSpectrum, build_spectrum
 
-# name -> how to read it from a StepRecord; the order is the column order of saved series
-SERIES_FIELDS: dict[str, Callable[[StepRecord], float]] = {
-    "time": lambda r: r.sample.time,
-    "force_reference": lambda r: r.outer.force_reference,
-    "force": lambda r: r.sample.force,
-    "measured_position": lambda r: r.sample.position,
-    "pressure_a": lambda r: r.sample.pressure_a,
-    "pressure_b": lambda r: r.sample.pressure_b,
-    "position": lambda r: r.truth.position,
-    "velocity": lambda r: r.truth.velocity,
-    "acceleration": lambda r: r.truth.acceleration,
-    "load_pressure": lambda r: r.truth.load_pressure,
-    "stiffness_true": lambda r: r.truth.stiffness,
-    "contact_position_true": lambda r: r.truth.contact_position,
-    "raw_position_command": lambda r: r.outer.position_command,
-    "reference_position": lambda r: r.outer.reference_position,
-    "force_error": lambda r: r.outer.force_error,
-    "damping": lambda r: r.outer.damping,
-    "stiffness_estimate": lambda r: r.outer.stiffness,
-    "contact_position_estimate": lambda r: r.outer.contact_position,
-    "position_estimate": lambda r: r.estimate.position,
-    "velocity_estimate": lambda r: r.estimate.velocity,
-    "acceleration_estimate": lambda r: r.estimate.acceleration,
-    "position_command": lambda r: r.valve.position_command,
-    "valve_voltage": lambda r: r.valve.voltage,
-}
+# columns of a saved series, in order; ``row`` reads them from one StepRecord
+SERIES_FIELDS: tuple[str, ...] = (
+    "time", "force_reference", "force", "measured_position", "pressure_a", "pressure_b",
+    "position", "velocity", "acceleration", "load_pressure", "stiffness_true", "contact_position_true",
+    "raw_position_command", "reference_position", "force_error", "force_error_rate", "damping",
+    "stiffness_estimate", "contact_position_estimate", "in_contact",
+    "position_estimate", "velocity_estimate", "acceleration_estimate",
+    "position_command", "velocity_command", "valve_voltage", "valve_saturated",
+)
+
+
+def row(r: StepRecord) -> tuple[float, ...]:
+    """One step as a flat tuple in SERIES_FIELDS order."""
+    s, g, o, e, v = r.sample, r.truth, r.outer, r.estimate, r.valve
+    return (
+        s.time, o.force_reference, s.force, s.position, s.pressure_a, s.pressure_b,
+        g.position, g.velocity, g.acceleration, g.load_pressure, g.stiffness, g.contact_position,
+        o.position_command, o.reference_position, o.force_error, o.force_error_rate, o.damping,
+        o.stiffness, o.contact_position, float(o.in_contact),
+        e.position, e.velocity, e.acceleration,
+        v.position_command, v.velocity_command, v.voltage, float(v.saturated),
+    )
+
+
+def to_series(rows: list[tuple[float, ...]]) -> dict[str, np.ndarray]:
+    """Rows -> one float array per SERIES_FIELDS column."""
+    arr = np.asarray(rows, dtype=float).reshape(-1, len(SERIES_FIELDS))
+    return {name: arr[:, i].copy() for i, name in enumerate(SERIES_FIELDS)}
 
 
 @dataclass
@@ -96,20 +98,17 @@ def simulate(
     """Run ``config`` offline to its duration and compute its metrics."""
     spectrum = spectrum or build_spectrum(config.spectrum)
     loop = RigLoop(config, spectrum)
-    n = int(round(config.run.duration / config.run.control_period))
-    getters = list(SERIES_FIELDS.values())
-    cols: list[list[float]] = [[] for _ in getters]
-    appends = [c.append for c in cols]
+    n = round(config.run.duration / config.run.control_period)
+    rows: list[tuple[float, ...]] = []
+    append, step = rows.append, loop.step
     every = max(1, n // 100)
     t0 = time.perf_counter()
     for k in range(n):
-        rec = loop.step()
-        for app, get in zip(appends, getters):
-            app(get(rec))
+        append(row(step()))
         if progress is not None and k % every == 0:
             progress(k * config.run.control_period, config.run.duration)
     wall = time.perf_counter() - t0
-    series = {name: np.asarray(col, dtype=float) for name, col in zip(SERIES_FIELDS, cols)}
+    series = to_series(rows)
     if not np.all(np.isfinite(series["force"])):
         bad = float(series["time"][np.flatnonzero(~np.isfinite(series["force"]))[0]])
         raise FloatingPointError(f"the run diverged at t = {bad:.4f} s")

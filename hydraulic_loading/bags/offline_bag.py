@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 
-def write_run(result, out: Path) -> Path:  # noqa: ANN001
+def write_run(result, out: Path) -> Path:
     """Write ``series.npz`` and ``metrics.json`` of ``result`` into the new directory ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(out / "series.npz", **result.series)

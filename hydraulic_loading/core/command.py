@@ -26,7 +26,7 @@ def _zoh(omega: float, dt: float) -> tuple[list[list[float]], list[float]]:
     m[:4, 4] = b * dt
     # matrix exponential by scaling and squaring with a Taylor series (numpy only)
     norm = np.abs(m).sum(axis=1).max()
-    s = max(0, int(math.ceil(math.log2(norm))) + 1) if norm > 0.5 else 0
+    s = max(0, math.ceil(math.log2(norm)) + 1) if norm > 0.5 else 0
     ms = m / 2**s
     e = np.eye(5)
     term = np.eye(5)

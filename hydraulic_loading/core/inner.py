@@ -30,7 +30,7 @@ class ControllerInputError(ValueError):
     """The position controller was given a non-finite input."""
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class ValveCommand:
     """Output of one inner-loop step."""
 

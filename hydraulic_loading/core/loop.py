@@ -21,7 +21,7 @@ from .plant import BenchPlant, GroundTruth, SensorSample
 from .spectra import LoadSpectrum, build_spectrum
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class StepRecord:
     """Everything one step produced (for recording and analysis)."""
 

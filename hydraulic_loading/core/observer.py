@@ -15,7 +15,7 @@ Network (E6): Gaussian nodes on a ``nodes_per_axis`` x ``nodes_per_axis`` grid o
 (+-velocity_range) and acceleration (+-acceleration_range), widths equal to the grid spacing, so
 neighbouring nodes overlap at exp(-1/2). The learning loop is an integral action on e feeding x3';
 with the error polynomial s^4 + 3 l0 s^3 + 3 l0^2 s^2 + l0^3 s + eta |h|^2 Routh-Hurwitz needs
-eta |h|^2 < (8/9) l0^4, so eta_1 = learning_rate_scale * l0^4 (default 0.05) keeps |h|^2 <= ~2 far
+eta |h|^2 < (8/9) l0^4, so eta_1 = learning_rate_scale * l0^4 (default 0.05) keeps |h|^2 <= ~3 far
 inside that limit while the micrometre-sized e still moves the weights at useful speed.
 
 Integration: forward Euler at the control period, using the newest position sample and the
@@ -34,7 +34,7 @@ class ObserverInputError(ValueError):
     """The observer was given a non-finite input."""
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class StateEstimate:
     """Observer output at one sample."""
 
@@ -70,10 +70,9 @@ class RBFObserver:
         def axis(r: float) -> list[float]:
             return [0.0] if n == 1 else [-r + 2.0 * r * i / (n - 1) for i in range(n)]
 
-        vc, ac = axis(p.velocity_range), axis(p.acceleration_range)
+        self._v_centres, self._a_centres = axis(p.velocity_range), axis(p.acceleration_range)
         wv = 2.0 * p.velocity_range / max(n - 1, 1)
         wa = 2.0 * p.acceleration_range / max(n - 1, 1)
-        self._centres = [(v, a) for v in vc for a in ac]
         self._inv_v = 1.0 / (2.0 * wv * wv)
         self._inv_a = 1.0 / (2.0 * wa * wa)
         l0 = p.bandwidth
@@ -89,12 +88,15 @@ class RBFObserver:
 
     def basis(self, v: float, a: float) -> list[float]:
         """h(x_hat): Gaussian node outputs at velocity v, acceleration a."""
-        iv, ia = self._inv_v, self._inv_a
-        return [math.exp(-(v - cv) ** 2 * iv - (a - ca) ** 2 * ia) for cv, ca in self._centres]
+        # separable: exp(-dv^2/2wv^2 - da^2/2wa^2) = exp(-dv^2/2wv^2) exp(-da^2/2wa^2), 2n exps not n^2
+        exp, iv, ia = math.exp, self._inv_v, self._inv_a
+        ev = [exp(-(v - c) * (v - c) * iv) for c in self._v_centres]
+        ea = [exp(-(a - c) * (a - c) * ia) for c in self._a_centres]
+        return [x * y for x in ev for y in ea]
 
     def network_output(self) -> float:
         """W^T h(x_hat) at the current estimate."""
-        return sum(w * h for w, h in zip(self.weights, self.basis(self.x2, self.x3)))
+        return sum(w * h for w, h in zip(self.weights, self.basis(self.x2, self.x3), strict=True))
 
     def step(self, dt: float, position: float, flow_input: float) -> StateEstimate:
         """Advance one period with the newest position sample and the U applied over it."""
@@ -104,16 +106,14 @@ class RBFObserver:
         e = position - self.x1
         h = self.basis(self.x2, self.x3)
         w = self.weights
-        nn = 0.0
-        for wi, hi in zip(w, h):
-            nn += wi * hi
+        nn = sum([wi * hi for wi, hi in zip(w, h, strict=True)])
         f = nn - p.nominal_beta_1 * self.x2 - p.nominal_beta_2 * self.x3
         x1 = self.x1 + dt * (self.x2 + self._g1 * e)
         x2 = self.x2 + dt * (self.x3 + self._g2 * e)
         x3 = self.x3 + dt * (f + p.input_gain * flow_input + self._g3 * e)
         ge = dt * self._eta * e
         leak = dt * p.leakage_rate * abs(e)
-        self.weights = [wi + ge * hi - leak * wi for wi, hi in zip(w, h)]
+        self.weights = [wi + ge * hi - leak * wi for wi, hi in zip(w, h, strict=True)]
         self.x1, self.x2, self.x3 = x1, x2, x3
         return StateEstimate(x1, x2, x3)
 

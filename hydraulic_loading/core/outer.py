@@ -26,7 +26,7 @@ class OuterInputError(ValueError):
     """The outer loop was given a non-finite input."""
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class OuterOutput:
     """What the outer loop produces at one sample."""
 

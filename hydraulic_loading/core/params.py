@@ -256,7 +256,15 @@ class RigConfig:
         for part, values in groups.items():
             current = getattr(self, part)
             changes[part] = coerce(current, values, prefix="" if part == "run" else part + ".")
-        return replace(self, **changes)
+        new = replace(self, **changes)
+        new.check()
+        return new
+
+    def check(self) -> None:
+        """Checks across parts: the control period against the stability limit of the gains."""
+        from .stability import check_control_period
+
+        check_control_period(self.run.control_period, self.observer, self.inner)
 
     def flat(self) -> dict[str, Any]:
         """All values as flat dotted names (run parameters without prefix)."""
@@ -304,7 +312,7 @@ def _check_value(name: str, f: Any, value: Any) -> Any:
         if math.isnan(value):
             raise ParameterError(name, "is NaN")
     low, high = meta.get("low"), meta.get("high")
-    if low is not None and value < low or high is not None and value > high:
+    if (low is not None and value < low) or (high is not None and value > high):
         unit = f" {meta['unit']}" if meta.get("unit") else ""
         raise ParameterError(name, f"{value} is outside [{low}, {high}]{unit}")
     if isinstance(value, float) and math.isinf(value) and not (high is not None and math.isinf(high)):
@@ -344,7 +352,7 @@ def cross_check(obj: Any, prefix: str = "") -> None:
         if obj.kind == "steps":
             if len(obj.step_times) != len(obj.step_values) or not obj.step_times:
                 raise ParameterError(f"{prefix}step_values", "needs one value per entry of step_times")
-            if any(b <= a for a, b in zip(obj.step_times, obj.step_times[1:])):
+            if any(b <= a for a, b in zip(obj.step_times, obj.step_times[1:], strict=False)):
                 raise ParameterError(f"{prefix}step_times", "must increase strictly")
         if obj.kind == "block":
             n = len(obj.segment_kinds)

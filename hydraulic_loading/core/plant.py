@@ -27,7 +27,7 @@ class PlantInputError(ValueError):
     """The plant was given a non-finite or out-of-range input."""
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class SensorSample:
     """What the rig's sensors measure at one instant."""
 
@@ -43,7 +43,7 @@ class SensorSample:
         return self.pressure_a - self.pressure_b
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class GroundTruth:
     """The plant's true state, for analysis only (a controller never sees it)."""
 
@@ -75,6 +75,29 @@ class BenchPlant:
         self._c_p = 4.0 * p.bulk_modulus / p.total_volume
         self._q_scale = -p.piston_mass * p.total_volume / (4.0 * p.piston_area * p.bulk_modulus)
         self._omega_d = 2.0 * math.pi * p.disturbance_frequency
+        self._q_amp = self._q_scale * p.disturbance_amplitude
+        self._deriv = self._make_derivative()
+        self._env_time = math.nan
+        self._env = (0.0, 0.0)
+
+    def _make_derivative(self):
+        """A closure over plain floats: (x, v, P_L, u, q, K_m, x_e) -> (v', P_L'); x' = v."""
+        p = self.params
+        area, damping, inv_m = p.piston_area, p.viscous_damping, self._inv_m
+        supply, gain, leak, c_p = p.supply_pressure, p.valve_flow_gain, p.leakage_coefficient, self._c_p
+        sqrt = math.sqrt
+
+        def deriv(x: float, v: float, p_l: float, u: float, q: float, k_m: float, x_e: float) -> tuple:
+            f1 = k_m * (x - x_e) if x > x_e else 0.0
+            arg = supply - p_l if u >= 0.0 else supply + p_l
+            q_l = gain * u * sqrt(arg) if arg > 0.0 else 0.0
+            return (area * p_l - damping * v - f1) * inv_m, c_p * (q_l + q - area * v - leak * p_l)
+
+        return deriv
+
+    def disturbance_flow(self, t: float) -> float:
+        """q(t) that makes Delta_1 of eq. (40) appear in model (7) (E3)."""
+        return self._q_amp * math.sin(self._omega_d * t)
 
     def set_params(self, params: PlantParams) -> None:
         """Apply new physical parameters at a step boundary (state is kept)."""
@@ -91,8 +114,11 @@ class BenchPlant:
         return k
 
     def environment(self, t: float) -> tuple[float, float]:
-        """(K_m, x_e) at time t, K_m from eq. (1)."""
-        return series_stiffness(self.params.sea_stiffness, self.specimen_stiffness(t)), self.params.contact_position
+        """(K_m, x_e) at time t, K_m from eq. (1) (cached for the last time asked)."""
+        if t != self._env_time:
+            self._env = series_stiffness(self.params.sea_stiffness, self.specimen_stiffness(t)), self.params.contact_position
+            self._env_time = t
+        return self._env
 
     def contact_force(self, x: float, t: float) -> float:
         """F_1 by eq. (27)."""
@@ -103,17 +129,7 @@ class BenchPlant:
     def derivatives(self, t: float, x: float, v: float, p_l: float, u: float) -> tuple[float, float, float]:
         """(x_p', v', P_L') at state (x, v, P_L) and valve input u (environment sampled at t)."""
         k_m, x_e = self.environment(t)
-        return self._deriv(t, x, v, p_l, u, k_m, x_e)
-
-    def _deriv(self, t, x, v, p_l, u, k_m, x_e):  # noqa: ANN001, ANN202 - hot path, plain floats
-        p = self.params
-        f1 = k_m * (x - x_e) if x > x_e else 0.0
-        acc = (p.piston_area * p_l - p.viscous_damping * v - f1) * self._inv_m
-        arg = p.supply_pressure - p_l if u >= 0.0 else p.supply_pressure + p_l
-        q_l = p.valve_flow_gain * u * math.sqrt(arg) if arg > 0.0 else 0.0
-        q = self._q_scale * p.disturbance_amplitude * math.sin(self._omega_d * t) if p.disturbance_amplitude else 0.0
-        dp = self._c_p * (q_l + q - p.piston_area * v - p.leakage_coefficient * p_l)
-        return v, acc, dp
+        return (v, *self._deriv(x, v, p_l, u, self.disturbance_flow(t), k_m, x_e))
 
     def step(self, dt: float, u: float) -> None:
         """Integrate [t, t + dt] with valve input u held (RK4, sub-steps <= max_substep)."""
@@ -127,18 +143,23 @@ class BenchPlant:
         h = dt / n
         k_m, x_e = self.environment(self.time)
         x, v, pl, t = self.position, self.velocity, self.load_pressure, self.time
-        f = self._deriv
+        f, sin, q_amp, w = self._deriv, math.sin, self._q_amp, self._omega_d
+        hh, h6 = 0.5 * h, h / 6.0
+        q0 = q_amp * sin(w * t)
         for _ in range(n):
-            a1, b1, c1 = f(t, x, v, pl, u, k_m, x_e)
-            th = t + 0.5 * h
-            a2, b2, c2 = f(th, x + 0.5 * h * a1, v + 0.5 * h * b1, pl + 0.5 * h * c1, u, k_m, x_e)
-            a3, b3, c3 = f(th, x + 0.5 * h * a2, v + 0.5 * h * b2, pl + 0.5 * h * c2, u, k_m, x_e)
-            a4, b4, c4 = f(t + h, x + h * a3, v + h * b3, pl + h * c3, u, k_m, x_e)
-            h6 = h / 6.0
-            x += h6 * (a1 + 2.0 * (a2 + a3) + a4)
+            qm, q1 = q_amp * sin(w * (t + hh)), q_amp * sin(w * (t + h))
+            b1, c1 = f(x, v, pl, u, q0, k_m, x_e)
+            v2 = v + hh * b1
+            b2, c2 = f(x + hh * v, v2, pl + hh * c1, u, qm, k_m, x_e)
+            v3 = v + hh * b2
+            b3, c3 = f(x + hh * v2, v3, pl + hh * c2, u, qm, k_m, x_e)
+            v4 = v + h * b3
+            b4, c4 = f(x + h * v3, v4, pl + h * c3, u, q1, k_m, x_e)
+            x += h6 * (v + 2.0 * (v2 + v3) + v4)
             v += h6 * (b1 + 2.0 * (b2 + b3) + b4)
             pl += h6 * (c1 + 2.0 * (c2 + c3) + c4)
             t += h
+            q0 = q1
         self.position, self.velocity, self.load_pressure, self.time = x, v, pl, t
 
     # -- outputs -----------------------------------------------------------------------------
@@ -162,7 +183,7 @@ class BenchPlant:
     def truth(self) -> GroundTruth:
         """The true state now."""
         k_m, x_e = self.environment(self.time)
-        _, acc, _ = self._deriv(self.time, self.position, self.velocity, self.load_pressure, 0.0, k_m, x_e)
+        acc, _ = self._deriv(self.position, self.velocity, self.load_pressure, 0.0, 0.0, k_m, x_e)
         f1 = k_m * (self.position - x_e) if self.position > x_e else 0.0
         return GroundTruth(self.time, self.position, self.velocity, acc, self.load_pressure, f1, k_m, x_e)
 

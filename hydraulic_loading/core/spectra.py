@@ -50,7 +50,7 @@ class Steps(LoadSpectrum):
         return self.values[max(i, 0)]
 
     def event_times(self, duration: float) -> list[float]:
-        return [t for t, a, b in zip(self.times[1:], self.values, self.values[1:]) if t < duration and a != b]
+        return [t for t, a, b in zip(self.times[1:], self.values, self.values[1:], strict=False) if t < duration and a != b]
 
 
 @dataclass(frozen=True)
@@ -139,7 +139,7 @@ class BlockProgram(LoadSpectrum):
 
     def event_times(self, duration: float) -> list[float]:
         out = []
-        for start, (seg, level) in zip(self._starts, self._items):
+        for start, (seg, level) in zip(self._starts, self._items, strict=False):
             if seg.kind == "dwell" and seg.level != level and 0 < start < duration:
                 out.append(start)
         return out
@@ -205,7 +205,7 @@ def build_spectrum(p: SpectrumParams, base_dir: Path | None = None) -> LoadSpect
             (Segment(k, float(d), float(lv), float(a), float(f)), int(r))
             for k, d, lv, a, f, r in zip(
                 p.segment_kinds, p.segment_durations, p.segment_levels,
-                p.segment_amplitudes, p.segment_frequencies, p.segment_repeats,
+                p.segment_amplitudes, p.segment_frequencies, p.segment_repeats, strict=False,
             )
         ]
         return BlockProgram(segs, p.program_repeats, initial=p.level)

@@ -1,0 +1,55 @@
+"""Environment estimator (34): gating, force fit, what parameter convergence really holds (E13)."""
+
+import math
+
+import pytest
+
+from hydraulic_loading.core.estimator import EnvironmentEstimator
+from hydraulic_loading.core.params import EstimatorParams
+
+K_M, X_E = 23076.923, 0.1
+
+
+def test_no_update_in_free_space():
+    est = EnvironmentEstimator(EstimatorParams())
+    for k in range(1000):
+        est.step(2e-4, 0.05 + 1e-5 * k, 0.0)
+    assert est.stiffness == EstimatorParams().initial_stiffness
+    assert est.contact_position == EstimatorParams().initial_contact_position
+
+
+def test_force_estimate_converges_to_measured_force():
+    est = EnvironmentEstimator(EstimatorParams())
+    xp = X_E + 0.0433
+    for _ in range(20000):
+        out = est.step(2e-4, xp, K_M * (xp - X_E))
+    assert abs(out.force_error) < 1e-6
+    assert est.stiffness * (xp - est.contact_position) == pytest.approx(K_M * (xp - X_E), abs=1e-6)
+
+
+def test_parameters_do_not_converge_even_under_sine_excitation():
+    """Finding (E13): with the paper's gains and a 1 Hz sine, the force fit holds to ~1 N while
+    K_m_hat stays ~12 % low; it moves toward the truth, but only ~0.02 N/m per second."""
+    est = EnvironmentEstimator(EstimatorParams())
+    peak = 0.0
+    k_at = {}
+    for k in range(int(60 / 2e-4)):
+        t = k * 2e-4
+        xp = X_E + 0.0433 + 0.0217 * math.sin(2 * math.pi * t)
+        out = est.step(2e-4, xp, K_M * (xp - X_E))
+        if t > 30:
+            peak = max(peak, abs(out.force_error))
+        if k % int(10 / 2e-4) == 0:
+            k_at[round(t)] = est.stiffness
+    assert peak < 2.0  # the force is fitted
+    assert abs(est.stiffness - K_M) / K_M > 0.10  # the stiffness is not found
+    assert k_at[50] > k_at[20]  # but it drifts the right way (no discretisation bias)
+    assert (k_at[50] - k_at[20]) / 30 < 1.0  # ... at < 1 N/m per second
+
+
+def test_stiffness_stays_in_bounds():
+    p = EstimatorParams(stiffness_min=1e4, stiffness_max=3e4, gamma_3=1e-7)
+    est = EnvironmentEstimator(p)
+    for _ in range(1000):
+        est.step(2e-4, 0.2, 1e6)
+    assert est.stiffness == 3e4

@@ -1,0 +1,65 @@
+"""The hydraulic-loading command: JSON shape, tables, one-line errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from hydraulic_loading.cli import main
+
+HEADLINE = {"overshoot_pct", "rise_time_s", "settling_time_s", "steady_state_error_n", "max_error_n",
+            "mean_error_n", "std_error_n", "peak_contact_overshoot_n", "impact_velocity_m_s"}
+
+
+def test_simulate_json_shape(capsys):
+    assert main(["simulate", "constant_force", "--duration", "0.3", "--json"]) == 0
+    out = capsys.readouterr().out
+    doc = json.loads(out)
+    assert out.count("\n") == 1
+    for key in ("scenario", "damping", "control_period_s", "duration_s", "wall_time_s", "real_time_factor",
+                "headline", "events", "estimator", "observer"):
+        assert key in doc
+    assert set(doc["headline"]) == HEADLINE
+    assert doc["scenario"] == "constant_force" and doc["duration_s"] == 0.3
+    assert doc["events"][0]["kind"] == "approach"
+
+
+def test_simulate_table(capsys):
+    assert main(["simulate", "sine", "--duration", "0.2", "--damping", "variable"]) == 0
+    out = capsys.readouterr().out
+    assert "damping variable" in out and "headline metric" in out
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["simulate", "nope"], "unknown scenario 'nope'"),
+    (["simulate", "constant_force", "--control-period=-1e-4"], "control_period"),
+    (["simulate", "constant_force", "--control-period", "4.9e-4"], "stability limit"),
+    (["simulate", "constant_force", "--set", "plant.specimen_stiffness=-1.0"], "plant.specimen_stiffness"),
+    (["simulate", "constant_force", "--set", "outer.damping_mode=soft"], "outer.damping_mode"),
+])
+def test_errors_are_one_line(capsys, argv, needle):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and needle in err and "Traceback" not in err
+
+
+def test_csv_with_non_monotonic_time(tmp_path, capsys):
+    spec = tmp_path / "s.csv"
+    spec.write_text("0,0\n1,100\n0.5,50\n")
+    assert main(["simulate", "constant_force", "--set", "spectrum.kind=csv", "--set", f"spectrum.csv_path={spec}"]) == 2
+    assert "does not increase" in capsys.readouterr().err
+
+
+def test_out_dir_must_be_new(tmp_path, capsys):
+    (tmp_path / "x").write_text("")
+    assert main(["simulate", "constant_force", "--duration", "0.1", "--out", str(tmp_path)]) == 2
+    assert "not empty" in capsys.readouterr().err
+
+
+def test_module_entry_point_runs_quietly_without_tty():
+    proc = subprocess.run([sys.executable, "-m", "hydraulic_loading", "simulate", "stiffness_change",
+                           "--duration", "0.2", "--json"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+    assert json.loads(proc.stdout)["scenario"] == "stiffness_change"

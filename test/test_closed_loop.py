@@ -1,0 +1,49 @@
+"""The whole loop offline: each paper case and damping law converges, stays bounded, is reproducible."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.paper import CASES
+from hydraulic_loading.scenarios import load_scenario
+
+
+@pytest.mark.parametrize("damping", ["fixed", "variable"])
+@pytest.mark.parametrize("case", CASES)
+def test_paper_case_converges(case, damping):
+    config, _ = load_scenario(case, {"outer.damping_mode": damping})
+    result = simulate(config)
+    s = result.series
+    u = s["valve_voltage"]
+    assert np.all(np.isfinite(u)) and np.max(np.abs(u)) <= config.inner.valve_input_limit
+    assert np.all(np.isfinite(s["force"])) and np.max(s["force"]) < 5e3  # no divergence
+    if case == "sine":
+        assert result.metrics["sine"]["max_error_n"] < 60.0  # bounded tracking of the 1 Hz sine
+    else:
+        events = result.metrics["events"]
+        # the last event and the case's headline event reach < 0.05 N; earlier 2.5 s windows of the
+        # step spectrum end while the fixed law's slow impedance pole (-5.1 rad/s) is still settling
+        assert events[-1]["steady_state_error_n"] < 0.05, events[-1]
+        assert result.metrics["headline"]["steady_state_error_n"] < 0.05
+        for ev in events:
+            assert ev["steady_state_error_n"] < 0.5, ev
+            assert ev["settling_time_s"] is not None and ev["settling_time_s"] < 2.0, ev
+
+
+def test_seeded_noise_run_is_reproducible():
+    config, _ = load_scenario("constant_force", {"duration": 0.5, "plant.force_noise_std": 0.05,
+                                                  "plant.position_noise_std": 5e-7, "plant.seed": 7})
+    a, b = simulate(config), simulate(config)
+    for name in a.series:
+        assert np.array_equal(a.series[name], b.series[name]), name
+    other = simulate(replace(config, plant=replace(config.plant, seed=8)))
+    assert not np.array_equal(a.series["force"], other.series["force"])
+
+
+def test_stiffness_jump_is_the_physical_floor():
+    """At fixed position F_1 jumps with K_m: 25000 / 23077 - 1 = 8.33 % (E17); no law can do less."""
+    config, _ = load_scenario("stiffness_change", {"duration": 6.0})
+    ev = next(e for e in simulate(config).metrics["events"] if e["kind"] == "stiffness_change")
+    assert ev["overshoot_pct"] == pytest.approx(8.33, abs=0.1)

@@ -1,0 +1,61 @@
+"""Scenario files: valid, ROS-parameter-file shaped, typed so rclpy accepts them."""
+
+import math
+
+import pytest
+import yaml
+
+from hydraulic_loading.core.params import (
+    PART_TYPES,
+    InnerParams,
+    ObserverParams,
+    ParameterError,
+    RigConfig,
+    RunParams,
+    describe,
+)
+from hydraulic_loading.core.stability import control_period_limit
+from hydraulic_loading.paper import CASES
+from hydraulic_loading.scenarios import ScenarioError, load_scenario, parameters_of, resolve, scenario_names
+
+
+def test_paper_cases_ship():
+    assert set(CASES) <= set(scenario_names())
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_scenario_values_have_the_declared_types(case):
+    """rclpy rejects an integer for a double parameter: every float field is written as a float."""
+    flat = parameters_of(resolve(case))
+    types = {f"{part}.{row['name']}": type(row["default"]) for part, t in PART_TYPES.items() for row in describe(t)}
+    types.update({row["name"]: type(row["default"]) for row in describe(RunParams)})
+    for name, value in flat.items():
+        assert name in types, f"{case}: unknown parameter {name}"
+        if types[name] is float:
+            assert isinstance(value, float), f"{case}: {name} = {value!r} must be written as a float"
+    doc = yaml.safe_load(resolve(case).read_text())
+    assert list(doc) == ["/**"] and "ros__parameters" in doc["/**"]
+
+
+def test_unknown_and_malformed(tmp_path):
+    with pytest.raises(ScenarioError, match="unknown scenario 'nope'"):
+        load_scenario("nope")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("/**: {ros__parameters: [1, 2")
+    with pytest.raises(ScenarioError, match="malformed YAML"):
+        load_scenario(str(bad))
+    neg = tmp_path / "neg.yaml"
+    neg.write_text("/**:\n  ros__parameters:\n    plant:\n      specimen_stiffness: -5.0\n")
+    with pytest.raises(ScenarioError, match=r"plant\.specimen_stiffness"):
+        load_scenario(str(neg))
+
+
+def test_control_period_above_the_stability_limit_is_rejected():
+    limit = control_period_limit(ObserverParams(), InnerParams())
+    assert 0.3e-3 < limit < 0.4e-3
+    with pytest.raises(ParameterError, match="stability limit"):
+        RigConfig().with_values({"control_period": 0.95 * limit})
+    RigConfig().with_values({"control_period": 0.85 * limit})
+    # a lower observer bandwidth allows a longer period
+    RigConfig().with_values({"observer.bandwidth": 500.0, "control_period": 0.45e-3})
+    assert math.isfinite(limit)
