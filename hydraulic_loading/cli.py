@@ -17,6 +17,7 @@ from .core.observer import ObserverInputError
 from .core.outer import OuterInputError
 from .core.params import ParameterError
 from .core.plant import PlantInputError
+from .launch import GraphError
 from .scenarios import ScenarioError, load_scenario
 
 DAMPING_CHOICES = ("fixed", "variable")
@@ -141,6 +142,97 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def run_on_graph(config: Any, scenario_path: Path, overrides: dict[str, Any], pacing: str, composed: bool,
+                 out: Path | None, progress: Any = None) -> Any:
+    """Run a scenario on the node graph; returns a RunResult like ``simulate``."""
+    import tempfile
+    import time
+
+    import rclpy
+
+    from .launch import reserved_domain, ros_env, start_graph, supervise
+    from .offline import RunResult, run_metrics, to_series
+    from .ros.collector import Collector
+    from .ros.spin import make_executor
+
+    params = {**overrides, "pacing": pacing, "extra_subscribers": 1}
+    n_steps = int(round(config.run.duration / config.run.control_period))
+    with reserved_domain() as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
+        log_dir = (out / "logs") if out is not None else Path(tmp)
+        log_dir.mkdir(parents=True, exist_ok=True)
+        env = ros_env(domain)
+        for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "FASTRTPS_DEFAULT_PROFILES_FILE"):
+            os.environ[key] = env[key]
+        rclpy.init(args=[])
+        collector = Collector(config.run.control_period)
+        ex = make_executor()
+        ex.add_node(collector)
+        graph = start_graph(scenario_path, params, env, log_dir, composed)
+        t0 = time.perf_counter()
+        try:
+            def tick() -> None:
+                if progress is not None:
+                    progress(len(collector.assembler.rows) * config.run.control_period, config.run.duration)
+
+            supervise(graph, lambda: ex.spin_once(timeout_sec=0.01), 120.0 + n_steps / 100.0,
+                      "composed" if composed else "bench_simulator", tick)
+            wall = time.perf_counter() - t0
+            end = time.monotonic() + 1.0
+            while len(collector.assembler.rows) < n_steps and time.monotonic() < end:
+                ex.spin_once(timeout_sec=0.01)
+        finally:
+            graph.stop()
+            diagnostics = dict(collector.diagnostics)
+            ex.remove_node(collector)
+            collector.destroy_node()
+            rclpy.try_shutdown()
+        rows = collector.assembler.complete_rows()
+    if len(rows) < n_steps:
+        raise CliError(f"the graph produced {len(rows)} of {n_steps} complete samples; see the node logs")
+    series = to_series(rows)
+    result = RunResult(config, series, run_metrics(config, series), wall)
+    result.extra = {
+        "pacing": pacing, "composed": composed, "steps_per_second": n_steps / wall,
+        "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
+        "latency_p50_s": float(diagnostics.get("latency_p50_s", "nan")),
+        "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),
+    }
+    return result
+
+
+def _graph_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    """CLI overrides as ROS parameter names (run parameters have no prefix)."""
+    return _overrides(args)
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .progress import Progress
+    from .tables import run_table
+
+    overrides = _graph_overrides(args)
+    config, path = load_scenario(args.scenario, overrides)
+    out = _prepare_out(args.out)
+    bar = Progress(f"run {config.run.scenario}", enabled=None if not args.json else False)
+    try:
+        result = run_on_graph(config, path, overrides, args.pacing, args.composed, out, bar.update)
+    except GraphError as exc:
+        raise CliError(str(exc)) from None
+    finally:
+        bar.close()
+    summary = result.summary()
+    if out is not None:
+        from .bags.offline_bag import write_run
+
+        summary["bag"] = str(write_run(result, out))
+    if args.json:
+        print(json.dumps(summary, default=_json_default))
+    else:
+        print(run_table(summary))
+        print(f"graph: {'composed' if args.composed else 'separate processes'}, pacing {args.pacing}, "
+              f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses")
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     """The paper comparison, offline."""
     return cmd_paper(args)
@@ -180,6 +272,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--out", help="where to write the demo's runs (default: a new folder under out/)")
     p.set_defaults(func=cmd_demo, set=None)
+
+    p = sub.add_parser("run", help="run a scenario on the ROS 2 node graph (four nodes, isolated domain)")
+    p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
+    p.add_argument("--pacing", choices=("lockstep", "realtime"), default="lockstep")
+    p.add_argument("--composed", action="store_true", help="all four nodes in one process on one executor")
+    run_options(p)
+    p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("paper", help="the paper's four cases under both damping laws, next to Tables 2-5")
     p.add_argument("--json", action="store_true")

@@ -47,14 +47,18 @@ def project(value: float, low: float, high: float) -> float:
 
 
 class BacksteppingController:
-    """``step(dt, position, estimate, raw_command, load_pressure)`` -> ValveCommand."""
+    """``step(dt, position, estimate, raw_command, load_pressure)`` -> ValveCommand.
 
-    def __init__(self, params: InnerParams, initial_position: float = 0.0) -> None:
+    The command filter starts at the first measured position, at rest.
+    """
+
+    def __init__(self, params: InnerParams) -> None:
         self.params = params
         self.beta_1 = params.beta_1_initial
         self.beta_2 = params.beta_2_initial
         self.delta_1 = 0.0
-        self.filter = CommandFilter(params.command_filter_bandwidth, initial_position)
+        self.filter = CommandFilter(params.command_filter_bandwidth, 0.0)
+        self._first = True
 
     def set_params(self, params: InnerParams) -> None:
         """New gains and bounds at a step boundary; the adapted estimates are kept (re-projected)."""
@@ -78,6 +82,9 @@ class BacksteppingController:
                 f"x_c={raw_command!r}, P_L={load_pressure!r}"
             )
         p = self.params
+        if self._first:  # the shaped command starts where the piston is, at rest
+            self.filter.state = [position, 0.0, 0.0, 0.0]
+            self._first = False
         xc, xc1, xc2, xc3 = self.filter.step(dt, raw_command)
         k1, k2, k3 = p.k_1, p.k_2, p.k_3
         z1 = position - xc

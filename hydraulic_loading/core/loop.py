@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from .inner import BacksteppingController, ValveCommand
 from .observer import RBFObserver, StateEstimate, load_flow_input
 from .outer import ImpedanceController, OuterOutput
-from .params import RigConfig
+from .params import ObserverParams, RigConfig
 from .plant import BenchPlant, GroundTruth, SensorSample
 from .spectra import LoadSpectrum, build_spectrum
 
@@ -33,17 +33,24 @@ class StepRecord:
 
 
 class ObserverStage:
-    """The observer plus the bookkeeping of the last applied valve input (what rbf_observer does)."""
+    """The observer plus the bookkeeping of the last applied valve input (what rbf_observer does).
 
-    def __init__(self, config: RigConfig) -> None:
-        self.observer = RBFObserver(config.observer, config.plant.initial_position)
-        self.supply_pressure = config.inner.supply_pressure
+    The estimate starts at the first position sample, at rest.
+    """
+
+    def __init__(self, params: ObserverParams) -> None:
+        self.observer = RBFObserver(params)
         self.last_voltage = 0.0
         self.last_load_pressure = 0.0
+        self._first = True
 
     def step(self, dt: float, position: float) -> StateEstimate:
         """Estimate at this sample from x_p and the input applied over the last period."""
-        flow = load_flow_input(self.last_voltage, self.last_load_pressure, self.supply_pressure)
+        if self._first:
+            self.observer.x1 = position
+            self._first = False
+        p = self.observer.params
+        flow = load_flow_input(self.last_voltage, self.last_load_pressure, p.supply_pressure)
         return self.observer.step(dt, position, flow)
 
     def applied(self, voltage: float, load_pressure: float) -> None:
@@ -60,8 +67,8 @@ class RigLoop:
         self.dt = config.run.control_period
         self.plant = BenchPlant(config.plant)
         self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
-        self.observer = ObserverStage(config)
-        self.inner = BacksteppingController(config.inner, config.plant.initial_position)
+        self.observer = ObserverStage(config.observer)
+        self.inner = BacksteppingController(config.inner)
         self.k = 0
 
     def step(self) -> StepRecord:

@@ -117,6 +117,7 @@ class ObserverParams:
     omega_2: float = param(3.0, "omega_2 of eq. (13)", "", 0.0, 100.0)
     omega_3: float = param(1.0, "omega_3 of eq. (13)", "", 0.0, 100.0)
     input_gain: float = param(_NOMINAL.input_gain(), "p_1, nominal valve input gain of model (7)", "m/(s^3 V sqrt(Pa))", 1e-6, 1e6)
+    supply_pressure: float = param(10e6, "P_s known to the observer (for U of the applied u)", "Pa", 1e5, 1e8)
     nominal_beta_1: float = param(_NOMINAL_BETA[0], "beta_1 of the nominal model the network corrects", "1/s^2", 0.0, 1e8)
     nominal_beta_2: float = param(_NOMINAL_BETA[1], "beta_2 of the nominal model the network corrects (E2)", "1/s", 0.0, 1e6)
     velocity_range: float = param(1.2, "RBF centres span +-this piston velocity", "m/s", 1e-3, 100.0)
@@ -320,8 +321,9 @@ def _check_value(name: str, f: Any, value: Any) -> Any:
     return value
 
 
-def coerce(obj: Any, values: dict[str, Any], prefix: str = "") -> Any:
-    """A copy of dataclass ``obj`` with ``values`` applied after type and range checks."""
+def coerce(obj: Any, values: dict[str, Any], prefix: str = "", check: bool = True) -> Any:
+    """A copy of dataclass ``obj`` with ``values`` applied after type and range checks
+    (and, with ``check``, the checks across its fields)."""
     by_name = {f.name: f for f in fields(obj)}
     clean = {}
     for name, value in values.items():
@@ -329,7 +331,8 @@ def coerce(obj: Any, values: dict[str, Any], prefix: str = "") -> Any:
             raise ParameterError(prefix + name, f"unknown parameter of {type(obj).__name__}")
         clean[name] = _check_value(prefix + name, by_name[name], value)
     new = replace(obj, **clean)
-    cross_check(new, prefix)
+    if check:
+        cross_check(new, prefix)
     return new
 
 

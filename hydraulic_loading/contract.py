@@ -1,0 +1,180 @@
+"""The topic contract (``msg_defs/contract.yaml``) and the series assembled from its messages.
+
+No rclpy here: the recorder, the analysis of bags and the run tool share this, and a message
+decoded by rosbags has the same attribute names as an rclpy one.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .offline import SERIES_FIELDS
+
+GROUND_TRUTH_NAMES = ("position", "velocity", "acceleration", "load_pressure", "force", "stiffness", "contact_position")
+IMPEDANCE_NAMES = (
+    "stiffness_estimate", "contact_position_estimate", "damping", "force_error", "force_error_rate",
+    "reference_position", "in_contact",
+)
+ESTIMATE_NAMES = ("position", "velocity", "acceleration")
+VALVE_NAMES = ("voltage", "flow_input", "saturated", "position_command", "velocity_command")
+NAMED_VALUES = {
+    "/rig/ground_truth": GROUND_TRUTH_NAMES,
+    "/rig/impedance_state": IMPEDANCE_NAMES,
+    "/rig/state_estimate": ESTIMATE_NAMES,
+    "/rig/valve_command": VALVE_NAMES,
+}
+
+
+@dataclass(frozen=True)
+class Topic:
+    name: str
+    type: str  # e.g. sensor_msgs/msg/JointState
+    publisher: str
+    subscribers: tuple[str, ...]
+    qos: str
+    fields: dict[str, str]
+
+
+def contract_path() -> Path:
+    """msg_defs/contract.yaml in the source tree or an installed share dir."""
+    here = Path(__file__).resolve().parent.parent / "msg_defs" / "contract.yaml"
+    if here.is_file():
+        return here
+    installed = Path(sys.prefix) / "share" / "hydraulic_loading" / "msg_defs" / "contract.yaml"
+    if installed.is_file():
+        return installed
+    import os
+
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        cand = Path(prefix) / "share" / "hydraulic_loading" / "msg_defs" / "contract.yaml"
+        if prefix and cand.is_file():
+            return cand
+    raise FileNotFoundError("msg_defs/contract.yaml not found in the source tree or the install")
+
+
+@lru_cache(maxsize=1)
+def load_contract() -> dict[str, Any]:
+    doc = yaml.safe_load(contract_path().read_text())
+    doc["topics"] = [
+        Topic(t["name"], t["type"], t["publisher"], tuple(t.get("subscribers") or ()), t["qos"], dict(t.get("fields") or {}))
+        for t in doc["topics"]
+    ]
+    return doc
+
+
+def topics() -> list[Topic]:
+    return load_contract()["topics"]
+
+
+def topic(name: str) -> Topic:
+    for t in topics():
+        if t.name == name:
+            return t
+    raise KeyError(f"topic {name} is not in msg_defs/contract.yaml")
+
+
+def published_by(node: str) -> list[Topic]:
+    return [t for t in topics() if t.publisher == node]
+
+
+def subscribed_by(node: str) -> list[Topic]:
+    return [t for t in topics() if node in t.subscribers]
+
+
+def stamp_ns(msg: Any) -> int:
+    """Header stamp in integer nanoseconds."""
+    st = msg.header.stamp
+    return int(st.sec) * 1_000_000_000 + int(st.nanosec)
+
+
+def sample_index(ns: int, period: float) -> int:
+    """k of the sample stamped t_k = k T_s (stamps are rounded to the nanosecond)."""
+    return int(round(ns / (period * 1e9)))
+
+
+def sample_stamp_ns(k: int, period: float) -> int:
+    return int(round(k * period * 1e9))
+
+
+def named_values(msg: Any, names: tuple[str, ...]) -> tuple[float, ...]:
+    """Values of a named-values JointState in the order ``names`` (raises on a missing name)."""
+    got = dict(zip(msg.name, msg.position, strict=False))
+    try:
+        return tuple(float(got[n]) for n in names)
+    except KeyError as exc:
+        raise ValueError(f"named-values message lacks {exc.args[0]!r}; has {list(msg.name)}") from None
+
+
+# which topics a complete series row needs
+SERIES_TOPICS = (
+    "/rig/joint_states", "/rig/load_cell", "/rig/pressure_a", "/rig/pressure_b", "/rig/ground_truth",
+    "/rig/force_reference", "/rig/position_command", "/rig/impedance_state", "/rig/state_estimate", "/rig/valve_command",
+)
+
+
+class SeriesAssembler:
+    """Collects contract messages by sample index and yields SERIES_FIELDS rows when complete."""
+
+    def __init__(self, period: float) -> None:
+        self.period = period
+        self._parts: dict[int, dict[str, Any]] = {}
+        self.rows: dict[int, tuple[float, ...]] = {}
+
+    def add(self, topic_name: str, msg: Any) -> None:
+        if topic_name not in SERIES_TOPICS:
+            return
+        k = sample_index(stamp_ns(msg), self.period)
+        if k in self.rows:
+            return
+        parts = self._parts.setdefault(k, {})
+        parts[topic_name] = msg
+        if len(parts) == len(SERIES_TOPICS):
+            self.rows[k] = self._row(k, parts)
+            del self._parts[k]
+
+    def _row(self, k: int, m: dict[str, Any]) -> tuple[float, ...]:
+        gt = named_values(m["/rig/ground_truth"], GROUND_TRUTH_NAMES)
+        imp = named_values(m["/rig/impedance_state"], IMPEDANCE_NAMES)
+        est = named_values(m["/rig/state_estimate"], ESTIMATE_NAMES)
+        valve = named_values(m["/rig/valve_command"], VALVE_NAMES)
+        row = {
+            "time": k * self.period,
+            "force_reference": m["/rig/force_reference"].wrench.force.x,
+            "force": m["/rig/load_cell"].wrench.force.x,
+            "measured_position": m["/rig/joint_states"].position[0],
+            "pressure_a": m["/rig/pressure_a"].fluid_pressure,
+            "pressure_b": m["/rig/pressure_b"].fluid_pressure,
+            "position": gt[0], "velocity": gt[1], "acceleration": gt[2], "load_pressure": gt[3],
+            "stiffness_true": gt[5], "contact_position_true": gt[6],
+            "raw_position_command": m["/rig/position_command"].position[0],
+            "reference_position": imp[5], "force_error": imp[3], "force_error_rate": imp[4], "damping": imp[2],
+            "stiffness_estimate": imp[0], "contact_position_estimate": imp[1], "in_contact": imp[6],
+            "position_estimate": est[0], "velocity_estimate": est[1], "acceleration_estimate": est[2],
+            "position_command": valve[3], "velocity_command": valve[4], "valve_voltage": valve[0],
+            "valve_saturated": valve[2],
+        }
+        return tuple(float(row[f]) for f in SERIES_FIELDS)
+
+    def complete_rows(self) -> list[tuple[float, ...]]:
+        """Rows 0..n-1 with no gap (stops at the first missing sample)."""
+        out = []
+        k = 0
+        while k in self.rows:
+            out.append(self.rows[k])
+            k += 1
+        return out
+
+    def missing(self) -> int:
+        """Samples seen partially but never completed."""
+        return len(self._parts)
+
+
+def finite(*values: float) -> bool:
+    return all(math.isfinite(v) for v in values)

@@ -1,0 +1,34 @@
+"""Bumpless parameter changes: float fields move linearly to their new values over a ramp time."""
+
+from __future__ import annotations
+
+from dataclasses import fields, replace
+from typing import Any
+
+
+class ParameterRamp:
+    """From dataclass ``start`` to ``target`` in ``duration`` s; non-float fields switch at once.
+
+    ``step(dt)`` returns the parameter set to use for the next control period and sets ``done``
+    once the target is reached.
+    """
+
+    def __init__(self, start: Any, target: Any, duration: float) -> None:
+        self.start, self.target, self.duration = start, target, duration
+        self.elapsed = 0.0
+        self._floats = [
+            f.name for f in fields(target)
+            if isinstance(getattr(target, f.name), float) and getattr(start, f.name) != getattr(target, f.name)
+        ]
+        self.done = duration <= 0.0 or not self._floats
+
+    def step(self, dt: float) -> Any:
+        if self.done:
+            return self.target
+        self.elapsed += dt
+        a = min(1.0, self.elapsed / self.duration)
+        if a >= 1.0:
+            self.done = True
+            return self.target
+        mixed = {n: (1 - a) * getattr(self.start, n) + a * getattr(self.target, n) for n in self._floats}
+        return replace(self.target, **mixed)

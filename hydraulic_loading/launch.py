@@ -1,0 +1,160 @@
+"""Running the node graph (what ``ros2 launch`` would do here): isolated domain, children, supervision.
+
+``run_graph`` starts the four nodes as separate processes (or one composed process), waits until
+the graph is matched, lets the simulator run the scenario to its end, collects every sample of the
+contract's topics, stops every child by PID (SIGINT, then SIGKILL after a timeout) and returns the
+series. Any child dying early ends the run with an error naming it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+NODES = ("impedance_controller", "rbf_observer", "position_controller", "bench_simulator")
+DOMAIN_RANGE = range(40, 100)
+ROOT = Path(__file__).resolve().parent.parent
+
+
+class GraphError(RuntimeError):
+    """The node graph could not run (a child died, timed out, ...); the message names the culprit."""
+
+
+@contextlib.contextmanager
+def reserved_domain(preferred: int | None = None) -> Iterator[int]:
+    """An exclusive ROS_DOMAIN_ID for this run (a lock file per ID), released at exit."""
+    ids = [preferred] if preferred is not None else list(DOMAIN_RANGE)
+    start = os.getpid() % len(ids)
+    for i in range(len(ids)):
+        dom = ids[(start + i) % len(ids)]
+        fh = open(Path(tempfile.gettempdir()) / f"hydraulic_loading_domain_{dom}.lock", "w")  # noqa: SIM115
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            continue
+        try:
+            yield dom
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+            fh.close()
+        return
+    raise GraphError("no free ROS_DOMAIN_ID in 40-99: too many concurrent runs")
+
+
+def ros_env(domain: int) -> dict[str, str]:
+    """Environment of a run: its own domain; discovery on localhost unless the user set otherwise."""
+    env = dict(os.environ)
+    env["ROS_DOMAIN_ID"] = str(domain)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    profile = ROOT / "config" / "fastdds_localhost.xml"
+    if profile.is_file():
+        env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(profile))
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(ROOT), env.get("PYTHONPATH", "")) if p)
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    return env
+
+
+def ros_value(value: Any) -> str:
+    """A Python value as a ``-p name:=value`` literal with the right ROS type."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if "e" in repr(value) or "." in repr(value) or "inf" in repr(value) else f"{value}.0"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(ros_value(v) for v in value) + "]"
+    return str(value)
+
+
+@dataclass
+class Child:
+    name: str
+    proc: subprocess.Popen
+    log: Path
+
+
+@dataclass
+class GraphRun:
+    """Children of one run and how they ended."""
+
+    children: list[Child] = field(default_factory=list)
+    exit_codes: dict[str, int | None] = field(default_factory=dict)
+
+    def stop(self, timeout: float = 5.0) -> None:
+        """SIGINT every child, SIGKILL what is still there after ``timeout``; reap all."""
+        for c in self.children:
+            if c.proc.poll() is None:
+                with contextlib.suppress(ProcessLookupError):
+                    c.proc.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + timeout
+        for c in self.children:
+            try:
+                c.proc.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                with contextlib.suppress(ProcessLookupError):
+                    c.proc.kill()
+                c.proc.wait()
+            self.exit_codes[c.name] = c.proc.returncode
+
+    def dead(self) -> list[Child]:
+        return [c for c in self.children if c.proc.poll() is not None]
+
+
+def node_command(module: str, scenario: Path, params: dict[str, Any]) -> list[str]:
+    cmd = [sys.executable, "-m", f"hydraulic_loading.nodes.{module}", "--ros-args", "--params-file", str(scenario)]
+    for name, value in params.items():
+        cmd += ["-p", f"{name}:={ros_value(value)}"]
+    return cmd
+
+
+def start_graph(
+    scenario: Path, params: dict[str, Any], env: dict[str, str], log_dir: Path, composed: bool,
+    extra: list[tuple[str, list[str]]] | None = None,
+) -> GraphRun:
+    """Start the nodes (and ``extra`` (name, argv) children) with ``params`` as -p overrides."""
+    run = GraphRun()
+    modules = ["composed"] if composed else list(NODES)
+    specs = [(m, node_command(m, scenario, params)) for m in modules] + list(extra or [])
+    for name, cmd in specs:
+        log = log_dir / f"{name}.log"
+        fh = log.open("w")
+        proc = subprocess.Popen(cmd, env=env, stdout=fh, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        fh.close()
+        run.children.append(Child(name, proc, log))
+    return run
+
+
+def tail(path: Path, lines: int = 5) -> str:
+    try:
+        return "\n".join(path.read_text(errors="replace").strip().splitlines()[-lines:])
+    except OSError:
+        return ""
+
+
+def supervise(
+    run: GraphRun, spin_once: Callable[[], None], timeout: float, simulator: str,
+    progress: Callable[[], None] | None = None,
+) -> None:
+    """Spin the caller's node until the simulator exits 0; a child dying otherwise raises GraphError."""
+    deadline = time.monotonic() + timeout
+    while True:
+        spin_once()
+        if progress:
+            progress()
+        for c in run.dead():
+            code = c.proc.returncode
+            if c.name == simulator and code == 0:
+                return
+            raise GraphError(f"{c.name} exited with code {code} before the run ended; its log ends:\n{tail(c.log)}")
+        if time.monotonic() > deadline:
+            raise GraphError(f"the run did not finish within {timeout:.0f} s (logs in {run.children[0].log.parent})")

@@ -1,0 +1,215 @@
+"""bench_simulator: the rig's physics behind the topics a hardware driver would publish.
+
+Publishes /clock and the sensor samples stamped t_k = k T_s, integrates [t_k, t_k+1] with the
+valve command answering sample k. Pacing ``lockstep``: step k+1 only after command k arrived
+(deterministic); ``realtime``: a wall-clock timer at T_s, a late command is not waited for (the
+previous one is held and counted as a deadline miss), misses and latency go to /diagnostics.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import WrenchStamped
+from rclpy.clock import Clock, ClockType
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import FluidPressure, JointState
+
+from ..contract import GROUND_TRUTH_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
+from ..core.params import PlantParams, param
+from ..core.plant import BenchPlant
+from ..ros.messages import joint, named, stamp
+from ..ros.node import NodeParams, RigNode
+from ._main import run_nodes
+
+
+@dataclass(frozen=True)
+class SimulatorParams(NodeParams):
+    lockstep_timeout: float = param(1.0, "lockstep: resend the sample when no command came for this long", "s", 0.01, 60.0)
+    wait_for_graph: bool = param(True, "wait until every contract topic has its publisher and subscribers")
+    graph_timeout: float = param(30.0, "give up waiting for the graph after this long", "s", 0.1, 600.0)
+    exit_at_end: bool = param(True, "exit when the run's duration is reached")
+    extra_subscribers: int = param(0, "wait for this many more subscribers (recorders) on every /rig topic", "", 0, 16)
+
+
+class BenchSimulator(RigNode):
+    def __init__(self) -> None:
+        super().__init__("bench_simulator", {"plant": ("plant.", PlantParams())}, SimulatorParams())
+        self.plant = BenchPlant(self.part("plant"))
+        self.k = 0
+        self.n_steps = int(round(self.part("run").duration / self.period))
+        self.held_voltage = 0.0
+        self.misses = 0
+        self.resends = 0
+        self.latencies: list[float] = []
+        self._sent_at = 0.0
+        self._latest: tuple[int, float] | None = None
+        self._waiting_since = time.monotonic()
+        self.started = False
+        self.p_clock = self.create_publisher(ClockMsg, "/clock", 10)
+        self.p_joint = self.pub(JointState, "/rig/joint_states")
+        self.p_force = self.pub(WrenchStamped, "/rig/load_cell")
+        self.p_pa = self.pub(FluidPressure, "/rig/pressure_a")
+        self.p_pb = self.pub(FluidPressure, "/rig/pressure_b")
+        self.p_truth = self.pub(JointState, "/rig/ground_truth")
+        self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.sub(JointState, "/rig/valve_command", self.on_valve)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._start_t0 = time.monotonic()
+        self._graph_ok_at: float | None = None
+        self.t_start = self.create_timer(0.05, self.try_start, clock=steady)
+        self.t_watch = None
+        self.t_diag = self.create_timer(1.0, self.publish_diagnostics, clock=steady)
+        self._steady = steady
+        self.get_logger().info(
+            f"bench simulator: {self.part('run').scenario}, {self.n_steps} steps of {self.period * 1e3:g} ms, "
+            f"pacing {self.part('node').pacing}"
+        )
+
+    # -- start ------------------------------------------------------------------------------
+    def graph_ready(self) -> bool:
+        ns = self.get_namespace().rstrip("/")
+        for t in topics():
+            if t.name == "/clock" or t.name == "/diagnostics":
+                continue
+            full = ns + "/" + self.relative(t.name) if t.name.startswith("/rig/") else t.name
+            need = len(t.subscribers) + self.part("node").extra_subscribers
+            if self.count_publishers(full) < 1 or self.count_subscribers(full) < need:
+                return False
+        return True
+
+    def try_start(self) -> None:
+        if self.started:
+            return
+        p = self.part("node")
+        now = time.monotonic()
+        if p.wait_for_graph and not self.graph_ready():
+            if now - self._start_t0 > p.graph_timeout:
+                self.get_logger().error("the graph did not come up: a node of the contract is missing; stopping")
+                self.exit_code, self.done = 4, True
+            return
+        if self._graph_ok_at is None:
+            self._graph_ok_at = now
+        if now - self._graph_ok_at < (0.3 if p.wait_for_graph else 0.0):
+            return  # let endpoint matching settle
+        self.started = True
+        self.t_start.cancel()
+        self.get_logger().info("graph complete: starting")
+        if p.pacing == "realtime":
+            self.t_watch = self.create_timer(self.period, self.realtime_tick, clock=self._steady)
+        else:
+            self.t_watch = self.create_timer(0.05, self.lockstep_watch, clock=self._steady)
+        self.publish_sample()
+
+    # -- stepping ---------------------------------------------------------------------------
+    def publish_sample(self) -> None:
+        ns = self.stamp_ns(self.k)
+        y = self.plant.measure()
+        g = self.plant.truth()
+        st = stamp(ns)
+        self.p_clock.publish(ClockMsg(clock=st))
+        self.p_joint.publish(joint("piston", y.position, ns))
+        w = WrenchStamped()
+        w.header.stamp = st
+        w.wrench.force.x = y.force
+        self.p_force.publish(w)
+        for pub, value in ((self.p_pa, y.pressure_a), (self.p_pb, y.pressure_b)):
+            fp = FluidPressure()
+            fp.header.stamp = st
+            fp.fluid_pressure = value
+            pub.publish(fp)
+        self.p_truth.publish(named(
+            GROUND_TRUTH_NAMES,
+            (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
+        ))
+        self._sent_at = time.monotonic()
+        self._waiting_since = self._sent_at
+
+    def advance(self, voltage: float) -> None:
+        """Integrate one period with ``voltage`` held, then publish the next sample (or finish)."""
+        self.step_boundary(self.period)
+        if not math.isfinite(voltage):
+            self.get_logger().error(f"non-finite valve command {voltage!r} at sample {self.k}: valve null")
+            voltage = 0.0
+        self.held_voltage = voltage
+        self.plant.step(self.period, voltage)
+        self.k += 1
+        self.plant.time = self.k * self.period
+        if self.k >= self.n_steps:
+            self.finish()
+            return
+        self.publish_sample()
+
+    def on_valve(self, msg: JointState) -> None:
+        if not self.started or self.k >= self.n_steps:
+            return
+        k = sample_index(stamp_ns(msg), self.period)
+        voltage = named_values(msg, VALVE_NAMES)[0]
+        if k == self.k:
+            self.latencies.append(time.monotonic() - self._sent_at)
+        if self.part("node").pacing == "realtime":
+            self._latest = (k, voltage)
+        elif k == self.k:
+            self.advance(voltage)
+
+    def lockstep_watch(self) -> None:
+        if self.k >= self.n_steps:
+            return
+        if time.monotonic() - self._waiting_since > self.part("node").lockstep_timeout:
+            self.resends += 1
+            self.get_logger().warning(f"no valve command for sample {self.k} within the timeout: resending it")
+            self.publish_sample()
+
+    def realtime_tick(self) -> None:
+        if self.k >= self.n_steps:
+            return
+        if self._latest is not None and self._latest[0] == self.k:
+            voltage = self._latest[1]
+        else:
+            self.misses += 1
+            voltage = self.held_voltage
+        self.advance(voltage)
+
+    def finish(self) -> None:
+        if self.t_watch is not None:
+            self.t_watch.cancel()
+        self.publish_diagnostics()
+        self.get_logger().info(
+            f"run complete: {self.k} steps, {self.misses} deadline misses, {self.resends} resends"
+        )
+        if self.part("node").exit_at_end:
+            self.done = True
+
+    def publish_diagnostics(self) -> None:
+        lat = sorted(self.latencies[-5000:])
+        def pct(q: float) -> float:
+            return lat[min(len(lat) - 1, int(q * len(lat)))] if lat else float("nan")
+        st = DiagnosticStatus(
+            level=DiagnosticStatus.OK if self.misses == 0 else DiagnosticStatus.WARN,
+            name="bench_simulator: pacing", hardware_id="bench_simulator",
+            message=f"{self.part('node').pacing}: step {self.k}/{self.n_steps}",
+            values=[KeyValue(key=k, value=str(v)) for k, v in (
+                ("pacing", self.part("node").pacing), ("step", self.k), ("steps_total", self.n_steps),
+                ("deadline_misses", self.misses), ("resends", self.resends),
+                ("latency_p50_s", f"{pct(0.5):.6g}"), ("latency_p99_s", f"{pct(0.99):.6g}"),
+            )],
+        )
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = stamp(self.stamp_ns(self.k))
+        self.p_diag.publish(arr)
+
+    def apply_params(self, part: str, obj: Any) -> None:
+        if part == "plant":
+            self.plant.set_params(obj)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_nodes("bench_simulator", lambda: [BenchSimulator()], args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,65 @@
+"""position_controller: adaptive backstepping inner loop -> servo-valve voltage."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from sensor_msgs.msg import FluidPressure, JointState
+
+from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
+from ..core.inner import BacksteppingController
+from ..core.observer import StateEstimate
+from ..core.params import InnerParams
+from ..ros.messages import named
+from ..ros.node import RigNode
+from ._main import run_nodes
+
+INPUTS = ("pos", "pa", "pb", "est", "cmd")
+
+
+class PositionControllerNode(RigNode):
+    def __init__(self) -> None:
+        super().__init__("position_controller", {"inner": ("inner.", InnerParams())})
+        self.core = BacksteppingController(self.part("inner"))
+        self.next_k = 0
+        self._buf: dict[int, dict[str, Any]] = {}
+        self.p_valve = self.pub(JointState, "/rig/valve_command")
+        self.sub(JointState, "/rig/joint_states", lambda m: self.put(m, "pos", m.position[0]))
+        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.put(m, "pa", m.fluid_pressure))
+        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.put(m, "pb", m.fluid_pressure))
+        self.sub(JointState, "/rig/state_estimate", lambda m: self.put(m, "est", named_values(m, ESTIMATE_NAMES)))
+        self.sub(JointState, "/rig/position_command", lambda m: self.put(m, "cmd", m.position[0]))
+
+    def put(self, msg: Any, key: str, value: Any) -> None:
+        k = sample_index(stamp_ns(msg), self.period)
+        if k < self.next_k:
+            return
+        slot = self._buf.setdefault(k, {})
+        slot[key] = value
+        if len(slot) == len(INPUTS):
+            del self._buf[k]
+            for old in [j for j in self._buf if j < k]:
+                del self._buf[old]
+            self.step(k, slot)
+
+    def step(self, k: int, s: dict[str, Any]) -> None:
+        dt = self.period
+        self.step_boundary(dt)
+        est = StateEstimate(*s["est"])
+        out = self.core.step(dt, s["pos"], est, s["cmd"], s["pa"] - s["pb"])
+        self.p_valve.publish(named(VALVE_NAMES, (
+            out.voltage, out.flow_input, float(out.saturated), out.position_command, out.velocity_command,
+        ), self.stamp_ns(k)))
+        self.next_k = k + 1
+
+    def apply_params(self, part: str, obj: Any) -> None:
+        if part == "inner":
+            self.core.set_params(obj)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_nodes("position_controller", lambda: [PositionControllerNode()], args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

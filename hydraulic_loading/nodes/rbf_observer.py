@@ -1,0 +1,87 @@
+"""rbf_observer: piston velocity and acceleration from the LVDT position and the applied valve input."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from sensor_msgs.msg import FluidPressure, JointState
+
+from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
+from ..core.loop import ObserverStage
+from ..core.params import ObserverParams
+from ..ros.messages import named
+from ..ros.node import RigNode
+from ._main import run_nodes
+
+
+class RBFObserverNode(RigNode):
+    """Sample k is estimated from x_p,k and U_{k-1} = f(u_{k-1}, P_L,k-1); in lockstep it waits for u_{k-1}."""
+
+    def __init__(self) -> None:
+        super().__init__("rbf_observer", {"observer": ("observer.", ObserverParams())})
+        self.stage = ObserverStage(self.part("observer"))
+        self.next_k = 0
+        self.applied_k = -1  # index of the last valve command whose input U is known
+        self._pos: dict[int, float] = {}
+        self._pa: dict[int, float] = {}
+        self._pb: dict[int, float] = {}
+        self._valve: dict[int, float] = {}
+        self.p_est = self.pub(JointState, "/rig/state_estimate")
+        self.sub(JointState, "/rig/joint_states", self.on_joint)
+        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.on_pressure(self._pa, m))
+        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.on_pressure(self._pb, m))
+        self.sub(JointState, "/rig/valve_command", self.on_valve)
+
+    def _k(self, msg: Any) -> int:
+        return sample_index(stamp_ns(msg), self.period)
+
+    def on_joint(self, msg: JointState) -> None:
+        self._pos[self._k(msg)] = msg.position[0]
+        self.advance()
+
+    def on_pressure(self, buf: dict[int, float], msg: FluidPressure) -> None:
+        buf[self._k(msg)] = msg.fluid_pressure
+        self.advance()
+
+    def on_valve(self, msg: JointState) -> None:
+        self._valve[self._k(msg)] = named_values(msg, VALVE_NAMES)[0]
+        self.advance()
+
+    def advance(self) -> None:
+        lockstep = self.part("node").pacing == "lockstep"
+        while True:
+            # take in the valve commands whose pressures are known, in order
+            nxt = self.applied_k + 1
+            if nxt in self._valve and nxt in self._pa and nxt in self._pb:
+                self.stage.applied(self._valve.pop(nxt), self._pa.pop(nxt) - self._pb.pop(nxt))
+                self.applied_k = nxt
+                continue
+            k = self.next_k
+            if k in self._pos and (self.applied_k >= k - 1 or not lockstep):
+                self.step(k, self._pos.pop(k))
+                continue
+            if not lockstep and self._pos:
+                newest = max(self._pos)
+                if newest > k:  # realtime: skip what we fell behind on
+                    self.next_k = newest
+                    continue
+            break
+
+    def step(self, k: int, position: float) -> None:
+        dt = self.period
+        self.step_boundary(dt)
+        est = self.stage.step(dt, position)
+        self.p_est.publish(named(ESTIMATE_NAMES, (est.position, est.velocity, est.acceleration), self.stamp_ns(k)))
+        self.next_k = k + 1
+
+    def apply_params(self, part: str, obj: Any) -> None:
+        if part == "observer":
+            self.stage.observer.set_params(obj)
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_nodes("rbf_observer", lambda: [RBFObserverNode()], args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""Shared ROS glue: parameter descriptors from the params metadata, QoS, messages, spinning."""

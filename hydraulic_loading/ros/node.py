@@ -1,0 +1,93 @@
+"""RigNode: the common shell of the four nodes (parameters, sample bookkeeping, staged changes)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from rclpy.node import Node
+
+from ..contract import sample_stamp_ns
+from ..core.params import ParameterError, RunParams, param
+from ..core.ramp import ParameterRamp
+from .params import NodeParameters
+from .qos import for_topic
+
+NAMESPACE = "rig"
+
+
+@dataclass(frozen=True)
+class NodeParams:
+    """Parameters every node of the rig has."""
+
+    pacing: str = param("lockstep", "lockstep: every step waits for its inputs; realtime: paced by the wall clock",
+                        choices=("lockstep", "realtime"))
+    parameter_ramp_time: float = param(0.05, "accepted numeric changes ramp linearly over this time (0: at once)", "s", 0.0, 10.0)
+
+
+STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",)}
+
+
+class RigNode(Node):
+    """Declares ``parts`` (+ NodeParams) as parameters; ``step_boundary(dt)`` applies staged changes."""
+
+    def __init__(self, name: str, parts: dict[str, tuple[str, Any]], node_params: Any = None) -> None:
+        super().__init__(name, namespace=NAMESPACE)
+        self._started = False
+        all_parts = {"run": ("", RunParams()), **parts, "node": ("", node_params or NodeParams())}
+        self.params = NodeParameters(self, all_parts, self._cross_check)
+        self._applied: dict[str, Any] = dict(self.params.values)
+        self._ramps: dict[str, ParameterRamp] = {}
+        self.exit_code = 0
+        self.done = False
+        self._started = True
+
+    # -- parameters -------------------------------------------------------------------------
+    def _cross_check(self, values: dict[str, Any]) -> None:
+        if not self._started:
+            return
+        for part, names in STARTUP_ONLY.items():
+            for n in names:
+                if part in values and getattr(values[part], n) != getattr(self.params.values[part], n):
+                    raise ParameterError(n, "can only be set at start (restart the node with the new value)")
+
+    def part(self, name: str) -> Any:
+        return self.params.values[name]
+
+    @property
+    def period(self) -> float:
+        return self.params.values["run"].control_period
+
+    def step_boundary(self, dt: float) -> None:
+        """Apply accepted parameter changes: numeric ones ramp, the rest switch now."""
+        ramp_time = self.params.values["node"].parameter_ramp_time
+        for part, target in self.params.take_pending().items():
+            current = self._ramps[part].step(0.0) if part in self._ramps else self._applied.get(part, target)
+            self._ramps[part] = ParameterRamp(current, target, ramp_time)
+        for part in list(self._ramps):
+            ramp = self._ramps[part]
+            obj = ramp.step(dt)
+            self._applied[part] = obj
+            self.apply_params(part, obj)
+            if ramp.done:
+                del self._ramps[part]
+
+    def apply_params(self, part: str, obj: Any) -> None:
+        """Hand a (ramped) parameter set to the core object it belongs to."""
+
+    # -- topics -----------------------------------------------------------------------------
+    @staticmethod
+    def relative(topic_name: str) -> str:
+        """/rig/x -> x (resolved in the node's namespace, so -r __ns:= moves the whole rig)."""
+        prefix = "/" + NAMESPACE + "/"
+        return topic_name[len(prefix):] if topic_name.startswith(prefix) else topic_name
+
+    def pub(self, msg_type: Any, topic_name: str) -> Any:
+        return self.create_publisher(msg_type, self.relative(topic_name), for_topic(topic_name))
+
+    def sub(self, msg_type: Any, topic_name: str, callback: Any) -> Any:
+        return self.create_subscription(msg_type, self.relative(topic_name), callback, for_topic(topic_name))
+
+    def stamp_ns(self, k: int) -> int:
+        return sample_stamp_ns(k, self.period)
+

@@ -1,0 +1,92 @@
+# The topic contract of hydraulic_loading: every topic, its type, who publishes and subscribes,
+# the fields used with their SI units, and its QoS. Nodes, the recorder and the tests read this file;
+# test/test_contract.py fails if the code and this file drift.
+#
+# "named values": a sensor_msgs/JointState whose `name` lists quantities and whose `position` holds
+# their values (same index, SI units as listed); used where common_interfaces has no stamped vector.
+namespace: /rig
+qos:
+  control:   {reliability: reliable, durability: volatile, history: keep_last, depth: 100}
+  latched:   {reliability: reliable, durability: transient_local, history: keep_last, depth: 1}
+  clock:     {reliability: reliable, durability: volatile, history: keep_last, depth: 10}
+topics:
+  - name: /clock
+    type: rosgraph_msgs/msg/Clock
+    publisher: bench_simulator
+    subscribers: []
+    qos: clock
+    fields: {clock: "sim time t_k = k T_s (s)"}
+  - name: /rig/joint_states
+    type: sensor_msgs/msg/JointState
+    publisher: bench_simulator
+    subscribers: [impedance_controller, rbf_observer, position_controller]
+    qos: control
+    fields: {header.stamp: "t_k", name: "[piston]", position: "[x_p] LVDT (m)"}
+  - name: /rig/load_cell
+    type: geometry_msgs/msg/WrenchStamped
+    publisher: bench_simulator
+    subscribers: [impedance_controller]
+    qos: control
+    fields: {header.stamp: "t_k", wrench.force.x: "F_1 contact force (N)"}
+  - name: /rig/pressure_a
+    type: sensor_msgs/msg/FluidPressure
+    publisher: bench_simulator
+    subscribers: [rbf_observer, position_controller]
+    qos: control
+    fields: {header.stamp: "t_k", fluid_pressure: "P_A cap-side chamber (Pa)"}
+  - name: /rig/pressure_b
+    type: sensor_msgs/msg/FluidPressure
+    publisher: bench_simulator
+    subscribers: [rbf_observer, position_controller]
+    qos: control
+    fields: {header.stamp: "t_k", fluid_pressure: "P_B rod-side chamber (Pa)"}
+  - name: /rig/ground_truth
+    type: sensor_msgs/msg/JointState
+    publisher: bench_simulator
+    subscribers: []
+    qos: control
+    fields:
+      header.stamp: "t_k"
+      named values: "position (m), velocity (m/s), acceleration (m/s^2), load_pressure (Pa), force (N), stiffness K_m (N/m), contact_position x_e (m)"
+  - name: /rig/force_reference
+    type: geometry_msgs/msg/WrenchStamped
+    publisher: impedance_controller
+    subscribers: []
+    qos: control
+    fields: {header.stamp: "t_k", wrench.force.x: "F_r load spectrum (N)"}
+  - name: /rig/position_command
+    type: sensor_msgs/msg/JointState
+    publisher: impedance_controller
+    subscribers: [position_controller]
+    qos: control
+    fields: {header.stamp: "t_k", name: "[piston]", position: "[x_c raw = x_r + e] (m)"}
+  - name: /rig/impedance_state
+    type: sensor_msgs/msg/JointState
+    publisher: impedance_controller
+    subscribers: []
+    qos: control
+    fields:
+      header.stamp: "t_k"
+      named values: "stiffness_estimate K_m_hat (N/m), contact_position_estimate x_e_hat (m), damping B_d (N s/m), force_error F_E (N), force_error_rate (N/s), reference_position x_r (m), in_contact (0/1)"
+  - name: /rig/state_estimate
+    type: sensor_msgs/msg/JointState
+    publisher: rbf_observer
+    subscribers: [position_controller]
+    qos: control
+    fields:
+      header.stamp: "t_k"
+      named values: "position x1_hat (m), velocity x2_hat (m/s), acceleration x3_hat (m/s^2)"
+  - name: /rig/valve_command
+    type: sensor_msgs/msg/JointState
+    publisher: position_controller
+    subscribers: [bench_simulator, rbf_observer]
+    qos: control
+    fields:
+      header.stamp: "t_k"
+      named values: "voltage u (V), flow_input U (V sqrt(Pa)), saturated (0/1), position_command x_c (m), velocity_command x_c' (m/s)"
+  - name: /diagnostics
+    type: diagnostic_msgs/msg/DiagnosticArray
+    publisher: bench_simulator
+    subscribers: []
+    qos: control
+    fields: {status: "pacing, deadline misses, loop latency (s)"}
