@@ -16,12 +16,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.loop import RigLoop  # noqa: E402
-from hydraulic_loading.offline import simulate  # noqa: E402
-from hydraulic_loading.scenarios import load_scenario  # noqa: E402
+from hydraulic_loading.core.loop import RigLoop
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.scenarios import load_scenario
 
 
-def bare_loop(config) -> float:  # noqa: ANN001
+def bare_loop(config) -> float:
     loop = RigLoop(config)
     n = int(round(config.run.duration / config.run.control_period))
     t0 = time.perf_counter()

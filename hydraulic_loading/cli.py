@@ -143,7 +143,8 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
 
 def run_on_graph(config: Any, scenario_path: Path, overrides: dict[str, Any], pacing: str, composed: bool,
-                 out: Path | None, progress: Any = None) -> Any:
+                 out: Path | None, progress: Any = None, domain_id: int | None = None,
+                 on_start: Any = None) -> Any:
     """Run a scenario on the node graph; returns a RunResult like ``simulate``."""
     import tempfile
     import time
@@ -157,7 +158,7 @@ def run_on_graph(config: Any, scenario_path: Path, overrides: dict[str, Any], pa
 
     params = {**overrides, "pacing": pacing, "extra_subscribers": 1}
     n_steps = int(round(config.run.duration / config.run.control_period))
-    with reserved_domain() as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
+    with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
         log_dir = (out / "logs") if out is not None else Path(tmp)
         log_dir.mkdir(parents=True, exist_ok=True)
         env = ros_env(domain)
@@ -168,6 +169,8 @@ def run_on_graph(config: Any, scenario_path: Path, overrides: dict[str, Any], pa
         ex = make_executor()
         ex.add_node(collector)
         graph = start_graph(scenario_path, params, env, log_dir, composed)
+        if on_start is not None:
+            on_start(domain)
         t0 = time.perf_counter()
         try:
             def tick() -> None:
@@ -214,7 +217,13 @@ def cmd_run(args: argparse.Namespace) -> int:
     out = _prepare_out(args.out)
     bar = Progress(f"run {config.run.scenario}", enabled=None if not args.json else False)
     try:
-        result = run_on_graph(config, path, overrides, args.pacing, args.composed, out, bar.update)
+        def announce(domain: int) -> None:
+            if not args.json:
+                print(f"running in ROS_DOMAIN_ID={domain} (tune live: ROS_DOMAIN_ID={domain} hydraulic-loading param ...)",
+                      file=sys.stderr)
+
+        result = run_on_graph(config, path, overrides, args.pacing, args.composed, out, bar.update,
+                              args.domain_id, announce)
     except GraphError as exc:
         raise CliError(str(exc)) from None
     finally:
@@ -230,6 +239,42 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(run_table(summary))
         print(f"graph: {'composed' if args.composed else 'separate processes'}, pacing {args.pacing}, "
               f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses")
+    return 0
+
+
+def cmd_param(args: argparse.Namespace) -> int:
+    from .ros.param_tool import ParamClient, ParamToolError, parse_value
+
+    try:
+        client = ParamClient(args.node, timeout=args.timeout)
+    except ParamToolError as exc:
+        raise CliError(str(exc)) from None
+    try:
+        if args.action == "list":
+            for name in client.list():
+                print(name)
+        elif args.action == "get":
+            if not args.name:
+                raise CliError("param get needs NAME")
+            value = client.get([args.name])[args.name]
+            print(json.dumps(value) if args.json else value)
+        elif args.action == "describe":
+            if not args.name:
+                raise CliError("param describe needs NAME")
+            d = client.describe([args.name])[0]
+            rng = [(r.from_value, r.to_value) for r in (*d.floating_point_range, *d.integer_range)]
+            print(f"{d.name}: {d.description}" + (f" range {rng[0][0]:g} .. {rng[0][1]:g}" if rng else ""))
+        else:
+            if not args.name or args.value is None:
+                raise CliError("param set needs NAME and VALUE")
+            ok, reason = client.set(args.name, parse_value(args.value))
+            if not ok:
+                raise CliError(f"rejected: {reason}")
+            print(f"set {args.name} on {client.target}")
+    except ParamToolError as exc:
+        raise CliError(str(exc)) from None
+    finally:
+        client.close()
     return 0
 
 
@@ -277,8 +322,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
     p.add_argument("--pacing", choices=("lockstep", "realtime"), default="lockstep")
     p.add_argument("--composed", action="store_true", help="all four nodes in one process on one executor")
+    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID of the run (default: a free one in 40-99)")
     run_options(p)
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("param", help="list / get / describe / set a node's parameters (what `ros2 param` does)")
+    p.add_argument("action", choices=("list", "get", "describe", "set"))
+    p.add_argument("node", help="node name, e.g. position_controller (namespace /rig) or /rig/position_controller")
+    p.add_argument("name", nargs="?")
+    p.add_argument("value", nargs="?")
+    p.add_argument("--timeout", type=float, default=10.0)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_param)
 
     p = sub.add_parser("paper", help="the paper's four cases under both damping laws, next to Tables 2-5")
     p.add_argument("--json", action="store_true")
@@ -289,6 +344,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # network rule: DDS discovery stays on this machine unless the user says otherwise
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    profile = Path(__file__).resolve().parent.parent / "config" / "fastdds_localhost.xml"
+    if profile.is_file():
+        os.environ.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(profile))
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -37,7 +37,7 @@ def reserved_domain(preferred: int | None = None) -> Iterator[int]:
     start = os.getpid() % len(ids)
     for i in range(len(ids)):
         dom = ids[(start + i) % len(ids)]
-        fh = open(Path(tempfile.gettempdir()) / f"hydraulic_loading_domain_{dom}.lock", "w")  # noqa: SIM115
+        fh = open(Path(tempfile.gettempdir()) / f"hydraulic_loading_domain_{dom}.lock", "w")
         try:
             fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:

@@ -6,7 +6,7 @@
 # their values (same index, SI units as listed); used where common_interfaces has no stamped vector.
 namespace: /rig
 qos:
-  control:   {reliability: reliable, durability: volatile, history: keep_last, depth: 100}
+  control:   {reliability: reliable, durability: volatile, history: keep_last, depth: 1000}
   latched:   {reliability: reliable, durability: transient_local, history: keep_last, depth: 1}
   clock:     {reliability: reliable, durability: volatile, history: keep_last, depth: 10}
 topics:

@@ -42,7 +42,7 @@ def spin(nodes: list[Any], done: Callable[[], bool] = lambda: False) -> int:
             try:
                 ex.remove_node(n)
                 n.destroy_node()
-            except Exception:  # noqa: BLE001 - shutting down anyway
+            except Exception:
                 pass
         rclpy.try_shutdown()
     return code

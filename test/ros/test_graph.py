@@ -1,0 +1,82 @@
+"""The full graph in lockstep: reaches the force, equals the offline runner, repeats, tunes live."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from hydraulic_loading.cli import run_on_graph
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.scenarios import load_scenario
+
+from .helpers import env_for
+
+OVERRIDES = {"duration": 0.6, "outer.damping_mode": "variable"}
+
+
+@pytest.fixture(scope="module")
+def offline():
+    config, path = load_scenario("constant_force", OVERRIDES)
+    return config, path, simulate(config)
+
+
+@pytest.mark.parametrize("composed", [True, False], ids=["composed", "separate"])
+def test_lockstep_graph_equals_offline(offline, composed):
+    config, path, ref = offline
+    a = run_on_graph(config, path, OVERRIDES, "lockstep", composed, None)
+    assert a.series["force"][-1] == pytest.approx(1000.0, rel=0.02)  # reaches the target force
+    for name, values in ref.series.items():
+        assert np.max(np.abs(a.series[name] - values)) <= 1e-6 * max(1.0, np.max(np.abs(values))), name
+    assert np.max(np.abs(a.series["force"] - ref.series["force"])) <= 1e-6
+    assert a.extra["deadline_misses"] == 0
+
+
+def test_repeat_runs_are_identical(offline):
+    config, path, _ = offline
+    short = {**OVERRIDES, "duration": 0.2}
+    config, _ = load_scenario("constant_force", short)
+    a = run_on_graph(config, path, short, "lockstep", True, None)
+    b = run_on_graph(config, path, short, "lockstep", True, None)
+    for name in a.series:
+        assert np.array_equal(a.series[name], b.series[name]), name
+
+
+def _param_set(domain: int, node: str, name: str, value: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "hydraulic_loading", "param", "set", node, name, value],
+        env=env_for(domain), capture_output=True, text=True, timeout=60,
+    )
+
+
+def test_live_tuning_takes_effect_without_a_bump():
+    """k_3 doubled mid-run: the response changes, the valve does not jump; an invalid value is refused."""
+    over = {"duration": 2.0, "outer.damping_mode": "variable"}
+    config, path = load_scenario("constant_force", over)
+    ref = simulate(config)
+    results: dict[str, subprocess.CompletedProcess] = {}
+
+    def tuner(domain: int) -> None:
+        def work() -> None:
+            time.sleep(2.0)
+            results["bad"] = _param_set(domain, "position_controller", "inner.k_1", "-5.0")
+            results["good"] = _param_set(domain, "position_controller", "inner.k_3", "3000.0")
+        threading.Thread(target=work, daemon=True).start()
+
+    run = run_on_graph(config, path, over, "lockstep", True, None, on_start=tuner)
+    assert results["bad"].returncode == 2 and "out of range" in results["bad"].stderr
+    assert results["good"].returncode == 0, results["good"].stderr
+    diff = np.abs(run.series["valve_voltage"] - ref.series["valve_voltage"])
+    changed = np.flatnonzero(diff > 1e-9)
+    assert changed.size, "the gain change must change the response"
+    k = int(changed[0])
+    assert run.series["time"][k] > 0.1  # it landed mid-run
+    # no bump: the step-to-step valve change after the switch stays within what the run had anyway
+    du_after = np.max(np.abs(np.diff(run.series["valve_voltage"][k - 1:k + 500])))
+    du_ref = np.max(np.abs(np.diff(ref.series["valve_voltage"][k - 1:k + 500])))
+    assert du_after <= du_ref + 0.05
+    assert run.series["force"][-1] == pytest.approx(1000.0, abs=1.0)  # the run went on to its end
