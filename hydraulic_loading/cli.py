@@ -193,9 +193,13 @@ def run_on_graph(config: Any, scenario_path: Path, overrides: dict[str, Any], pa
     if len(rows) < n_steps:
         raise CliError(f"the graph produced {len(rows)} of {n_steps} complete samples; see the node logs")
     series = to_series(rows)
+    import math
+
+    graph_wall = float(diagnostics.get("run_wall_s", "nan"))
     result = RunResult(config, series, run_metrics(config, series), wall)
     result.extra = {
-        "pacing": pacing, "composed": composed, "steps_per_second": n_steps / wall,
+        "pacing": pacing, "composed": composed,
+        "steps_per_second": n_steps / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else n_steps / wall,
         "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
         "latency_p50_s": float(diagnostics.get("latency_p50_s", "nan")),
         "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),

@@ -213,7 +213,7 @@ class RunParams:
 
     scenario: str = param("custom", "scenario name")
     duration: float = param(10.0, "simulated duration", "s", 1e-6, 1e6)
-    control_period: float = param(2e-4, "T_s, control period (stability limit: see README)", "s", 1e-5, 5e-4)
+    control_period: float = param(2e-4, "T_s, control period (checked against the stability limit of the gains)", "s", 1e-5, 1e-2)
     headline_event: str = param(
         "approach", "which result is this case's table row", "",
         choices=("approach", "step", "stiffness_change", "sine"),

@@ -7,6 +7,7 @@ from collections.abc import Callable
 from typing import Any
 
 import rclpy
+from rclpy.task import Future
 
 from ..core.params import ParameterError
 from ..ros.spin import init, spin
@@ -31,4 +32,7 @@ def run_nodes(name: str, factory: Callable[[], list[Any]], args: list[str] | Non
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         rclpy.try_shutdown()
         return 0
-    return spin(nodes, done=lambda: any(getattr(n, "done", False) for n in nodes))
+    finished = Future()
+    for n in nodes:
+        n.finished = finished
+    return spin(nodes, finished)

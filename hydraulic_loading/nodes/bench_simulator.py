@@ -22,7 +22,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from ..contract import GROUND_TRUTH_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
 from ..core.params import PlantParams, param
 from ..core.plant import BenchPlant
-from ..ros.messages import joint, named, stamp
+from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
 from ..ros.node import NodeParams, RigNode
 from ._main import run_nodes
 
@@ -47,15 +47,18 @@ class BenchSimulator(RigNode):
         self.resends = 0
         self.latencies: list[float] = []
         self._sent_at = 0.0
+        self._t_first = time.monotonic()
+        self._run_wall = float("nan")
         self._latest: tuple[int, float] | None = None
         self._waiting_since = time.monotonic()
         self.started = False
         self.p_clock = self.create_publisher(ClockMsg, "/clock", 10)
-        self.p_joint = self.pub(JointState, "/rig/joint_states")
-        self.p_force = self.pub(WrenchStamped, "/rig/load_cell")
-        self.p_pa = self.pub(FluidPressure, "/rig/pressure_a")
-        self.p_pb = self.pub(FluidPressure, "/rig/pressure_b")
-        self.p_truth = self.pub(JointState, "/rig/ground_truth")
+        self._clock_msg = ClockMsg()
+        self.p_joint = StampedPublisher(self.pub(JointState, "/rig/joint_states"), joint("piston", 0.0, 0))
+        self.p_force = StampedPublisher(self.pub(WrenchStamped, "/rig/load_cell"), WrenchStamped())
+        self.p_pa = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_a"), FluidPressure())
+        self.p_pb = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_b"), FluidPressure())
+        self.p_truth = NamedValuesPublisher(self.pub(JointState, "/rig/ground_truth"), GROUND_TRUTH_NAMES)
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.sub(JointState, "/rig/valve_command", self.on_valve)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -90,7 +93,7 @@ class BenchSimulator(RigNode):
         if p.wait_for_graph and not self.graph_ready():
             if now - self._start_t0 > p.graph_timeout:
                 self.get_logger().error("the graph did not come up: a node of the contract is missing; stopping")
-                self.exit_code, self.done = 4, True
+                self.finish_process(4)
             return
         if self._graph_ok_at is None:
             self._graph_ok_at = now
@@ -99,6 +102,7 @@ class BenchSimulator(RigNode):
         self.started = True
         self.t_start.cancel()
         self.get_logger().info("graph complete: starting")
+        self._t_first = time.monotonic()
         if p.pacing == "realtime":
             self.t_watch = self.create_timer(self.period, self.realtime_tick, clock=self._steady)
         else:
@@ -110,22 +114,20 @@ class BenchSimulator(RigNode):
         ns = self.stamp_ns(self.k)
         y = self.plant.measure()
         g = self.plant.truth()
-        st = stamp(ns)
-        self.p_clock.publish(ClockMsg(clock=st))
-        self.p_joint.publish(joint("piston", y.position, ns))
-        w = WrenchStamped()
-        w.header.stamp = st
-        w.wrench.force.x = y.force
-        self.p_force.publish(w)
-        for pub, value in ((self.p_pa, y.pressure_a), (self.p_pb, y.pressure_b)):
-            fp = FluidPressure()
-            fp.header.stamp = st
-            fp.fluid_pressure = value
-            pub.publish(fp)
-        self.p_truth.publish(named(
-            GROUND_TRUTH_NAMES,
+        clock = self._clock_msg.clock
+        clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+        self.p_clock.publish(self._clock_msg)
+        self.p_joint.msg.position = [y.position]
+        self.p_joint.publish_stamped(ns)
+        self.p_force.msg.wrench.force.x = y.force
+        self.p_force.publish_stamped(ns)
+        self.p_pa.msg.fluid_pressure = y.pressure_a
+        self.p_pa.publish_stamped(ns)
+        self.p_pb.msg.fluid_pressure = y.pressure_b
+        self.p_pb.publish_stamped(ns)
+        self.p_truth.publish(
             (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
-        ))
+        )
         self._sent_at = time.monotonic()
         self._waiting_since = self._sent_at
 
@@ -177,12 +179,14 @@ class BenchSimulator(RigNode):
     def finish(self) -> None:
         if self.t_watch is not None:
             self.t_watch.cancel()
+        self._run_wall = time.monotonic() - self._t_first
         self.publish_diagnostics()
         self.get_logger().info(
             f"run complete: {self.k} steps, {self.misses} deadline misses, {self.resends} resends"
         )
         if self.part("node").exit_at_end:
-            self.done = True
+            # a grace period lets in-flight answers to the last sample reach recorders before exit
+            self._t_exit = self.create_timer(0.5, lambda: self.finish_process(0), clock=self._steady)
 
     def publish_diagnostics(self) -> None:
         lat = sorted(self.latencies[-5000:])
@@ -196,6 +200,7 @@ class BenchSimulator(RigNode):
                 ("pacing", self.part("node").pacing), ("step", self.k), ("steps_total", self.n_steps),
                 ("deadline_misses", self.misses), ("resends", self.resends),
                 ("latency_p50_s", f"{pct(0.5):.6g}"), ("latency_p99_s", f"{pct(0.99):.6g}"),
+                ("run_wall_s", f"{self._run_wall:.6g}"),
             )],
         )
         arr = DiagnosticArray(status=[st])

@@ -11,7 +11,7 @@ from ..contract import IMPEDANCE_NAMES, sample_index, stamp_ns
 from ..core.outer import ImpedanceController
 from ..core.params import EstimatorParams, OuterParams, SpectrumParams
 from ..core.spectra import build_spectrum
-from ..ros.messages import joint, named, stamp
+from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint
 from ..ros.node import RigNode
 from ._main import run_nodes
 
@@ -27,9 +27,9 @@ class ImpedanceControllerNode(RigNode):
         self.next_k = 0
         self._pos: dict[int, float] = {}
         self._force: dict[int, float] = {}
-        self.p_cmd = self.pub(JointState, "/rig/position_command")
-        self.p_ref = self.pub(WrenchStamped, "/rig/force_reference")
-        self.p_state = self.pub(JointState, "/rig/impedance_state")
+        self.p_cmd = StampedPublisher(self.pub(JointState, "/rig/position_command"), joint("piston", 0.0, 0))
+        self.p_ref = StampedPublisher(self.pub(WrenchStamped, "/rig/force_reference"), WrenchStamped())
+        self.p_state = NamedValuesPublisher(self.pub(JointState, "/rig/impedance_state"), IMPEDANCE_NAMES)
         self.sub(JointState, "/rig/joint_states", self.on_joint)
         self.sub(WrenchStamped, "/rig/load_cell", self.on_force)
 
@@ -54,15 +54,14 @@ class ImpedanceControllerNode(RigNode):
         self.step_boundary(dt)
         out = self.core.step(dt, k * dt, position, force)
         ns = self.stamp_ns(k)
-        self.p_cmd.publish(joint("piston", out.position_command, ns))
-        ref = WrenchStamped()
-        ref.header.stamp = stamp(ns)
-        ref.wrench.force.x = out.force_reference
-        self.p_ref.publish(ref)
-        self.p_state.publish(named(IMPEDANCE_NAMES, (
+        self.p_cmd.msg.position = [out.position_command]
+        self.p_cmd.publish_stamped(ns)
+        self.p_ref.msg.wrench.force.x = out.force_reference
+        self.p_ref.publish_stamped(ns)
+        self.p_state.publish((
             out.stiffness, out.contact_position, out.damping, out.force_error, out.force_error_rate,
             out.reference_position, float(out.in_contact),
-        ), ns))
+        ), ns)
         self.next_k = k + 1
 
     def apply_params(self, part: str, obj: Any) -> None:

@@ -7,10 +7,10 @@ from typing import Any
 from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
-from ..core.inner import BacksteppingController
+from ..core.inner import BacksteppingController, ControllerInputError
 from ..core.observer import StateEstimate
 from ..core.params import InnerParams
-from ..ros.messages import named
+from ..ros.messages import NamedValuesPublisher
 from ..ros.node import RigNode
 from ._main import run_nodes
 
@@ -21,9 +21,10 @@ class PositionControllerNode(RigNode):
     def __init__(self) -> None:
         super().__init__("position_controller", {"inner": ("inner.", InnerParams())})
         self.core = BacksteppingController(self.part("inner"))
+        self.invalid_inputs = 0
         self.next_k = 0
         self._buf: dict[int, dict[str, Any]] = {}
-        self.p_valve = self.pub(JointState, "/rig/valve_command")
+        self.p_valve = NamedValuesPublisher(self.pub(JointState, "/rig/valve_command"), VALVE_NAMES)
         self.sub(JointState, "/rig/joint_states", lambda m: self.put(m, "pos", m.position[0]))
         self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.put(m, "pa", m.fluid_pressure))
         self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.put(m, "pb", m.fluid_pressure))
@@ -46,10 +47,15 @@ class PositionControllerNode(RigNode):
         dt = self.period
         self.step_boundary(dt)
         est = StateEstimate(*s["est"])
-        out = self.core.step(dt, s["pos"], est, s["cmd"], s["pa"] - s["pb"])
-        self.p_valve.publish(named(VALVE_NAMES, (
-            out.voltage, out.flow_input, float(out.saturated), out.position_command, out.velocity_command,
-        ), self.stamp_ns(k)))
+        try:
+            out = self.core.step(dt, s["pos"], est, s["cmd"], s["pa"] - s["pb"])
+            values = (out.voltage, out.flow_input, float(out.saturated), out.position_command, out.velocity_command)
+        except ControllerInputError as exc:
+            # defined safe action: valve null (never a NaN on the wire), counted and logged
+            self.invalid_inputs += 1
+            self.get_logger().error(f"sample {k}: {exc}; valve null", throttle_duration_sec=1.0)
+            values = (0.0, 0.0, 0.0, s["pos"], 0.0)
+        self.p_valve.publish(values, self.stamp_ns(k))
         self.next_k = k + 1
 
     def apply_params(self, part: str, obj: Any) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from sensor_msgs.msg import FluidPressure, JointState
@@ -9,7 +10,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
 from ..core.loop import ObserverStage
 from ..core.params import ObserverParams
-from ..ros.messages import named
+from ..ros.messages import NamedValuesPublisher
 from ..ros.node import RigNode
 from ._main import run_nodes
 
@@ -26,7 +27,7 @@ class RBFObserverNode(RigNode):
         self._pa: dict[int, float] = {}
         self._pb: dict[int, float] = {}
         self._valve: dict[int, float] = {}
-        self.p_est = self.pub(JointState, "/rig/state_estimate")
+        self.p_est = NamedValuesPublisher(self.pub(JointState, "/rig/state_estimate"), ESTIMATE_NAMES)
         self.sub(JointState, "/rig/joint_states", self.on_joint)
         self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.on_pressure(self._pa, m))
         self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.on_pressure(self._pb, m))
@@ -71,7 +72,12 @@ class RBFObserverNode(RigNode):
         dt = self.period
         self.step_boundary(dt)
         est = self.stage.step(dt, position)
-        self.p_est.publish(named(ESTIMATE_NAMES, (est.position, est.velocity, est.acceleration), self.stamp_ns(k)))
+        if not (math.isfinite(est.velocity) and math.isfinite(est.acceleration)):
+            # the estimate diverged (e.g. realtime inputs out of step): restart it at the measurement
+            self.get_logger().error(f"sample {k}: estimate diverged; observer restarted at x_p", throttle_duration_sec=1.0)
+            self.stage = ObserverStage(self.part("observer"))
+            est = self.stage.step(dt, position)
+        self.p_est.publish((est.position, est.velocity, est.acceleration), self.stamp_ns(k))
         self.next_k = k + 1
 
     def apply_params(self, part: str, obj: Any) -> None:

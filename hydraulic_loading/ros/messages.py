@@ -35,3 +35,34 @@ def joint(name: str, position: float, ns: int) -> JointState:
     msg.name = [name]
     msg.position = [float(position)]
     return msg
+
+
+class StampedPublisher:
+    """Publishes one reused message (no per-step construction): ``publish(ns, **setters)``.
+
+    rclpy serialises at ``publish``, so mutating the same message object between calls is safe.
+    """
+
+    def __init__(self, publisher: Any, msg: Any) -> None:
+        self.publisher = publisher
+        self.msg = msg
+        self._stamp = msg.header.stamp
+
+    def publish_stamped(self, ns: int) -> None:
+        self._stamp.sec = ns // 1_000_000_000
+        self._stamp.nanosec = ns % 1_000_000_000
+        self.publisher.publish(self.msg)
+
+
+class NamedValuesPublisher(StampedPublisher):
+    """A named-values JointState publisher with a fixed name list."""
+
+    def __init__(self, publisher: Any, names: Sequence[str]) -> None:
+        msg = JointState()
+        msg.name = list(names)
+        msg.position = [0.0] * len(names)
+        super().__init__(publisher, msg)
+
+    def publish(self, values: Sequence[float], ns: int) -> None:
+        self.msg.position = [float(v) for v in values]
+        self.publish_stamped(ns)

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from rclpy.node import Node
+from rclpy.task import Future
 
 from ..contract import sample_stamp_ns
 from ..core.params import ParameterError, RunParams, param
@@ -39,7 +40,7 @@ class RigNode(Node):
         self._applied: dict[str, Any] = dict(self.params.values)
         self._ramps: dict[str, ParameterRamp] = {}
         self.exit_code = 0
-        self.done = False
+        self.finished: Future | None = None  # set by the process's main: completing it ends the spin
         self._started = True
 
     # -- parameters -------------------------------------------------------------------------
@@ -71,6 +72,12 @@ class RigNode(Node):
             self.apply_params(part, obj)
             if ramp.done:
                 del self._ramps[part]
+
+    def finish_process(self, code: int = 0) -> None:
+        """End this process's spin (all nodes of a composed process stop together)."""
+        self.exit_code = code
+        if self.finished is not None and not self.finished.done():
+            self.finished.set_result(code)
 
     def apply_params(self, part: str, obj: Any) -> None:
         """Hand a (ramped) parameter set to the core object it belongs to."""

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Callable
 from typing import Any
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.task import Future
 
 
 def make_executor() -> Any:
@@ -21,15 +21,20 @@ def make_executor() -> Any:
     return EventsExecutor()
 
 
-def spin(nodes: list[Any], done: Callable[[], bool] = lambda: False) -> int:
-    """Spin until shutdown, a signal, or ``done()``; returns an exit code (0 clean)."""
+def spin(nodes: list[Any], finished: Future | None = None) -> int:
+    """Spin until shutdown, a signal, or ``finished`` completes; returns an exit code (0 clean).
+
+    spin_until_future_complete with a timeout lets the executor run many callbacks per Python call
+    (spin_once dispatches one); the timeout keeps signals responsive (EventsExecutor.spin() hangs).
+    """
     ex = make_executor()
     for n in nodes:
         ex.add_node(n)
+    finished = finished or Future()
     code = 0
     try:
-        while rclpy.ok() and not done():
-            ex.spin_once(timeout_sec=0.05)
+        while rclpy.ok() and not finished.done():
+            ex.spin_until_future_complete(finished, timeout_sec=0.5)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:  # a node's callback raised: log it, exit non-zero

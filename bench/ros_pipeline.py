@@ -1,0 +1,93 @@
+"""Node-graph throughput, side by side in one run: lockstep separate vs composed vs offline, and realtime pacing.
+
+- lockstep: steps per second of the graph (measured by the simulator from its first to its last
+  sample) with the run tool's recording collector attached, and the real-time factor at 0.2 ms;
+- offline runner on the same scenario for reference;
+- realtime: the fastest control rate with under 1 % deadline misses, with p50/p99 loop latency
+  (sample published -> valve command back). Gains and observer bandwidth are scaled with the
+  period (l0 = k_i = 1000 x 0.25 ms / T_s) so every period stays inside its stability limit.
+Not a test: prints a table (or --json). Run on an idle machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from hydraulic_loading.cli import run_on_graph
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.scenarios import load_scenario
+
+
+def lockstep(duration: float) -> list[dict]:
+    over = {"duration": duration}
+    config, path = load_scenario("constant_force", over)
+    rows = []
+    off = simulate(config)
+    n = round(duration / config.run.control_period)
+    rows.append({"mode": "offline runner", "steps_per_s": n / off.wall_time_s, "rtf_at_0.2ms": n / off.wall_time_s * 2e-4})
+    for composed in (False, True):
+        r = run_on_graph(config, path, over, "lockstep", composed, None)
+        sps = r.extra["steps_per_second"]
+        rows.append({"mode": "lockstep " + ("composed" if composed else "separate processes"),
+                     "steps_per_s": sps, "rtf_at_0.2ms": sps * 2e-4})
+    base = rows[0]["steps_per_s"]
+    for row in rows:
+        row["vs_offline"] = row["steps_per_s"] / base
+    return rows
+
+
+def realtime(periods: list[float], duration: float, composed: bool) -> list[dict]:
+    rows = []
+    for ts in periods:
+        g = 1000.0 * 0.25e-3 / ts
+        over = {"duration": duration, "control_period": ts, "observer.bandwidth": g,
+                "inner.k_1": g, "inner.k_2": g, "inner.k_3": 1.5 * g}
+        config, path = load_scenario("constant_force", over)
+        n = round(duration / ts)
+        try:
+            r = run_on_graph(config, path, over, "realtime", composed, None)
+        except Exception as exc:
+            rows.append({"control_period_ms": ts * 1e3, "rate_hz": 1 / ts, "composed": composed, "miss_pct": float("nan"),
+                         "latency_p50_ms": float("nan"), "latency_p99_ms": float("nan"), "error": str(exc).splitlines()[0]})
+            continue
+        rows.append({"control_period_ms": ts * 1e3, "rate_hz": 1 / ts, "composed": composed,
+                     "miss_pct": 100.0 * r.extra["deadline_misses"] / n,
+                     "latency_p50_ms": r.extra["latency_p50_s"] * 1e3, "latency_p99_ms": r.extra["latency_p99_s"] * 1e3})
+    return rows
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--duration", type=float, default=1.0, help="lockstep sim seconds per run")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    lock = lockstep(args.duration)
+    rt = realtime([0.5e-3, 1e-3, 2e-3, 5e-3], 2.0, composed=False) + realtime([0.5e-3, 1e-3, 2e-3], 2.0, composed=True)
+    best = {c: min((r["control_period_ms"] for r in rt if r["composed"] == c and r["miss_pct"] < 1.0), default=None)
+            for c in (False, True)}
+    if args.json:
+        print(json.dumps({"lockstep": lock, "realtime": rt, "fastest_realtime_ms": best}))
+        return 0
+    print(f"{'lockstep mode':<30} {'steps/s':>9} {'RTF@0.2ms':>10} {'vs offline':>11}")
+    for r in lock:
+        print(f"{r['mode']:<30} {r['steps_per_s']:>9.0f} {r['rtf_at_0.2ms']:>10.3f} {r['vs_offline']:>11.3f}")
+    for r in rt:
+        if "error" in r:
+            print(f"realtime {r['control_period_ms']} ms: {r['error']}")
+    print(f"\n{'realtime':<10} {'Ts ms':>6} {'rate Hz':>8} {'misses %':>9} {'p50 ms':>7} {'p99 ms':>7}")
+    for r in rt:
+        print(f"{'composed' if r['composed'] else 'separate':<10} {r['control_period_ms']:>6.2f} {r['rate_hz']:>8.0f} "
+              f"{r['miss_pct']:>9.2f} {r['latency_p50_ms']:>7.3f} {r['latency_p99_ms']:>7.3f}")
+    for c, ms in best.items():
+        print(f"fastest realtime rate with < 1 % misses ({'composed' if c else 'separate'}): "
+              + (f"{1e3 / ms:.0f} Hz ({ms:g} ms)" if ms else "none of those tried"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
