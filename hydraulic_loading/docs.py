@@ -1,0 +1,80 @@
+"""README tables generated from the single sources (params metadata, topic contract).
+
+``python -m hydraulic_loading.docs`` rewrites the marked sections of README.md;
+test/test_docs.py fails when the README drifts from the code.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import sys
+from pathlib import Path
+
+from .contract import topics
+from .core.params import PART_TYPES, RunParams, describe
+
+README = Path(__file__).resolve().parent.parent / "README.md"
+NODE_PARTS = {
+    "bench_simulator": ["plant"],
+    "rbf_observer": ["observer"],
+    "position_controller": ["inner"],
+    "impedance_controller": ["outer", "estimator", "spectrum"],
+}
+
+
+def _fmt(v: object) -> str:
+    if isinstance(v, float):
+        return "inf" if math.isinf(v) else f"{v:g}"
+    if isinstance(v, tuple):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    return str(v)
+
+
+def _range(row: dict) -> str:
+    if row.get("choices"):
+        return " \\| ".join(row["choices"])
+    lo, hi = row.get("low"), row.get("high")
+    return "" if lo is None else f"{_fmt(lo)} … {_fmt(hi)}"
+
+
+def params_markdown() -> str:
+    out = []
+    for part, cls in [("run", RunParams), *PART_TYPES.items()]:
+        nodes = [n for n, parts in NODE_PARTS.items() if part in parts] or ["all nodes"]
+        prefix = "" if part == "run" else part + "."
+        out.append(f"**{part}** ({', '.join(nodes)})\n")
+        out.append("| parameter | default | unit | range | description |\n|---|---|---|---|---|")
+        for row in describe(cls):
+            desc = row["description"].replace("|", "\\|")
+            out.append(f"| `{prefix}{row['name']}` | {_fmt(row['default'])} | {row.get('unit') or ''} | {_range(row)} | {desc} |")
+        out.append("")
+    return "\n".join(out).rstrip() + "\n"
+
+
+def contract_markdown() -> str:
+    out = ["| topic | type | publisher | subscribers | QoS | fields (SI units) |", "|---|---|---|---|---|---|"]
+    for t in topics():
+        fields = "; ".join(f"{k}: {v}" for k, v in t.fields.items()).replace("|", "\\|")
+        out.append(f"| `{t.name}` | {t.type} | {t.publisher} | {', '.join(t.subscribers) or '(recorders)'} | {t.qos} | {fields} |")
+    return "\n".join(out) + "\n"
+
+
+SECTIONS = {"params": params_markdown, "contract": contract_markdown}
+
+
+def render(text: str) -> str:
+    for name, fn in SECTIONS.items():
+        pattern = re.compile(rf"(<!-- {name}:begin -->\n).*?(<!-- {name}:end -->)", re.S)
+        text = pattern.sub(lambda m, fn=fn: m.group(1) + fn() + m.group(2), text)
+    return text
+
+
+def main() -> int:
+    README.write_text(render(README.read_text()))
+    print(f"updated {README}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
