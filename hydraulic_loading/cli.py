@@ -17,6 +17,7 @@ from .core.observer import ObserverInputError
 from .core.outer import OuterInputError
 from .core.params import ParameterError
 from .core.plant import PlantInputError
+from .graph_run import run_on_graph
 from .launch import GraphError
 from .scenarios import ScenarioError, load_scenario
 
@@ -142,71 +143,6 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
-def run_on_graph(config: Any, scenario_path: Path, overrides: dict[str, Any], pacing: str, composed: bool,
-                 out: Path | None, progress: Any = None, domain_id: int | None = None,
-                 on_start: Any = None) -> Any:
-    """Run a scenario on the node graph; returns a RunResult like ``simulate``."""
-    import tempfile
-    import time
-
-    import rclpy
-
-    from .launch import reserved_domain, ros_env, start_graph, supervise
-    from .offline import RunResult, run_metrics, to_series
-    from .ros.collector import Collector
-    from .ros.spin import make_executor
-
-    params = {**overrides, "pacing": pacing, "extra_subscribers": 1}
-    n_steps = int(round(config.run.duration / config.run.control_period))
-    with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
-        log_dir = (out / "logs") if out is not None else Path(tmp)
-        log_dir.mkdir(parents=True, exist_ok=True)
-        env = ros_env(domain)
-        for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "FASTRTPS_DEFAULT_PROFILES_FILE"):
-            os.environ[key] = env[key]
-        rclpy.init(args=[])
-        collector = Collector(config.run.control_period)
-        ex = make_executor()
-        ex.add_node(collector)
-        graph = start_graph(scenario_path, params, env, log_dir, composed)
-        if on_start is not None:
-            on_start(domain)
-        t0 = time.perf_counter()
-        try:
-            def tick() -> None:
-                if progress is not None:
-                    progress(len(collector.assembler.rows) * config.run.control_period, config.run.duration)
-
-            supervise(graph, lambda: ex.spin_once(timeout_sec=0.01), 120.0 + n_steps / 100.0,
-                      "composed" if composed else "bench_simulator", tick)
-            wall = time.perf_counter() - t0
-            end = time.monotonic() + 1.0
-            while len(collector.assembler.rows) < n_steps and time.monotonic() < end:
-                ex.spin_once(timeout_sec=0.01)
-        finally:
-            graph.stop()
-            diagnostics = dict(collector.diagnostics)
-            ex.remove_node(collector)
-            collector.destroy_node()
-            rclpy.try_shutdown()
-        rows = collector.assembler.complete_rows()
-    if len(rows) < n_steps:
-        raise CliError(f"the graph produced {len(rows)} of {n_steps} complete samples; see the node logs")
-    series = to_series(rows)
-    import math
-
-    graph_wall = float(diagnostics.get("run_wall_s", "nan"))
-    result = RunResult(config, series, run_metrics(config, series), wall)
-    result.extra = {
-        "pacing": pacing, "composed": composed,
-        "steps_per_second": n_steps / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else n_steps / wall,
-        "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
-        "latency_p50_s": float(diagnostics.get("latency_p50_s", "nan")),
-        "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),
-    }
-    return result
-
-
 def _graph_overrides(args: argparse.Namespace) -> dict[str, Any]:
     """CLI overrides as ROS parameter names (run parameters have no prefix)."""
     return _overrides(args)
@@ -227,20 +163,20 @@ def cmd_run(args: argparse.Namespace) -> int:
                       file=sys.stderr)
 
         result = run_on_graph(config, path, overrides, args.pacing, args.composed, out, bar.update,
-                              args.domain_id, announce)
+                              args.domain_id, announce, record=not args.no_record)
     except GraphError as exc:
         raise CliError(str(exc)) from None
     finally:
         bar.close()
     summary = result.summary()
     if out is not None:
-        from .bags.offline_bag import write_run
-
-        summary["bag"] = str(write_run(result, out))
+        (out / "metrics.json").write_text(json.dumps(summary, indent=1, default=_json_default))
     if args.json:
         print(json.dumps(summary, default=_json_default))
     else:
         print(run_table(summary))
+        if summary.get("bag"):
+            print(f"bag: {summary['bag']}")
         print(f"graph: {'composed' if args.composed else 'separate processes'}, pacing {args.pacing}, "
               f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses")
     return 0
@@ -327,6 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--pacing", choices=("lockstep", "realtime"), default="lockstep")
     p.add_argument("--composed", action="store_true", help="all four nodes in one process on one executor")
     p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID of the run (default: a free one in 40-99)")
+    p.add_argument("--no-record", action="store_true", help="do not record a bag (metrics from a live collector)")
     run_options(p)
     p.set_defaults(func=cmd_run)
 

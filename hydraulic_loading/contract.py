@@ -24,11 +24,13 @@ IMPEDANCE_NAMES = (
 )
 ESTIMATE_NAMES = ("position", "velocity", "acceleration")
 VALVE_NAMES = ("voltage", "flow_input", "saturated", "position_command", "velocity_command")
+RECORDER_NAMES = ("last_sample",)
 NAMED_VALUES = {
     "/rig/ground_truth": GROUND_TRUTH_NAMES,
     "/rig/impedance_state": IMPEDANCE_NAMES,
     "/rig/state_estimate": ESTIMATE_NAMES,
     "/rig/valve_command": VALVE_NAMES,
+    "/rig/recorder_status": RECORDER_NAMES,
 }
 
 
@@ -40,6 +42,7 @@ class Topic:
     subscribers: tuple[str, ...]
     qos: str
     fields: dict[str, str]
+    optional: bool = False
 
 
 def contract_path() -> Path:
@@ -63,7 +66,8 @@ def contract_path() -> Path:
 def load_contract() -> dict[str, Any]:
     doc = yaml.safe_load(contract_path().read_text())
     doc["topics"] = [
-        Topic(t["name"], t["type"], t["publisher"], tuple(t.get("subscribers") or ()), t["qos"], dict(t.get("fields") or {}))
+        Topic(t["name"], t["type"], t["publisher"], tuple(t.get("subscribers") or ()), t["qos"],
+              dict(t.get("fields") or {}), bool(t.get("optional", False)))
         for t in doc["topics"]
     ]
     return doc

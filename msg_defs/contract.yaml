@@ -84,6 +84,15 @@ topics:
     fields:
       header.stamp: "t_k"
       named values: "voltage u (V), flow_input U (V sqrt(Pa)), saturated (0/1), position_command x_c (m), velocity_command x_c' (m/s)"
+  - name: /rig/recorder_status
+    type: sensor_msgs/msg/JointState
+    publisher: bag_recorder
+    subscribers: [bench_simulator]
+    qos: control
+    optional: true
+    fields:
+      header.stamp: "t_k of the newest sample recorded"
+      named values: "last_sample k (flow control: lockstep waits when the recorder falls behind)"
   - name: /diagnostics
     type: diagnostic_msgs/msg/DiagnosticArray
     publisher: bench_simulator

@@ -1,16 +1,85 @@
-"""Write an offline run to disk (series + metrics); replaced by the bag writer once it exists."""
+"""The offline runner's output in the recorder's bag format, so one analysis path serves both."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from ..contract import NAMED_VALUES, SERIES_TOPICS, topic
+from .layout import TYPESTORE, FixedLayout
+from .manifest import build_manifest, jsonable
+
+BAG_NAME = "bag"
 
 
-def write_run(result, out: Path) -> Path:
-    """Write ``series.npz`` and ``metrics.json`` of ``result`` into the new directory ``out``."""
+def _topic_values(series: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    s = series
+    col = np.column_stack
+    return {
+        "/rig/joint_states": col([s["measured_position"]]),
+        "/rig/load_cell": col([s["force"]]),
+        "/rig/pressure_a": col([s["pressure_a"]]),
+        "/rig/pressure_b": col([s["pressure_b"]]),
+        "/rig/ground_truth": col([s["position"], s["velocity"], s["acceleration"], s["load_pressure"],
+                                  np.maximum(s["stiffness_true"] * (s["position"] - s["contact_position_true"]), 0.0),
+                                  s["stiffness_true"], s["contact_position_true"]]),
+        "/rig/force_reference": col([s["force_reference"]]),
+        "/rig/position_command": col([s["raw_position_command"]]),
+        "/rig/impedance_state": col([s["stiffness_estimate"], s["contact_position_estimate"], s["damping"],
+                                     s["force_error"], s["force_error_rate"], s["reference_position"], s["in_contact"]]),
+        "/rig/state_estimate": col([s["position_estimate"], s["velocity_estimate"], s["acceleration_estimate"]]),
+        "/rig/valve_command": col([s["valve_voltage"], np.zeros_like(s["valve_voltage"]), s["valve_saturated"],
+                                   s["position_command"], s["velocity_command"]]),
+    }
+
+
+def offline_manifest(result: Any) -> dict[str, Any]:
+    flat = {k: jsonable(v) for k, v in result.config.flat().items()}
+    return build_manifest(result.config.run.scenario, "offline", "offline", int(result.config.plant.seed),
+                          {"offline_runner": flat})
+
+
+def write_bag(result: Any, bag: Path) -> Path:
+    """Write ``result``'s series as the contract's topics (plus /clock and the manifest) to ``bag``."""
+    s = result.series
+    period = result.config.run.control_period
+    k = np.rint(s["time"] / period).astype(np.int64)
+    ns = np.rint(k * period * 1e9).astype(np.int64)
+    sec, nsec = ns // 1_000_000_000, ns % 1_000_000_000
+    manifest = offline_manifest(result)
+    w = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+    w.set_custom_data("manifest", json.dumps(manifest, default=str))
+    w.open()
+    try:
+        man = w.add_connection("/rig/run_manifest", "std_msgs/msg/String", typestore=TYPESTORE)
+        msg = TYPESTORE.types["std_msgs/msg/String"](data=json.dumps(manifest, default=str))
+        w.write(man, int(ns[0]) if ns.size else 0, TYPESTORE.serialize_cdr(msg, "std_msgs/msg/String"))
+        clock = w.add_connection("/clock", "rosgraph_msgs/msg/Clock", typestore=TYPESTORE)
+        clock_raw = FixedLayout.probe("rosgraph_msgs/msg/Clock", 0).encode(sec, nsec, np.zeros((len(ns), 0)))
+        values = _topic_values(s)
+        per_topic = []
+        for name in SERIES_TOPICS:
+            msgtype = topic(name).type
+            names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
+            layout = FixedLayout.probe(msgtype, values[name].shape[1], names)
+            per_topic.append((w.add_connection(name, msgtype, typestore=TYPESTORE), layout.encode(sec, nsec, values[name])))
+        write = w.write
+        for i, t in enumerate(ns.tolist()):
+            write(clock, t, clock_raw[i])
+            for conn, raws in per_topic:
+                write(conn, t, raws[i])
+    finally:
+        w.close()
+    return bag
+
+
+def write_run(result: Any, out: Path) -> Path:
+    """``out``/bag (rosbag2, MCAP) and ``out``/metrics.json; returns the bag path."""
     out.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(out / "series.npz", **result.series)
-    (out / "metrics.json").write_text(json.dumps(result.summary(), indent=1))
-    return out
+    bag = write_bag(result, out / BAG_NAME)
+    (out / "metrics.json").write_text(json.dumps(result.summary(), indent=1, default=str))
+    return bag

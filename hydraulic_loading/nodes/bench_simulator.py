@@ -19,7 +19,7 @@ from rclpy.clock import Clock, ClockType
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, JointState
 
-from ..contract import GROUND_TRUTH_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
+from ..contract import GROUND_TRUTH_NAMES, RECORDER_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
 from ..core.params import PlantParams, param
 from ..core.plant import BenchPlant
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
@@ -34,6 +34,9 @@ class SimulatorParams(NodeParams):
     graph_timeout: float = param(30.0, "give up waiting for the graph after this long", "s", 0.1, 600.0)
     exit_at_end: bool = param(True, "exit when the run's duration is reached")
     extra_subscribers: int = param(0, "wait for this many more subscribers (recorders) on every /rig topic", "", 0, 16)
+    recorder_window: int = param(
+        0, "lockstep: pause while a recorder lags more than this many samples behind (0: no flow control)", "", 0, 10**9
+    )
 
 
 class BenchSimulator(RigNode):
@@ -61,6 +64,9 @@ class BenchSimulator(RigNode):
         self.p_truth = NamedValuesPublisher(self.pub(JointState, "/rig/ground_truth"), GROUND_TRUTH_NAMES)
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.sub(JointState, "/rig/valve_command", self.on_valve)
+        self.sub(JointState, "/rig/recorder_status", self.on_recorder)
+        self.recorded = -1
+        self._paused = False
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._start_t0 = time.monotonic()
         self._graph_ok_at: float | None = None
@@ -77,7 +83,7 @@ class BenchSimulator(RigNode):
     def graph_ready(self) -> bool:
         ns = self.get_namespace().rstrip("/")
         for t in topics():
-            if t.name == "/clock" or t.name == "/diagnostics":
+            if t.name == "/clock" or t.name == "/diagnostics" or t.optional:
                 continue
             full = ns + "/" + self.relative(t.name) if t.name.startswith("/rig/") else t.name
             need = len(t.subscribers) + self.part("node").extra_subscribers
@@ -144,7 +150,17 @@ class BenchSimulator(RigNode):
         if self.k >= self.n_steps:
             self.finish()
             return
+        window = self.part("node").recorder_window
+        if window and self.part("node").pacing == "lockstep" and self.k - self.recorded > window:
+            self._paused = True  # flow control: resumed by on_recorder
+            return
         self.publish_sample()
+
+    def on_recorder(self, msg: JointState) -> None:
+        self.recorded = max(self.recorded, int(named_values(msg, RECORDER_NAMES)[0]))
+        if self._paused and self.k - self.recorded <= self.part("node").recorder_window // 2:
+            self._paused = False
+            self.publish_sample()
 
     def on_valve(self, msg: JointState) -> None:
         if not self.started or self.k >= self.n_steps:
@@ -160,6 +176,9 @@ class BenchSimulator(RigNode):
 
     def lockstep_watch(self) -> None:
         if self.k >= self.n_steps:
+            return
+        if self._paused:
+            self._waiting_since = time.monotonic()
             return
         if time.monotonic() - self._waiting_since > self.part("node").lockstep_timeout:
             self.resends += 1

@@ -10,7 +10,7 @@ import time
 import numpy as np
 import pytest
 
-from hydraulic_loading.cli import run_on_graph
+from hydraulic_loading.graph_run import run_on_graph
 from hydraulic_loading.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 

@@ -1,0 +1,137 @@
+"""Journal (complete or truncated MCAP) -> rosbag2 directory (MCAP storage + metadata.yaml) via rosbags."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from mcap.exceptions import McapError
+from mcap.stream_reader import StreamReader
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from .journal import JOURNAL_NAME
+from .layout import TYPESTORE
+
+
+class BagError(RuntimeError):
+    """A bag is missing, unreadable or lacks what was asked; the message says what to do."""
+
+
+@dataclass
+class Finalized:
+    bag: Path
+    messages: int
+    truncated: bool
+    end_time_ns: int
+    counts: dict[str, int]
+
+
+def read_journal(path: Path) -> tuple[dict[int, Any], dict[int, Any], list[Any], bool]:
+    """(schemas, channels, messages, truncated) from a complete or truncated MCAP file."""
+    from mcap.records import Channel, Footer, Message, Schema
+
+    schemas: dict[int, Any] = {}
+    channels: dict[int, Any] = {}
+    messages: list[Any] = []
+    truncated = True
+    with path.open("rb") as fh:
+        try:
+            for rec in StreamReader(fh, skip_magic=False).records:
+                if isinstance(rec, Message):
+                    messages.append(rec)
+                elif isinstance(rec, Channel):
+                    channels[rec.id] = rec
+                elif isinstance(rec, Schema):
+                    schemas[rec.id] = rec
+                elif isinstance(rec, Footer):
+                    truncated = False
+        except (McapError, EOFError, ValueError, OSError):
+            truncated = True
+    return schemas, channels, messages, truncated
+
+
+def write_bag(bag: Path, schemas: dict[int, Any], channels: dict[int, Any], messages: list[Any],
+              custom: dict[str, str] | None = None) -> dict[str, int]:
+    """A rosbag2 directory at ``bag`` (must not exist) holding ``messages`` in order."""
+    w = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+    for key, value in (custom or {}).items():
+        w.set_custom_data(key, value)
+    w.open()
+    conns = {}
+    counts: dict[str, int] = {}
+    try:
+        for cid, ch in channels.items():
+            msgtype = schemas[ch.schema_id].name
+            conns[cid] = w.add_connection(ch.topic, msgtype, typestore=TYPESTORE)
+            counts[ch.topic] = 0
+        for m in sorted(messages, key=lambda r: (r.log_time, r.sequence)):
+            if m.channel_id in conns:
+                w.write(conns[m.channel_id], m.log_time, m.data)
+                counts[channels[m.channel_id].topic] += 1
+    finally:
+        w.close()
+    return counts
+
+
+def manifest_of(schemas: dict[int, Any], channels: dict[int, Any], messages: list[Any]) -> dict[str, str]:
+    """The run manifest (JSON on /rig/run_manifest) for the bag's custom data."""
+    for m in messages:
+        ch = channels.get(m.channel_id)
+        if ch is not None and ch.topic == "/rig/run_manifest":
+            msg = TYPESTORE.deserialize_cdr(m.data, "std_msgs/msg/String")
+            return {"manifest": msg.data}
+    return {}
+
+
+def finalize(journal: Path, bag: Path) -> Finalized:
+    """Write the rosbag2 bag ``bag`` from ``journal``; the journal is removed once the bag is complete."""
+    if not journal.is_file():
+        raise BagError(f"no recording at '{journal}'")
+    schemas, channels, messages, truncated = read_journal(journal)
+    if not channels:
+        raise BagError(f"'{journal}' holds no channel: nothing was recorded (or it is not an MCAP file)")
+    tmp = bag.with_name(bag.name + ".finalizing")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    counts = write_bag(tmp, schemas, channels, messages, manifest_of(schemas, channels, messages))
+    # rosbags names the storage file after the directory: rename both consistently
+    (tmp / f"{tmp.name}.mcap").rename(tmp / f"{bag.name}.mcap")
+    meta = (tmp / "metadata.yaml").read_text().replace(f"{tmp.name}.mcap", f"{bag.name}.mcap")
+    (tmp / "metadata.yaml").write_text(meta)
+    if bag.exists():
+        shutil.rmtree(bag)
+    tmp.rename(bag)
+    end = max((m.log_time for m in messages), default=0)
+    return Finalized(bag, len(messages), truncated, end, counts)
+
+
+def find_journal(path: Path) -> Path:
+    """The journal of a bag path: PATH/recording.mcap, PATH.recording/recording.mcap, or PATH itself."""
+    for cand in (path / JOURNAL_NAME, path.with_name(path.name + ".recording") / JOURNAL_NAME, path):
+        if cand.is_file() and cand.suffix == ".mcap":
+            return cand
+    raise BagError(f"no recording journal found at '{path}' (looked for {JOURNAL_NAME}); is it a recorder output?")
+
+
+def recover(path: Path, out: Path | None = None) -> Finalized:
+    """Turn what a killed recorder left at ``path`` into a readable bag (``out`` or ``path``)."""
+    journal = find_journal(path)
+    target = out or (journal.parent if journal.name == JOURNAL_NAME and journal.parent.suffix != ".recording"
+                     else path.with_suffix(""))
+    if journal.parent == target:
+        staged = target.with_name(target.name + ".recording")
+        if staged.exists():
+            shutil.rmtree(staged)
+        target.rename(staged)
+        journal = staged / JOURNAL_NAME
+    result = finalize(journal, target)
+    if journal.parent.name.endswith(".recording"):
+        shutil.rmtree(journal.parent, ignore_errors=True)
+    return result
+
+
+def dump_manifest(manifest: dict[str, Any]) -> str:
+    return json.dumps(manifest, sort_keys=True, default=str)

@@ -1,0 +1,118 @@
+"""A scenario on the node graph: the run tool's job (children, recording, metrics like `simulate`)."""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from .launch import GraphError, reserved_domain, ros_env, start_graph, supervise
+from .offline import RunResult, run_metrics, to_series
+
+RECORDER_WINDOW = 2000
+
+
+def run_on_graph(
+    config: Any, scenario_path: Path, overrides: dict[str, Any], pacing: str, composed: bool,
+    out: Path | None, progress: Callable[[float, float], None] | None = None, domain_id: int | None = None,
+    on_start: Callable[[int], None] | None = None, record: bool = False,
+) -> RunResult:
+    """Run ``config`` on the four nodes; with ``record`` a bag_recorder writes ``out``/bag and the
+    metrics come from that bag, else a live collector in this process gathers the samples."""
+    import rclpy
+
+    from .ros.collector import Collector
+    from .ros.spin import make_executor
+
+    n_steps = int(round(config.run.duration / config.run.control_period))
+    params = {**overrides, "pacing": pacing, "extra_subscribers": 1}
+    with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
+        base = out if out is not None else Path(tmp)
+        log_dir = base / "logs"
+        log_dir.mkdir(parents=True, exist_ok=True)
+        bag = base / "bag"
+        env = ros_env(domain)
+        for key in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "FASTRTPS_DEFAULT_PROFILES_FILE"):
+            os.environ[key] = env[key]
+        extra = []
+        if record:
+            import sys
+
+            params["recorder_window"] = RECORDER_WINDOW
+            extra.append(("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder", "--ros-args",
+                                           "-p", f"bag_path:={bag}"]))
+        rclpy.init(args=[])
+        collector = None if record else Collector(config.run.control_period)
+        ex = make_executor()
+        if collector is not None:
+            ex.add_node(collector)
+        graph = start_graph(scenario_path, params, env, log_dir, composed, extra)
+        if on_start is not None:
+            on_start(domain)
+        t0 = time.perf_counter()
+        diagnostics: dict[str, str] = {}
+        try:
+            def spin_once() -> None:
+                if collector is not None:
+                    ex.spin_once(timeout_sec=0.01)
+                else:
+                    time.sleep(0.02)
+
+            def tick() -> None:
+                if progress is not None and collector is not None:
+                    progress(len(collector.assembler.rows) * config.run.control_period, config.run.duration)
+
+            supervise(graph, spin_once, 120.0 + n_steps / 100.0, "composed" if composed else "bench_simulator", tick)
+            wall = time.perf_counter() - t0
+            if collector is not None:
+                end = time.monotonic() + 1.0
+                while len(collector.assembler.rows) < n_steps and time.monotonic() < end:
+                    ex.spin_once(timeout_sec=0.01)
+                diagnostics = dict(collector.diagnostics)
+        finally:
+            graph.stop(timeout=60.0)
+            if collector is not None:
+                ex.remove_node(collector)
+                collector.destroy_node()
+            rclpy.try_shutdown()
+        if record:
+            from .bags.reader import bag_series, open_bag
+
+            if graph.exit_codes.get("bag_recorder") not in (0, None):
+                raise GraphError(f"bag_recorder exited with {graph.exit_codes['bag_recorder']}; see {log_dir}")
+            contents = open_bag(bag)
+            series, loss = bag_series(contents, config.run.control_period)
+            diagnostics = _last_diagnostics(contents)
+        else:
+            rows = collector.assembler.complete_rows()
+            series = to_series(rows) if rows else None
+            loss = {"samples_complete": len(rows), "samples_seen": n_steps, "samples_lost": n_steps - len(rows)}
+        if series is None or len(series["time"]) < n_steps:
+            raise GraphError(f"the graph produced {loss['samples_complete']} of {n_steps} complete samples; see {log_dir}")
+        if out is None and record:
+            bag = None  # the temporary bag is gone with the run
+    graph_wall = float(diagnostics.get("run_wall_s", "nan"))
+    result = RunResult(config, series, run_metrics(config, series), wall)
+    result.extra = {
+        "pacing": pacing, "composed": composed,
+        "steps_per_second": n_steps / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else n_steps / wall,
+        "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
+        "latency_p50_s": float(diagnostics.get("latency_p50_s", "nan")),
+        "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),
+        "bag": str(bag) if record and bag is not None else None,
+        "samples_lost": loss["samples_lost"],
+    }
+    return result
+
+
+def _last_diagnostics(contents: Any) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for msg in contents.decoded("/diagnostics"):
+        for st in msg.status:
+            if st.hardware_id == "bench_simulator":
+                out = {kv.key: kv.value for kv in st.values}
+    return out

@@ -1,0 +1,231 @@
+"""bag_recorder: every contract topic (+ /parameter_events, /diagnostics, /rosout) into a rosbag2 MCAP bag.
+
+Raw (serialized) subscriptions with the contract's QoS, written to an MCAP journal with the mcap
+library and flushed every 0.5 s (a SIGKILL loses at most that); on SIGINT/SIGTERM the journal is
+turned into a rosbag2 directory with metadata.yaml through rosbags. Log times are the messages'
+own (sim-time) stamps. At start it asks every rig node for its parameters (the parameter services
+`ros2 param` uses) and writes the run manifest into the bag; later changes arrive as timestamped
+/parameter_events. It publishes how far it got on /rig/recorder_status, which the simulator uses
+for flow control in lockstep, so a busy machine slows the run instead of losing messages.
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from ..bags.finalize import recover
+from ..bags.journal import JOURNAL_NAME, JournalWriter
+from ..bags.manifest import build_manifest, jsonable
+from ..contract import RECORDER_NAMES, topics
+from ..core.params import param
+from ..ros.messages import NamedValuesPublisher, message_class
+from ..ros.params import NodeParameters
+from ..ros.qos import profile
+from ..ros.spin import init
+
+RIG_NODES = ("bench_simulator", "impedance_controller", "rbf_observer", "position_controller")
+EXTRA_TOPICS = {
+    "/parameter_events": "rcl_interfaces/msg/ParameterEvent",
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+    "/rosout": "rcl_interfaces/msg/Log",
+}
+_STAMP = struct.Struct("<iI")
+
+
+@dataclass(frozen=True)
+class RecorderParams:
+    bag_path: str = param("", "the rosbag2 directory to write (must not exist)")
+    status_every: int = param(100, "publish /rig/recorder_status every this many samples", "", 1, 10**6)
+    manifest_timeout: float = param(10.0, "wait this long for the nodes' parameters for the manifest", "s", 0.1, 120.0)
+
+
+class BagRecorder(Node):
+    def __init__(self) -> None:
+        super().__init__("bag_recorder", namespace="rig")
+        self.params = NodeParameters(self, {"node": ("", RecorderParams())})
+        p = self.params.values["node"]
+        if not p.bag_path:
+            raise ValueError("bag_path is required: -p bag_path:=/path/to/new_bag")
+        self.bag = Path(p.bag_path)
+        if self.bag.exists():
+            raise ValueError(f"bag_path '{self.bag}' exists already: choose a new path")
+        self.bag.mkdir(parents=True)
+        qos_text = {t.name: json.dumps(profile_spec(t.qos)) for t in topics()}
+        self.journal = JournalWriter(self.bag / JOURNAL_NAME, qos_text)
+        self.counts: dict[str, int] = {}
+        self._last_clock = 0
+        self._last_sample = -1
+        self._since_status = 0
+        self.subs = []
+        for t in topics():
+            if t.publisher == "bag_recorder":
+                continue
+            self._subscribe(t.name, t.type, profile(t.qos))
+        for name, msgtype in EXTRA_TOPICS.items():
+            qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+            self._subscribe(name, msgtype, qos)
+        self.p_status = NamedValuesPublisher(
+            self.create_publisher(JointState, "recorder_status", profile("control")), RECORDER_NAMES
+        )
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.5, self.journal.flush, clock=steady)
+        self._manifest_done = False
+        self._manifest_t0 = time.monotonic()
+        self._param_clients = {n: AsyncParameterClient(self, f"/rig/{n}") for n in RIG_NODES}
+        self._answers: dict[str, dict[str, Any]] = {}
+        self._pending: dict[str, Any] = {}
+        self.create_timer(0.2, self.collect_manifest, clock=steady)
+        self.get_logger().info(f"recording into {self.bag}")
+
+    def _subscribe(self, name: str, msgtype: str, qos: QoSProfile) -> None:
+        cls = message_class(msgtype)
+        self.counts[name] = 0
+        self.journal.channel(name, msgtype)
+        self.subs.append(self.create_subscription(cls, name, self._callback(name, msgtype), qos, raw=True))
+
+    def _callback(self, name: str, msgtype: str) -> Any:
+        add, is_clock, is_valve = self.journal.add, name == "/clock", name == "/rig/valve_command"
+        period_ns = [0]
+
+        def cb(raw: bytes) -> None:
+            sec, nsec = _STAMP.unpack_from(raw, 4)  # every recorded type starts with a Time (after the CDR header)
+            t = sec * 1_000_000_000 + nsec
+            if is_clock:
+                self._last_clock = t
+            if name in EXTRA_TOPICS and not t:
+                t = self._last_clock
+            add(name, msgtype, t, raw)
+            self.counts[name] += 1
+            if is_valve:
+                if not period_ns[0]:
+                    period_ns[0] = int(round(self.period() * 1e9)) or 1
+                self._last_sample = max(self._last_sample, round(t / period_ns[0]))
+                self._since_status += 1
+                if self._since_status >= self.params.values["node"].status_every:
+                    self._since_status = 0
+                    self.p_status.publish((float(self._last_sample),), t)
+
+        return cb
+
+    def period(self) -> float:
+        sim = self._answers.get("bench_simulator", {})
+        return float(sim.get("control_period", 2e-4))
+
+    # -- manifest ---------------------------------------------------------------------------
+    def collect_manifest(self) -> None:
+        """Ask each rig node for all its parameters (list, then get), without blocking the spin."""
+        if self._manifest_done:
+            return
+        for node, client in self._param_clients.items():
+            state = self._pending.get(node)
+            if node in self._answers:
+                continue
+            if state is None:
+                if client.services_are_ready():
+                    self._pending[node] = ("list", client.list_parameters())
+            elif state[0] == "list" and state[1].done():
+                names = list(state[1].result().result.names)
+                self._pending[node] = ("get", names, client.get_parameters(names))
+            elif state[0] == "get" and state[2].done():
+                names, values = state[1], state[2].result().values
+                self._answers[node] = {
+                    n: Parameter.from_parameter_msg(_msg(n, v)).value for n, v in zip(names, values, strict=True)
+                }
+        timed_out = time.monotonic() - self._manifest_t0 > self.params.values["node"].manifest_timeout
+        if len(self._answers) == len(RIG_NODES) or timed_out:
+            self.write_manifest(missing=[n for n in RIG_NODES if n not in self._answers])
+
+    def write_manifest(self, missing: list[str]) -> None:
+        sim = self._answers.get("bench_simulator", {})
+        manifest = build_manifest(
+            str(sim.get("scenario", "unknown")), "node_graph", str(sim.get("pacing", "unknown")),
+            int(sim.get("plant.seed", 0)),
+            {n: {k: jsonable(list(v) if isinstance(v, (list, tuple)) or hasattr(v, "tolist") else v) for k, v in p.items()}
+             for n, p in self._answers.items()},
+            {"nodes_not_answering": missing},
+        )
+        raw = serialize_message(String(data=json.dumps(manifest, default=str)))
+        self.journal.add("/rig/run_manifest", "std_msgs/msg/String", self._last_clock, raw)
+        self._manifest_done = True
+        if missing:
+            self.get_logger().warning(f"manifest written without the parameters of {', '.join(missing)}")
+
+    def close(self) -> Path:
+        if not self._manifest_done:
+            self.write_manifest(missing=[n for n in RIG_NODES if n not in self._answers])
+        self.journal.close()
+        result = recover(self.bag)
+        print(f"bag_recorder: wrote {result.bag} ({result.messages} messages)", file=sys.stderr)
+        return result.bag
+
+
+def profile_spec(name: str) -> dict[str, Any]:
+    from ..contract import load_contract
+
+    return load_contract()["qos"][name]
+
+
+def _msg(name: str, value: Any) -> Any:
+    from rcl_interfaces.msg import Parameter as ParameterMsg
+
+    return ParameterMsg(name=name, value=value)
+
+
+def main(args: list[str] | None = None) -> int:
+    from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
+
+    init(args)
+    try:
+        node = BagRecorder()
+    except (ValueError, InvalidParameterValueException, InvalidParameterTypeException) as exc:
+        print(f"bag_recorder: {exc}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    recorder = node
+    code = 0
+    try:
+        code = spin_and_keep([node])
+    finally:
+        recorder.close()
+    return code
+
+
+def spin_and_keep(nodes: list[Any]) -> int:
+    """Spin like the rig nodes, but leave the node alive for ``close`` afterwards."""
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.task import Future
+
+    from ..ros.spin import make_executor
+
+    ex = make_executor()
+    for n in nodes:
+        ex.add_node(n)
+    never = Future()
+    try:
+        while rclpy.ok():
+            ex.spin_until_future_complete(never, timeout_sec=0.5)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
