@@ -11,6 +11,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
+from .bags.finalize import BagError
 from .core.estimator import EstimatorInputError
 from .core.inner import ControllerInputError
 from .core.observer import ObserverInputError
@@ -114,33 +115,55 @@ def run_paper_cases(
 
 def cmd_paper(args: argparse.Namespace) -> int:
     from .core.params import PlantParams
-    from .paper import compare_case
+    from .paper import claim_verdicts, compare_case
     from .progress import Progress
     from .tables import paper_table
 
     out = _prepare_out(args.out)
     laws = list(DAMPING_CHOICES)
     bar = Progress("paper", enabled=None if not args.json else False)
-    results = run_paper_cases(laws, _overrides(args), bar.update)
+    if getattr(args, "ros", False):
+        if out is None:
+            raise CliError("paper --ros needs --out DIR (each run is recorded as a bag there)")
+        results = run_paper_cases_on_graph(laws, _overrides(args), out, bar.update)
+    else:
+        results = run_paper_cases(laws, _overrides(args), bar.update)
     bar.close()
     comparison = {
         case: compare_case(case, {law: r.metrics for law, r in by_law.items()}, PlantParams())
         for case, by_law in results.items()
     }
+    report = None
     if out is not None:
-        from .bags.offline_bag import write_run
+        from .analysis.paper_report import write_paper_report
 
-        for case, by_law in results.items():
-            for law, res in by_law.items():
-                write_run(res, out / f"{case}_{law}")
-        (out / "paper.json").write_text(json.dumps(comparison, indent=1, default=_json_default))
+        report = write_paper_report(results, comparison, laws, out, write_bags=not getattr(args, "ros", False))
     if args.json:
-        print(json.dumps({"laws": laws, "cases": comparison}, default=_json_default))
+        print(json.dumps({"laws": laws, "cases": comparison, "claims": claim_verdicts(comparison),
+                          "report": str(report) if report else None}, default=_json_default))
     else:
         print(paper_table(comparison, laws))
-        if out is not None:
-            print(f"wrote {out}")
+        if report is not None:
+            print(f"report: {report}")
     return 0
+
+
+def run_paper_cases_on_graph(laws: list[str], overrides: dict[str, Any], out: Path,
+                             progress: Callable[[float, float, str], None] | None = None) -> dict[str, dict[str, Any]]:
+    """All four cases under each law on the node graph, each recorded as a bag under ``out``."""
+    from .paper import CASES
+
+    results: dict[str, dict[str, Any]] = {}
+    total = len(CASES) * len(laws)
+    for i, (case, law) in enumerate(((c, lw) for c in CASES for lw in laws), start=1):
+        over = {"outer.damping_mode": law, **overrides}
+        config, path = load_scenario(case, over)
+        run_dir = out / f"{case}_{law}"
+        run_dir.mkdir(parents=True)
+        results.setdefault(case, {})[law] = run_on_graph(config, path, over, "lockstep", False, run_dir, record=True)
+        if progress:
+            progress(i, total, "runs")
+    return results
 
 
 def _graph_overrides(args: argparse.Namespace) -> dict[str, Any]:
@@ -218,9 +241,101 @@ def cmd_param(args: argparse.Namespace) -> int:
     return 0
 
 
+def _report_dir(bag: Path, suffix: str) -> Path:
+    return bag.parent / f"{bag.name}_{suffix}"
+
+
+def cmd_analyze(args: argparse.Namespace) -> int:
+    from .analysis.analyze import analyze_bag, write_report
+    from .tables import run_table
+
+    bag = Path(args.bag)
+    result = analyze_bag(bag)
+    out = Path(args.out) if args.out else _report_dir(bag, "report")
+    report = write_report(result, out)
+    s = result["summary"]
+    s["report"] = str(report)
+    if args.json:
+        print(json.dumps(s, default=_json_default))
+        return 0
+    s.setdefault("wall_time_s", s["analyze_time_s"])
+    s.setdefault("real_time_factor", None)
+    print(run_table(s))
+    loss = s["loss"]
+    if loss["samples_lost"]:
+        print(f"\n{loss['samples_lost']} of {loss['samples_seen']} samples were lost; metrics cover the "
+              f"first {loss['samples_complete']} ({loss['samples_complete'] * s['control_period_s']:.3f} s)")
+    print(f"\nreport: {report}")
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .analysis.compare import compare_bags, compare_markdown, write_comparison
+
+    paths = [Path(b) for b in args.bags]
+    cmp = compare_bags(paths)
+    out = Path(args.out) if args.out else _report_dir(paths[0], "compare")
+    report = write_comparison(cmp, out)
+    if args.json:
+        print(json.dumps({**{k: v for k, v in cmp.items() if k != "_results"}, "report": str(report)}, default=_json_default))
+    else:
+        print(compare_markdown(cmp))
+        print(f"\nreport: {report}")
+    return 0
+
+
+def cmd_bag_recover(args: argparse.Namespace) -> int:
+    from .bags.finalize import recover
+
+    res = recover(Path(args.path), Path(args.out) if args.out else None)
+    info = {"bag": str(res.bag), "messages": res.messages, "truncated": res.truncated,
+            "last_time_s": res.end_time_ns * 1e-9, "counts": res.counts}
+    if args.json:
+        print(json.dumps(info))
+    else:
+        state = "truncated journal (the recorder was killed)" if res.truncated else "complete journal"
+        print(f"recovered {res.messages} messages up to t = {info['last_time_s']:.4f} s from a {state}: {res.bag}")
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
-    """The paper comparison, offline."""
-    return cmd_paper(args)
+    """The main job: the paper comparison offline, then the constant-force case on the node graph with
+    both damping laws, recorded, analysed and compared; prints where the reports are."""
+    import time as _time
+
+    from .analysis.analyze import analyze_bag, write_report
+    from .analysis.compare import compare_bags, compare_markdown, write_comparison
+    from .progress import Progress
+
+    out = Path(args.out) if args.out else Path("out") / _time.strftime("demo-%Y%m%d-%H%M%S")
+    out = _prepare_out(str(out))
+    print("== 1/3 the paper's four cases, offline, both damping laws ==")
+    paper_args = argparse.Namespace(json=False, out=str(out / "paper"), set=None, ros=False)
+    cmd_paper(paper_args)
+    bags = []
+    for i, law in enumerate(DAMPING_CHOICES, start=2):
+        print(f"== {i}/3 constant_force ({args.duration:g} s) on the four-node graph, {law} damping, recorded ==")
+        over = {"outer.damping_mode": law, "duration": args.duration}
+        config, path = load_scenario("constant_force", over)
+        run_dir = out / f"graph_{law}"
+        run_dir.mkdir(parents=True)
+        bar = Progress(f"run {law}")
+        res = run_on_graph(config, path, over, "lockstep", False, run_dir, bar.update, record=True)
+        bar.close()
+        bag = Path(res.extra["bag"])
+        report = write_report(analyze_bag(bag), run_dir / "report")
+        bags.append(bag)
+        h = res.metrics["headline"]
+        print(f"   {res.extra['steps_per_second']:.0f} steps/s; overshoot {h['overshoot_pct']:.2f} %, "
+              f"settling {h['settling_time_s']} s; report: {report}")
+    cmp = compare_bags(bags)
+    cmp_report = write_comparison(cmp, out / "compare_fixed_variable")
+    print("== fixed vs variable damping on the graph ==")
+    print(compare_markdown(cmp))
+    print(f"\nreports:\n  paper comparison: {out / 'paper' / 'report.md'}\n  graph runs: "
+          f"{out / 'graph_fixed' / 'report' / 'report.md'}, {out / 'graph_variable' / 'report' / 'report.md'}\n"
+          f"  fixed vs variable: {cmp_report}")
+    return 0
 
 
 def _json_default(o: Any) -> Any:
@@ -254,8 +369,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_simulate)
 
     p = sub.add_parser("demo", help="the main job: run the rig on the simulated bench and show the result")
-    p.add_argument("--json", action="store_true")
-    p.add_argument("--out", help="where to write the demo's runs (default: a new folder under out/)")
+    p.add_argument("--out", help="where to write the demo's runs and reports (default: a new folder under out/)")
+    p.add_argument("--duration", type=float, default=2.0, help="sim seconds of each graph run (default 2)")
     p.set_defaults(func=cmd_demo, set=None)
 
     p = sub.add_parser("run", help="run a scenario on the ROS 2 node graph (four nodes, isolated domain)")
@@ -280,7 +395,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--out", help="write one bag per run and paper.json into this new directory")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter in every case")
+    p.add_argument("--ros", action="store_true", help="run the cases on the node graph (recorded), not offline")
     p.set_defaults(func=cmd_paper)
+
+    p = sub.add_parser("analyze", help="metrics, plots and report.md from a bag")
+    p.add_argument("bag")
+    p.add_argument("--out", help="where to write plots and report.md (default: BAG_report next to the bag)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_analyze)
+
+    p = sub.add_parser("compare", help="metrics of several bags side by side, overlay plots")
+    p.add_argument("bags", nargs="+")
+    p.add_argument("--out", help="where to write compare.md and the overlays (default: compare_report next to the first)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_compare)
+
+    p = sub.add_parser("bag", help="bag tools: recover what a killed recorder left")
+    bag_sub = p.add_subparsers(dest="bag_command", required=True)
+    r = bag_sub.add_parser("recover", help="turn a killed recorder's journal into a readable bag")
+    r.add_argument("path", help="the bag path the recorder was writing")
+    r.add_argument("--out", help="write the recovered bag here (default: PATH)")
+    r.add_argument("--json", action="store_true")
+    r.set_defaults(func=cmd_bag_recover)
     return parser
 
 
@@ -294,7 +430,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (CliError, ScenarioError, ParameterError) as exc:
+    except (CliError, ScenarioError, ParameterError, GraphError, BagError) as exc:
         print(f"hydraulic-loading: error: {exc}", file=sys.stderr)
         return 2
     except (FloatingPointError, *CORE_INPUT_ERRORS) as exc:

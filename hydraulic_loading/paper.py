@@ -128,3 +128,20 @@ def compare_case(case: str, ours: dict[str, dict[str, Any]], plant: PlantParams)
         row["ours_change_pct"] = relative_change(row.get("ours_fixed"), row.get("ours_variable"))
         rows.append(row)
     return rows
+
+
+def claim_verdicts(comparison: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:
+    """Each text claim 'variable beats fixed on X' against our runs: reproduced or not."""
+    out = []
+    for case, rows in comparison.items():
+        for r in rows:
+            if not r.get("text_claim"):
+                continue
+            fixed, variable = r.get("ours_fixed"), r.get("ours_variable")
+            if fixed is None or variable is None:
+                verdict = "not measurable"
+            else:
+                verdict = "reproduced" if variable < fixed else "not reproduced"
+            out.append({"case": case, "metric": r["metric"], "claim": r["text_claim"], "ours_fixed": fixed,
+                        "ours_variable": variable, "verdict": verdict})
+    return out

@@ -11,6 +11,7 @@ from typing import Any
 from mcap.exceptions import McapError
 from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
 from .journal import JOURNAL_NAME
 from .layout import TYPESTORE
@@ -57,6 +58,7 @@ def write_bag(bag: Path, schemas: dict[int, Any], channels: dict[int, Any], mess
               custom: dict[str, str] | None = None) -> dict[str, int]:
     """A rosbag2 directory at ``bag`` (must not exist) holding ``messages`` in order."""
     w = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+    w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)  # zstd chunks: ~5x smaller
     for key, value in (custom or {}).items():
         w.set_custom_data(key, value)
     w.open()

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
 from ..contract import NAMED_VALUES, SERIES_TOPICS, topic
 from .layout import TYPESTORE, FixedLayout
@@ -52,6 +53,7 @@ def write_bag(result: Any, bag: Path) -> Path:
     sec, nsec = ns // 1_000_000_000, ns % 1_000_000_000
     manifest = offline_manifest(result)
     w = Writer(bag, version=9, storage_plugin=StoragePlugin.MCAP)
+    w.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)  # zstd chunks: ~5x smaller
     w.set_custom_data("manifest", json.dumps(manifest, default=str))
     w.open()
     try:

@@ -1,0 +1,1 @@
+"""Analysis of bags: metrics (core.metrics), plots, reports, comparisons."""

@@ -1,0 +1,133 @@
+"""`hydraulic-loading analyze BAG`: the core metrics applied to a bag's topics, plots and report.md."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+from typing import Any
+
+from ..bags.finalize import BagError
+from ..bags.reader import bag_series, open_bag
+from ..core.params import ParameterError, RigConfig
+from ..offline import run_metrics
+from ..tables import UNITS, fmt, grid
+
+KNOWN = set(RigConfig().flat())
+
+
+def config_from_manifest(manifest: dict[str, Any]) -> RigConfig:
+    """The run's RigConfig from the parameters the manifest recorded (all nodes merged)."""
+    if not manifest or "parameters" not in manifest:
+        raise BagError("the bag has no run manifest: it was not written by bag_recorder or the offline runner")
+    flat: dict[str, Any] = {}
+    for params in manifest["parameters"].values():
+        for k, v in params.items():
+            if k in KNOWN:
+                flat[k] = float(v) if v in ("inf", "-inf", "nan") else v
+    try:
+        return RigConfig().with_values(flat)
+    except ParameterError as exc:
+        raise BagError(f"the manifest's parameters are invalid: {exc}") from None
+
+
+def analyze_bag(path: Path) -> dict[str, Any]:
+    """Metrics of a bag, with its manifest summary and what (if anything) was lost."""
+    t0 = time.perf_counter()
+    contents = open_bag(Path(path))
+    config = config_from_manifest(contents.manifest)
+    series, loss = bag_series(contents, config.run.control_period)
+    if series["time"].size < 2:
+        raise BagError(f"bag '{path}' holds fewer than two complete samples")
+    metrics = run_metrics(config, series)
+    m = contents.manifest
+    summary = {
+        "bag": str(path),
+        "scenario": config.run.scenario,
+        "damping": config.outer.damping_mode,
+        "control_period_s": config.run.control_period,
+        "duration_s": float(series["time"][-1] + config.run.control_period),
+        "planned_duration_s": config.run.duration,
+        "manifest": {k: m.get(k) for k in ("source", "pacing", "seed", "version", "git_revision", "host")},
+        "loss": loss,
+        "parameter_changes": parameter_changes(contents),
+        **metrics,
+        "analyze_time_s": time.perf_counter() - t0,
+    }
+    return {"summary": summary, "series": series, "config": config}
+
+
+FIELD_BY_TYPE = {1: "bool_value", 2: "integer_value", 3: "double_value", 4: "string_value"}
+
+
+def parameter_changes(contents: Any) -> list[dict[str, Any]]:
+    """Parameter changes recorded on /parameter_events during the run: time, node, name, value."""
+    from ..bags.layout import TYPESTORE
+
+    out = []
+    events = zip(contents.raw.get("/parameter_events", []), contents.log_times.get("/parameter_events", []), strict=True)
+    for raw, t in events:
+        ev = TYPESTORE.deserialize_cdr(raw, "rcl_interfaces/msg/ParameterEvent")
+        for p in ev.changed_parameters:
+            value = getattr(p.value, FIELD_BY_TYPE.get(p.value.type, "string_value"), None)
+            out.append({"time_s": t * 1e-9, "node": ev.node, "name": p.name, "value": value})
+    return out
+
+
+def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:
+    s = summary
+    lines = [f"# Run report: {s['scenario']} ({s['damping']} damping)", ""]
+    man = s["manifest"]
+    lines += ["| run | |", "|---|---|"]
+    for k, v in (("bag", s["bag"]), ("source", man.get("source")), ("pacing", man.get("pacing")),
+                 ("control period", f"{s['control_period_s'] * 1e3:g} ms"), ("duration", f"{s['duration_s']:g} s"),
+                 ("seed", man.get("seed")), ("version", man.get("version")), ("git revision", man.get("git_revision")),
+                 ("host", man.get("host"))):
+        lines.append(f"| {k} | {v} |")
+    loss = s["loss"]
+    if loss["samples_lost"]:
+        lines += ["", f"**{loss['samples_lost']} of {loss['samples_seen']} samples were lost** "
+                  f"(recovered bag): metrics cover the first {loss['samples_complete']}."]
+    lines += ["", "## Headline metrics", "",
+              grid(["metric", "value", "unit"], [[k, fmt(v), UNITS.get(k, "")] for k, v in s["headline"].items()], True),
+              "", "## Load events", "",
+              grid(["event", "t (s)", "from (N)", "to (N)", "overshoot %", "rise (s)", "settling (s)", "ss error (N)"],
+                   [[e["kind"], fmt(e["time"]), fmt(e["level_before"]), fmt(e["level_after"]), fmt(e["overshoot_pct"]),
+                     fmt(e["rise_time_s"]), fmt(e["settling_time_s"]), fmt(e["steady_state_error_n"])] for e in s["events"]],
+                   True), ""]
+    est, obs = s["estimator"], s["observer"]
+    lines += ["## Estimator and observer", "",
+              f"- K_m_hat {est['stiffness_estimate_n_m']:.1f} N/m, true {est['stiffness_true_n_m']:.1f} "
+              f"({est['stiffness_error_pct']:+.2f} %)",
+              f"- x_e_hat {est['contact_position_estimate_m'] * 1e3:.3f} mm, true {est['contact_position_true_m'] * 1e3:.3f} mm",
+              f"- observer RMS error: velocity {obs['velocity_rms_error_m_s']:.3g} m/s, "
+              f"acceleration {obs['acceleration_rms_error_m_s2']:.3g} m/s^2", ""]
+    if s["parameter_changes"]:
+        lines += ["## Parameter changes during the run", "",
+                  grid(["t (s)", "node", "parameter", "value"],
+                       [[fmt(c["time_s"]), c["node"], c["name"], fmt(c["value"])] for c in s["parameter_changes"]], True), ""]
+    lines += ["## Plots", ""]
+    for name, path in plots.items():
+        lines += [f"### {name}", "", f"![{name}]({path.name})", ""]
+    return "\n".join(lines)
+
+
+def write_report(result: dict[str, Any], out: Path) -> Path:
+    """Plots, report.md and metrics.json of an analysed bag in ``out``; returns the report path."""
+    from .plots import plot_run
+
+    s = result["summary"]
+    plots = plot_run(result["series"], out, f"{s['scenario']} / {s['damping']}:")
+    (out / "metrics.json").write_text(json.dumps(s, indent=1, default=_default))
+    report = out / "report.md"
+    report.write_text(report_markdown(s, plots))
+    return report
+
+
+def _default(o: Any) -> Any:
+    if isinstance(o, float) and not math.isfinite(o):
+        return str(o)
+    if hasattr(o, "item"):
+        return o.item()
+    return str(o)
