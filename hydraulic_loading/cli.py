@@ -262,9 +262,9 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     s.setdefault("real_time_factor", None)
     print(run_table(s))
     loss = s["loss"]
-    if loss["samples_lost"]:
-        print(f"\n{loss['samples_lost']} of {loss['samples_seen']} samples were lost; metrics cover the "
-              f"first {loss['samples_complete']} ({loss['samples_complete'] * s['control_period_s']:.3f} s)")
+    if loss["samples_lost"] or s["duration_s"] < s["planned_duration_s"] - 1e-9:
+        print(f"\nthe bag covers {s['duration_s']:.3f} s of the planned {s['planned_duration_s']:g} s "
+              f"({loss['samples_complete']} complete samples, {loss['samples_lost']} incomplete): metrics cover that part")
     print(f"\nreport: {report}")
     return 0
 

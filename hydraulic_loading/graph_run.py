@@ -29,7 +29,7 @@ def run_on_graph(
     from .ros.spin import make_executor
 
     n_steps = int(round(config.run.duration / config.run.control_period))
-    params = {**overrides, "pacing": pacing, "extra_subscribers": 1}
+    params = {"use_sim_time": True, **overrides, "pacing": pacing, "extra_subscribers": 1}
     with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
         base = out if out is not None else Path(tmp)
         log_dir = base / "logs"

@@ -30,6 +30,9 @@ def test_scenario_values_have_the_declared_types(case):
     types = {f"{part}.{row['name']}": type(row["default"]) for part, t in PART_TYPES.items() for row in describe(t)}
     types.update({row["name"]: type(row["default"]) for row in describe(RunParams)})
     for name, value in flat.items():
+        if name == "use_sim_time":
+            assert value is True
+            continue
         assert name in types, f"{case}: unknown parameter {name}"
         if types[name] is float:
             assert isinstance(value, float), f"{case}: {name} = {value!r} must be written as a float"

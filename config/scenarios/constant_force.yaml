@@ -1,6 +1,7 @@
 # Paper section 4.1: constant 1000 N, x_e = 0.1 m, K_1 = 1e5 N/m; approach from rest at x = 0.
 /**:
   ros__parameters:
+    use_sim_time: true  # every node follows /clock from bench_simulator
     scenario: constant_force
     duration: 10.0
     control_period: 2.0e-4

@@ -1,6 +1,7 @@
 # Paper section 4.4, eq. (41) with E15: F_r = 500 sin(2 pi t) + 1000 N; statistics for t >= 5 s.
 /**:
   ros__parameters:
+    use_sim_time: true  # every node follows /clock from bench_simulator
     scenario: sine
     duration: 10.0
     control_period: 2.0e-4

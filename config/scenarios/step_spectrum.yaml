@@ -1,6 +1,7 @@
 # Paper section 4.3 (Figure 10 is missing): 500 N, 1000 N at 2.5 s, 1500 N at 5 s, 1000 N at 7.5 s.
 /**:
   ros__parameters:
+    use_sim_time: true  # every node follows /clock from bench_simulator
     scenario: step_spectrum
     duration: 10.0
     control_period: 2.0e-4

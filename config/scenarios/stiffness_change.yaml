@@ -1,6 +1,7 @@
 # Paper section 4.2: 200 N; K_1 jumps from 1e5 to 1.5e5 N/m at 5 s.
 /**:
   ros__parameters:
+    use_sim_time: true  # every node follows /clock from bench_simulator
     scenario: stiffness_change
     duration: 10.0
     control_period: 2.0e-4

@@ -86,9 +86,10 @@ def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:
                  ("host", man.get("host"))):
         lines.append(f"| {k} | {v} |")
     loss = s["loss"]
-    if loss["samples_lost"]:
-        lines += ["", f"**{loss['samples_lost']} of {loss['samples_seen']} samples were lost** "
-                  f"(recovered bag): metrics cover the first {loss['samples_complete']}."]
+    if loss["samples_lost"] or s["duration_s"] < s["planned_duration_s"] - 1e-9:
+        lines += ["", f"**The bag covers {s['duration_s']:.3f} s of the planned {s['planned_duration_s']:g} s** "
+                  f"({loss['samples_complete']} complete samples, {loss['samples_lost']} incomplete, e.g. a recovered "
+                  "bag): the metrics cover that part."]
     lines += ["", "## Headline metrics", "",
               grid(["metric", "value", "unit"], [[k, fmt(v), UNITS.get(k, "")] for k, v in s["headline"].items()], True),
               "", "## Load events", "",

@@ -40,7 +40,8 @@ def build(msgtype: str, sec: int, nanosec: int, values: Sequence[float], names: 
         return t[msgtype](header=h, name=list(names), position=np.array(values, dtype=np.float64), velocity=empty, effort=empty)
     if msgtype == "geometry_msgs/msg/WrenchStamped":
         v3 = t["geometry_msgs/msg/Vector3"]
-        return t[msgtype](header=h, wrench=t["geometry_msgs/msg/Wrench"](force=v3(x=values[0], y=0.0, z=0.0), torque=v3(x=0.0, y=0.0, z=0.0)))
+        wrench = t["geometry_msgs/msg/Wrench"](force=v3(x=values[0], y=0.0, z=0.0), torque=v3(x=0.0, y=0.0, z=0.0))
+        return t[msgtype](header=h, wrench=wrench)
     if msgtype == "sensor_msgs/msg/FluidPressure":
         return t[msgtype](header=h, fluid_pressure=values[0], variance=0.0)
     if msgtype == "rosgraph_msgs/msg/Clock":

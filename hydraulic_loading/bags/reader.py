@@ -89,6 +89,9 @@ def bag_series(bag: BagContents, period: float) -> tuple[dict[str, np.ndarray], 
     missing = [t for t in SERIES_TOPICS if not bag.raw.get(t)]
     if missing:
         raise BagError(f"bag '{bag.path}' lacks the contract topics {', '.join(missing)}; was it recorded from the rig graph?")
+    for t in SERIES_TOPICS:
+        if bag.types[t] != topic(t).type:
+            raise BagError(f"bag '{bag.path}': {t} has type {bag.types[t]}, the contract says {topic(t).type}")
     cols = {}
     index_sets = []
     for t in SERIES_TOPICS:

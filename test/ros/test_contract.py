@@ -48,7 +48,7 @@ def test_contract_is_complete_and_consistent():
     assert len(names) == len(set(names))
     for t in topics():
         assert t.qos in doc["qos"], t.name
-        assert t.publisher in NODE_CLASSES, t.name
+        assert t.publisher in (*NODE_CLASSES, "bag_recorder"), t.name
         assert set(t.subscribers) <= set(NODE_CLASSES), t.name
         assert t.name.startswith("/rig/") or t.name in ("/clock", "/diagnostics")
         assert any("header" in f or f == "clock" or f == "status" for f in t.fields), t.name

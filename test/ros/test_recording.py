@@ -1,0 +1,171 @@
+"""Recording: loss-free counts, two readers agree, manifest, parameter events, SIGKILL + recover."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from hydraulic_loading.bags.reader import bag_series, open_bag
+from hydraulic_loading.contract import SERIES_TOPICS
+from hydraulic_loading.graph_run import run_on_graph
+from hydraulic_loading.scenarios import load_scenario
+
+from .helpers import env_for
+
+OVER = {"duration": 0.4, "outer.damping_mode": "variable"}
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    """One recorded lockstep run."""
+    out = tmp_path_factory.mktemp("rec")
+    config, path = load_scenario("constant_force", OVER)
+    res = run_on_graph(config, path, OVER, "lockstep", False, out, record=True)
+    return res, Path(res.extra["bag"]), {}
+
+
+@pytest.fixture(scope="module")
+def recorded_with_change(tmp_path_factory):
+    """A recorded lockstep run with a live parameter change in the middle."""
+    out = tmp_path_factory.mktemp("rec_change")
+    over = {**OVER, "duration": 1.0}
+    config, path = load_scenario("constant_force", over)
+    done: dict[str, subprocess.CompletedProcess] = {}
+
+    def tuner(domain: int) -> None:
+        def work() -> None:
+            time.sleep(1.5)
+            done["set"] = subprocess.run(
+                [sys.executable, "-m", "hydraulic_loading", "param", "set", "impedance_controller",
+                 "outer.damping_range", "150000.0"], env=env_for(domain), capture_output=True, text=True, timeout=60)
+        threading.Thread(target=work, daemon=True).start()
+
+    res = run_on_graph(config, path, over, "lockstep", False, out, on_start=tuner, record=True)
+    return res, Path(res.extra["bag"]), done
+
+
+def test_every_published_message_is_recorded(recorded):
+    _, bag, _ = recorded
+    contents = open_bag(bag)
+    n = round(OVER["duration"] / 2e-4)
+    diag = {}
+    for msg in contents.decoded("/diagnostics"):
+        for st in msg.status:
+            diag = {kv.key: kv.value for kv in st.values}
+    resends = int(diag["resends"])
+    for t in SERIES_TOPICS:
+        published = n + resends if t in ("/rig/joint_states", "/rig/load_cell", "/rig/pressure_a", "/rig/pressure_b",
+                                          "/rig/ground_truth") else n
+        assert len(contents.raw[t]) == published, t
+    assert len(contents.raw["/clock"]) == n + resends
+    assert (bag / "metadata.yaml").is_file()
+
+
+def test_rosbags_and_mcap_ros2_read_the_same_values(recorded):
+    from mcap_ros2.reader import read_ros2_messages
+
+    _, bag, _ = recorded
+    contents = open_bag(bag)
+    via_rosbags = [m.wrench.force.x for m in contents.decoded("/rig/load_cell")]
+    mcap_file = next(bag.glob("*.mcap"))
+    via_mcap = [m.ros_msg.wrench.force.x for m in read_ros2_messages(str(mcap_file), topics=["/rig/load_cell"])]
+    assert len(via_rosbags) > 100 and via_rosbags == via_mcap
+    est_rosbags = [list(m.position) for m in contents.decoded("/rig/state_estimate")]
+    est_mcap = [list(m.ros_msg.position) for m in read_ros2_messages(str(mcap_file), topics=["/rig/state_estimate"])]
+    assert est_rosbags == est_mcap
+
+
+def test_manifest_is_complete(recorded):
+    _, bag, _ = recorded
+    m = open_bag(bag).manifest
+    for key in ("scenario", "source", "pacing", "seed", "version", "git_revision", "host", "parameters"):
+        assert key in m, key
+    assert m["scenario"] == "constant_force" and m["pacing"] == "lockstep" and m["source"] == "node_graph"
+    assert set(m["parameters"]) == {"bench_simulator", "impedance_controller", "rbf_observer", "position_controller"}
+    assert m["parameters"]["impedance_controller"]["outer.damping_mode"] == "variable"
+    assert m["parameters"]["position_controller"]["inner.k_3"] == 1500.0
+    assert m["nodes_not_answering"] == []
+
+
+def test_parameter_change_is_recorded_with_its_time(recorded_with_change):
+    from hydraulic_loading.analysis.analyze import analyze_bag
+
+    _, bag, done = recorded_with_change
+    assert done["set"].returncode == 0, done["set"].stderr
+    changes = analyze_bag(bag)["summary"]["parameter_changes"]
+    hit = [c for c in changes if c["name"] == "outer.damping_range"]
+    assert hit and hit[0]["value"] == 150000.0 and hit[0]["node"].endswith("impedance_controller")
+    assert 0.0 < hit[0]["time_s"] <= 1.0  # a sim-time stamp inside the run
+
+
+def test_sigkill_then_recover(tmp_path, domain):
+    """Kill the recorder mid-run: `bag recover` gives a bag with everything up to <= 0.5 s before the kill."""
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+
+    from hydraulic_loading.launch import ros_env, start_graph
+
+    config, path = load_scenario("constant_force", {"duration": 20.0})
+    bag = tmp_path / "bag"
+    params = {"duration": 20.0, "extra_subscribers": 1, "recorder_window": 2000}
+    rec = ("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder", "--ros-args", "-p", f"bag_path:={bag}"])
+    graph = start_graph(path, params, ros_env(domain), tmp_path, True, [rec])
+    rclpy.init(args=[])
+    node = rclpy.create_node("clock_watch")
+    seen: list[tuple[float, int]] = []
+    node.create_subscription(Clock, "/clock", lambda m: seen.append((time.monotonic(), m.clock.sec * 10**9 + m.clock.nanosec)), 10)
+    try:
+        deadline = time.monotonic() + 60
+        while (not seen or seen[-1][1] < 1.5e9) and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        assert seen and seen[-1][1] >= 1.5e9, "the run did not get going"
+        recorder = next(c for c in graph.children if c.name == "bag_recorder")
+        t_kill = time.monotonic()
+        recorder.proc.send_signal(signal.SIGKILL)
+        recorder.proc.wait(10)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        graph.stop()
+    assert recorder.proc.returncode == -signal.SIGKILL
+    assert not (bag / "metadata.yaml").exists()
+    # sim time that was current 0.5 s (wall) before the kill
+    before = [ns for wall, ns in seen if wall <= t_kill - 0.5]
+    required_ns = before[-1] if before else 0
+    proc = subprocess.run([sys.executable, "-m", "hydraulic_loading", "bag", "recover", str(bag), "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    info = json.loads(proc.stdout)
+    assert info["truncated"] is True
+    contents = open_bag(bag)
+    series, _ = bag_series(contents, config.run.control_period)
+    assert series["time"][-1] * 1e9 >= required_ns - 1
+    # and analyze works on the part that survived and says so
+    out = subprocess.run([sys.executable, "-m", "hydraulic_loading", "analyze", str(bag), "--out", str(tmp_path / "rep")],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "of the planned 20 s" in out.stdout
+
+
+def test_offline_and_graph_bags_give_the_same_metrics(recorded, tmp_path):
+    from hydraulic_loading.analysis.analyze import analyze_bag
+    from hydraulic_loading.bags.offline_bag import write_run
+    from hydraulic_loading.offline import simulate
+
+    _, graph_bag, _ = recorded
+    config, _ = load_scenario("constant_force", OVER)
+    off_bag = write_run(simulate(config), tmp_path / "offline")
+    a, b = analyze_bag(off_bag)["summary"], analyze_bag(graph_bag)["summary"]
+    for key, value in a["headline"].items():
+        other = b["headline"][key]
+        if value is None:
+            assert other is None, key
+        else:
+            assert other == pytest.approx(value, abs=1e-6, rel=1e-6), key
