@@ -22,7 +22,7 @@ from .graph_run import run_on_graph
 from .launch import GraphError
 from .scenarios import ScenarioError, load_scenario
 
-DAMPING_CHOICES = ("fixed", "variable")
+DAMPING_CHOICES = ("fixed", "variable", "scheduled")
 CORE_INPUT_ERRORS = (EstimatorInputError, ControllerInputError, ObserverInputError, OuterInputError, PlantInputError)
 
 
@@ -309,12 +309,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
     out = Path(args.out) if args.out else Path("out") / _time.strftime("demo-%Y%m%d-%H%M%S")
     out = _prepare_out(str(out))
-    print("== 1/3 the paper's four cases, offline, both damping laws ==")
+    print("== 1/4 the paper's four cases, offline: the paper's two damping laws and ours (scheduled) ==")
     paper_args = argparse.Namespace(json=False, out=str(out / "paper"), set=None, ros=False)
     cmd_paper(paper_args)
     bags = []
     for i, law in enumerate(DAMPING_CHOICES, start=2):
-        print(f"== {i}/3 constant_force ({args.duration:g} s) on the four-node graph, {law} damping, recorded ==")
+        print(f"== {i}/4 constant_force ({args.duration:g} s) on the four-node graph, {law} damping, recorded ==")
         over = {"outer.damping_mode": law, "duration": args.duration}
         config, path = load_scenario("constant_force", over)
         run_dir = out / f"graph_{law}"
@@ -329,12 +329,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
         print(f"   {res.extra['steps_per_second']:.0f} steps/s; overshoot {h['overshoot_pct']:.2f} %, "
               f"settling {h['settling_time_s']} s; report: {report}")
     cmp = compare_bags(bags)
-    cmp_report = write_comparison(cmp, out / "compare_fixed_variable")
-    print("== fixed vs variable damping on the graph ==")
+    cmp_report = write_comparison(cmp, out / "compare_damping_laws")
+    print("== fixed vs variable vs scheduled on the graph ==")
     print(compare_markdown(cmp))
     print(f"\nreports:\n  paper comparison: {out / 'paper' / 'report.md'}\n  graph runs: "
-          f"{out / 'graph_fixed' / 'report' / 'report.md'}, {out / 'graph_variable' / 'report' / 'report.md'}\n"
-          f"  fixed vs variable: {cmp_report}")
+          f"{out / 'graph_fixed' / 'report' / 'report.md'}, {out / 'graph_variable' / 'report' / 'report.md'}, "
+          f"{out / 'graph_scheduled' / 'report' / 'report.md'}\n  fixed vs variable vs scheduled: {cmp_report}")
     return 0
 
 

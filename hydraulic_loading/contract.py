@@ -25,12 +25,14 @@ IMPEDANCE_NAMES = (
 ESTIMATE_NAMES = ("position", "velocity", "acceleration")
 VALVE_NAMES = ("voltage", "flow_input", "saturated", "position_command", "velocity_command")
 RECORDER_NAMES = ("last_sample",)
+COMMAND_NAMES = ("position", "velocity", "acceleration", "jerk")
 NAMED_VALUES = {
     "/rig/ground_truth": GROUND_TRUTH_NAMES,
     "/rig/impedance_state": IMPEDANCE_NAMES,
     "/rig/state_estimate": ESTIMATE_NAMES,
     "/rig/valve_command": VALVE_NAMES,
     "/rig/recorder_status": RECORDER_NAMES,
+    "/rig/position_command": COMMAND_NAMES,
 }
 
 
@@ -148,6 +150,7 @@ class SeriesAssembler:
         imp = named_values(m["/rig/impedance_state"], IMPEDANCE_NAMES)
         est = named_values(m["/rig/state_estimate"], ESTIMATE_NAMES)
         valve = named_values(m["/rig/valve_command"], VALVE_NAMES)
+        cmd = named_values(m["/rig/position_command"], COMMAND_NAMES)
         row = {
             "time": k * self.period,
             "force_reference": m["/rig/force_reference"].wrench.force.x,
@@ -157,7 +160,8 @@ class SeriesAssembler:
             "pressure_b": m["/rig/pressure_b"].fluid_pressure,
             "position": gt[0], "velocity": gt[1], "acceleration": gt[2], "load_pressure": gt[3],
             "stiffness_true": gt[5], "contact_position_true": gt[6],
-            "raw_position_command": m["/rig/position_command"].position[0],
+            "raw_position_command": cmd[0], "feedforward_velocity": cmd[1],
+            "feedforward_acceleration": cmd[2], "feedforward_jerk": cmd[3],
             "reference_position": imp[5], "force_error": imp[3], "force_error_rate": imp[4], "damping": imp[2],
             "stiffness_estimate": imp[0], "contact_position_estimate": imp[1], "in_contact": imp[6],
             "position_estimate": est[0], "velocity_estimate": est[1], "acceleration_estimate": est[2],

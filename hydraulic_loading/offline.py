@@ -22,6 +22,7 @@ SERIES_FIELDS: tuple[str, ...] = (
     "stiffness_estimate", "contact_position_estimate", "in_contact",
     "position_estimate", "velocity_estimate", "acceleration_estimate",
     "position_command", "velocity_command", "valve_voltage", "valve_saturated",
+    "feedforward_velocity", "feedforward_acceleration", "feedforward_jerk",
 )
 
 
@@ -35,6 +36,7 @@ def row(r: StepRecord) -> tuple[float, ...]:
         o.stiffness, o.contact_position, float(o.in_contact),
         e.position, e.velocity, e.acceleration,
         v.position_command, v.velocity_command, v.voltage, float(v.saturated),
+        o.feedforward[0], o.feedforward[1], o.feedforward[2],
     )
 
 

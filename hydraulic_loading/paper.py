@@ -126,6 +126,7 @@ def compare_case(case: str, ours: dict[str, dict[str, Any]], plant: PlantParams)
         for law, metrics in ours.items():
             row[f"ours_{law}"] = metrics["headline"].get(metric)
         row["ours_change_pct"] = relative_change(row.get("ours_fixed"), row.get("ours_variable"))
+        row["ours_scheduled_change_pct"] = relative_change(row.get("ours_fixed"), row.get("ours_scheduled"))
         rows.append(row)
     return rows
 

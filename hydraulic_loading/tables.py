@@ -83,9 +83,13 @@ def paper_table(comparison: dict[str, list[dict[str, Any]]], laws: list[str], ma
                      fmt(r["paper_change_pct"], 3)]
             cells += [fmt(r.get(f"ours_{law}")) for law in laws]
             cells.append(fmt(r["ours_change_pct"], 3))
+            if "scheduled" in laws:
+                cells.append(fmt(r["ours_scheduled_change_pct"], 3))
             rows.append(cells)
         header = ["metric", "paper fixed", "paper variable", "paper chg %"]
-        header += [f"ours {law}" for law in laws] + ["ours chg % (var vs fixed)"]
+        header += [f"ours {law}" for law in laws] + ["var vs fixed %"]
+        if "scheduled" in laws:
+            header.append("scheduled vs fixed %")
         out.append(("### " if markdown else "== ") + CASE_TITLES[case])
         out.append(grid(header, rows, markdown))
         if notes:

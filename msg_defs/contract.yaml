@@ -59,7 +59,9 @@ topics:
     publisher: impedance_controller
     subscribers: [position_controller]
     qos: control
-    fields: {header.stamp: "t_k", name: "[piston]", position: "[x_c raw = x_r + e] (m)"}
+    fields:
+      header.stamp: "t_k"
+      named values: "position r = x_r + e raw command (m), velocity r1 (m/s), acceleration r2 (m/s^2), jerk r3 (m/s^3): derivative feed-forward for the command filter (0 under the paper's laws)"
   - name: /rig/impedance_state
     type: sensor_msgs/msg/JointState
     publisher: impedance_controller

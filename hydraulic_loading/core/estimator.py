@@ -67,3 +67,76 @@ class EnvironmentEstimator:
             self.stiffness = k_new
             self.contact_position = c_new / k_new
         return EnvironmentEstimate(self.stiffness, self.contact_position, in_contact, f_tilde)
+
+
+class RLSEstimator:
+    """Recursive least squares on F_1 = K_m (x_p - x_ref) + b, with x_e = x_ref - b / K_m (beyond the paper).
+
+    Centring the regressor at x_ref = x_e_hat(0) keeps the information matrix well conditioned (the
+    paper's [x_p, -1] is nearly collinear, E13). Exponential forgetting with memory ``rls_memory``
+    tracks slow changes; forgetting pauses while the covariance is at its prior (no excitation), so
+    a static load does not wind it up. A prediction error above ``rls_reset_force`` (a sudden
+    stiffness change, a fracture) resets the covariance, so the next motion re-identifies K_m.
+    It reports its own confidence: the standard deviations of K_m_hat and x_e_hat implied by the
+    covariance and the residual noise (small only once the load has moved the piston).
+    Runs only in contact, like (34).
+    """
+
+    def __init__(self, params: EstimatorParams) -> None:
+        self.params = params
+        self.x_ref = params.initial_contact_position
+        self.stiffness = params.initial_stiffness
+        self.contact_position = params.initial_contact_position
+        self.b = 0.0  # F at x_ref
+        self._p0 = (params.rls_stiffness_prior**2, params.rls_force_prior**2)
+        self.p = [self._p0[0], 0.0, 0.0, self._p0[1]]
+        self.noise_var = params.rls_noise_floor**2
+        self.resets = 0
+
+    def set_params(self, params: EstimatorParams) -> None:
+        self.params = params
+        self._p0 = (params.rls_stiffness_prior**2, params.rls_force_prior**2)
+
+    def confidence(self) -> tuple[float, float]:
+        """(std of K_m_hat in N/m, std of x_e_hat in m) from the covariance and the residual noise."""
+        s2 = self.noise_var
+        sk = math.sqrt(max(self.p[0], 0.0) * s2)
+        sb = math.sqrt(max(self.p[3], 0.0) * s2)
+        k = max(self.stiffness, 1e-9)
+        return sk, math.hypot(sb / k, self.b * sk / (k * k))
+
+    def step(self, dt: float, position: float, force: float) -> EnvironmentEstimate:
+        if not (math.isfinite(position) and math.isfinite(force)):
+            raise EstimatorInputError(f"non-finite estimator input: x_p={position!r}, F_1={force!r}")
+        p = self.params
+        phi0 = position - self.x_ref
+        f_hat = self.stiffness * phi0 + self.b
+        err = force - f_hat
+        in_contact = force > p.contact_force_threshold
+        if in_contact:
+            if abs(err) > p.rls_reset_force:
+                self.p = [self._p0[0], 0.0, 0.0, self._p0[1]]
+                self.resets += 1
+            p00, p01, p10, p11 = self.p
+            pp0 = p00 * phi0 + p01  # P phi, phi = (phi0, 1)
+            pp1 = p10 * phi0 + p11
+            at_prior = p00 >= self._p0[0] * 0.999 or p11 >= self._p0[1] * 0.999
+            lam = 1.0 if at_prior else max(0.0, 1.0 - dt / p.rls_memory)
+            den = lam + phi0 * pp0 + pp1
+            g0, g1 = pp0 / den, pp1 / den
+            k_new = self.stiffness + g0 * err
+            self.b += g1 * err
+            self.p = [(p00 - g0 * pp0) / lam, (p01 - g0 * pp1) / lam, (p10 - g1 * pp0) / lam, (p11 - g1 * pp1) / lam]
+            self.stiffness = min(max(k_new, p.stiffness_min), p.stiffness_max)
+            self.contact_position = self.x_ref - self.b / self.stiffness
+            post = force - (self.stiffness * phi0 + self.b)
+            self.noise_var += (max(post * post, p.rls_noise_floor**2) - self.noise_var) * min(1.0, dt / p.rls_memory)
+        return EnvironmentEstimate(self.stiffness, self.contact_position, in_contact, err)
+
+
+def make_estimator(params: EstimatorParams, damping_mode: str) -> EnvironmentEstimator | RLSEstimator:
+    """The estimator ``params.method`` selects; 'auto': eq. (34) for the paper's laws, RLS otherwise."""
+    method = params.method
+    if method == "auto":
+        method = "gradient" if damping_mode in ("fixed", "variable") else "rls"
+    return RLSEstimator(params) if method == "rls" else EnvironmentEstimator(params)

@@ -69,9 +69,11 @@ class BacksteppingController:
             self.filter.set_bandwidth(params.command_filter_bandwidth)
 
     def step(
-        self, dt: float, position: float, estimate: StateEstimate, raw_command: float, load_pressure: float
+        self, dt: float, position: float, estimate: StateEstimate, raw_command: float, load_pressure: float,
+        feedforward: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> ValveCommand:
-        """One control step: shape the command, compute the valve voltage, adapt."""
+        """One control step: shape the command (with the outer loop's derivative feed-forward of r,
+        if it has one), compute the valve voltage, adapt."""
         x2, x3 = estimate.velocity, estimate.acceleration
         if not (
             math.isfinite(position) and math.isfinite(x2) and math.isfinite(x3)
@@ -85,7 +87,7 @@ class BacksteppingController:
         if self._first:  # the shaped command starts where the piston is, at rest
             self.filter.state = [position, 0.0, 0.0, 0.0]
             self._first = False
-        xc, xc1, xc2, xc3 = self.filter.step(dt, raw_command)
+        xc, xc1, xc2, xc3 = self.filter.step(dt, raw_command, *feedforward)
         k1, k2, k3 = p.k_1, p.k_2, p.k_3
         z1 = position - xc
         a1 = xc1 - k1 * z1

@@ -79,7 +79,7 @@ class RigLoop:
         out = self.outer.step(dt, t, y.position, y.force)
         est = self.observer.step(dt, y.position)
         p_l = y.pressure_a - y.pressure_b
-        valve = self.inner.step(dt, y.position, est, out.position_command, p_l)
+        valve = self.inner.step(dt, y.position, est, out.position_command, p_l, out.feedforward)
         self.observer.applied(valve.voltage, p_l)
         self.plant.step(dt, valve.voltage)
         self.k += 1

@@ -10,6 +10,17 @@ any B_d at any period (B_h/m_d = 4000 1/s would make explicit Euler unstable abo
 position command x_r + e goes to the inner loop's command filter. F_E' is a first-order filtered
 difference of F_E (time constant ``error_rate_time_constant``). A change of B_d changes only e'',
 so switching damping laws or values live does not step the command.
+
+``scheduled`` (ours, beyond the paper; README "Beating the paper"): the impedance is scheduled
+from the estimated stiffness for a chosen damping ratio, m_d = K_m_hat / w_i^2,
+B_d = 2 zeta K_m_hat / w_i, and it acts on the force error the environment model does not explain,
+F1_hat(x_p) - F_1 - K_m_hat e (in contact only): whatever the estimate, the steady state has
+F_1 = F_r, and a force error that only reflects the position loop catching up (the approach, a
+step) is not integrated, so nothing winds up. The error dynamics s^2 + 2 zeta w_i s + w_i^2 are the
+same on every specimen. The command moves no faster than ``approach_speed`` and brakes at
+``approach_deceleration`` near its target (a trapezoidal profile whose corners the command filter
+rounds, so the first contact does not overshoot); and when the load programme is known, x_r's
+derivatives F_r^(i) / K_m_hat and e's own are fed forward to the command filter.
 """
 
 from __future__ import annotations
@@ -17,7 +28,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .estimator import EnvironmentEstimator
+from .estimator import make_estimator
 from .params import EstimatorParams, OuterParams
 from .spectra import LoadSpectrum
 
@@ -39,6 +50,7 @@ class OuterOutput:
     stiffness: float  # K_m_hat, N/m
     contact_position: float  # x_e_hat, m
     in_contact: bool
+    feedforward: tuple[float, float, float] = (0.0, 0.0, 0.0)  # r1, r2, r3: derivatives fed to the command filter
 
 
 def variable_damping(p: OuterParams, force_error: float, force_error_rate: float) -> float:
@@ -53,16 +65,31 @@ class ImpedanceController:
 
     def __init__(self, params: OuterParams, estimator: EstimatorParams, spectrum: LoadSpectrum) -> None:
         self.params = params
-        self.estimator = EnvironmentEstimator(estimator)
+        self.estimator = make_estimator(estimator, params.damping_mode)
         self.spectrum = spectrum
         self.e = 0.0
         self.e_dot = 0.0
         self._prev_error: float | None = None
         self.error_rate = 0.0
+        self._command: float | None = None  # scheduled: the speed-limited raw command
+        self.i_pos = 0.0  # scheduled: integral correction of the command, m
 
     def set_params(self, params: OuterParams) -> None:
-        """New impedance / damping parameters, applied from the next step (state kept: no bump)."""
+        """New impedance / damping parameters, applied from the next step (state kept: no bump).
+        A switch between the paper's laws and ``scheduled`` also switches an 'auto' estimator,
+        which starts from the current estimates."""
+        old = self.params
         self.params = params
+        est_params = self.estimator.params
+        if est_params.method == "auto" and (old.damping_mode == "scheduled") != (params.damping_mode == "scheduled"):
+            from dataclasses import replace
+
+            start = replace(est_params, initial_stiffness=self.estimator.stiffness,
+                            initial_contact_position=self.estimator.contact_position)
+            self.estimator = make_estimator(start, params.damping_mode)
+            self.estimator.params = est_params
+        if params.damping_mode == "scheduled" and old.damping_mode != "scheduled":
+            self._command = None
 
     def damping(self, force_error: float, force_error_rate: float) -> float:
         """B_d by the selected law."""
@@ -75,6 +102,8 @@ class ImpedanceController:
         if not (math.isfinite(position) and math.isfinite(force)):
             raise OuterInputError(f"non-finite outer-loop input: x_p={position!r}, F_1={force!r}")
         p = self.params
+        if p.damping_mode == "scheduled":
+            return self._step_scheduled(dt, t, position, force)
         f_r = self.spectrum.value(t)
         est = self.estimator.step(dt, position, force)
         x_r = f_r / est.stiffness + est.contact_position
@@ -91,4 +120,58 @@ class ImpedanceController:
         self.e += dt * self.e_dot
         return OuterOutput(
             x_r + self.e, x_r, f_r, f_e, self.error_rate, b_d, est.stiffness, est.contact_position, est.in_contact
+        )
+
+    def _step_scheduled(self, dt: float, t: float, position: float, force: float) -> OuterOutput:
+        p = self.params
+        if p.reference_feedforward:
+            f_r, f1, f2, f3 = self.spectrum.derivatives(t)
+        else:
+            f_r, f1, f2, f3 = self.spectrum.value(t), 0.0, 0.0, 0.0
+        est = self.estimator.step(dt, position, force)
+        k = est.stiffness
+        x_r = f_r / k + est.contact_position
+        f_e = f_r - force
+        if self._prev_error is None:
+            self._prev_error = f_e
+        self.error_rate += ((f_e - self._prev_error) / dt - self.error_rate) * (dt / (p.error_rate_time_constant + dt))
+        self._prev_error = f_e
+        w, zeta = p.scheduled_bandwidth, p.scheduled_damping_ratio
+        m_d, b_d = k / (w * w), 2.0 * zeta * k / w
+        if self._command is None:
+            self._command = position
+        if est.in_contact and abs(f_e) < p.integral_band:
+            # slow integral of F_E (conditional: only once the force is near its reference) removes
+            # what the model error term cannot see: the position loop's own steady error
+            self.i_pos += dt * p.integral_bandwidth * f_e / k
+        target = x_r + self.e + self.i_pos
+        smooth = f1 / k + self.e_dot  # velocity of the target's smooth part (fed forward)
+        pred = self._command + smooth * dt
+        delta = target - pred
+        # approach-speed shaping: trapezoidal profile, at most approach_speed, braking at approach_deceleration
+        v_lim = min(p.approach_speed - min(abs(smooth), p.approach_speed),
+                    math.sqrt(2.0 * p.approach_deceleration * abs(delta)))
+        limited = abs(delta) > v_lim * dt
+        e_ddot = 0.0
+        if est.in_contact:
+            # m_d e'' + B_d e' + K_m_hat e = F_E - K_m_hat (x_r - x_p) = F1_hat(x_p) - F_1: e answers the
+            # force error the model does not explain, not the position loop still catching up (no windup)
+            f_model = k * (position - est.contact_position) - force - k * self.e
+            self.e_dot = (self.e_dot + dt * f_model / m_d) / (1.0 + dt * b_d / m_d)
+            self.e += dt * self.e_dot
+            e_ddot = (f_model - b_d * self.e_dot) / m_d
+            target = x_r + self.e + self.i_pos
+            smooth = f1 / k + self.e_dot
+            pred = self._command + smooth * dt
+            delta = target - pred
+        if limited:
+            # the profile itself is not fed forward: the command filter rounds its corners, so the
+            # stop stays monotone (feeding its velocity forward was measured to triple the overshoot)
+            self._command = pred + (v_lim * dt if delta > 0 else -v_lim * dt)
+            ff = (smooth, 0.0, 0.0)
+        else:
+            self._command = target
+            ff = (smooth, f2 / k + e_ddot, f3 / k)
+        return OuterOutput(
+            self._command, x_r, f_r, f_e, self.error_rate, b_d, k, est.contact_position, est.in_contact, ff
         )

@@ -149,7 +149,7 @@ class InnerParams:
     supply_pressure: float = param(10e6, "P_s known to the controller", "Pa", 1e5, 1e8)
     valve_input_limit: float = param(10.0, "|u| limit of the valve command", "V", 0.1, 100.0)
     command_filter_bandwidth: float = param(
-        300.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
+        600.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
     )
 
 
@@ -164,13 +164,25 @@ class EstimatorParams:
     stiffness_min: float = param(1e2, "lower bound of K_m_hat", "N/m", 1e-3, 1e10)
     stiffness_max: float = param(1e8, "upper bound of K_m_hat", "N/m", 1e-3, 1e10)
     contact_force_threshold: float = param(1.0, "measured force above which the estimator runs", "N", 0.0, 1e4)
+    method: str = param(
+        "auto", "gradient: eq. (34); rls: recursive least squares; auto: (34) for fixed/variable, rls for scheduled",
+        choices=("auto", "gradient", "rls"),
+    )
+    rls_memory: float = param(0.5, "RLS forgetting time constant", "s", 1e-3, 1e6)
+    rls_reset_force: float = param(5.0, "RLS: a prediction error above this resets the covariance", "N", 1e-3, 1e6)
+    rls_stiffness_prior: float = param(1e5, "RLS: prior standard deviation of K_m (per unit force noise)", "N/m", 1.0, 1e12)
+    rls_force_prior: float = param(1e4, "RLS: prior standard deviation of the force at x_ref (per unit noise)", "N", 1e-3, 1e12)
+    rls_noise_floor: float = param(0.01, "RLS: floor of the force-noise estimate used for its confidence", "N", 1e-9, 1e3)
 
 
 @dataclass(frozen=True)
 class OuterParams:
     """Position-based impedance loop, eqs. (28)-(31), (38)-(39)."""
 
-    damping_mode: str = param("fixed", "damping law: fixed B_d, or variable (eqs. 38-39)", "", choices=("fixed", "variable"))
+    damping_mode: str = param(
+        "scheduled", "damping law: fixed B_d or variable (eqs. 38-39) as the paper; scheduled (ours, see README)", "",
+        choices=("fixed", "variable", "scheduled"),
+    )
     impedance_mass: float = param(50.0, "m_d, eq. (28)", "kg", 1e-3, 1e6)
     impedance_damping: float = param(5000.0, "B_d for the fixed law, eq. (28)", "N s/m", 0.0, 1e8)
     impedance_stiffness: float = param(1000.0, "K_d, eq. (28)", "N/m", 0.0, 1e8)
@@ -179,6 +191,25 @@ class OuterParams:
     damping_sigma: float = param(100.0, "sigma, eq. (38)", "N^2", 1e-6, 1e9)
     damping_rate_threshold: float = param(200.0, "D_max, eq. (39): switch on |dF_E/dt| (E14)", "N/s", 0.0, 1e9)
     error_rate_time_constant: float = param(1e-3, "time constant of the filtered derivative of F_E", "s", 0.0, 1.0)
+    scheduled_bandwidth: float = param(
+        150.0, "scheduled: impedance bandwidth w_i; m_d = K_m_hat / w_i^2, B_d = 2 zeta K_m_hat / w_i", "rad/s",
+        1.0, 1e4,
+    )
+    scheduled_damping_ratio: float = param(1.0, "scheduled: damping ratio zeta of the force-error dynamics", "", 0.05, 10.0)
+    approach_speed: float = param(
+        1.0, "scheduled: the position command moves no faster than this (valve top speed ~1.15 m/s)", "m/s", 1e-4, 10.0
+    )
+    approach_deceleration: float = param(
+        40.0, "scheduled: the command brakes at most this hard where it nears its target", "m/s^2", 1e-3, 1e5
+    )
+    integral_bandwidth: float = param(
+        30.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error)", "rad/s",
+        0.0, 1e4,
+    )
+    integral_band: float = param(2.0, "scheduled: the integral runs only while |F_E| is below this", "N", 0.0, 1e6)
+    reference_feedforward: bool = param(
+        True, "scheduled: feed the load programme's derivatives forward (false: a reference streamed live)"
+    )
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,11 @@ class LoadSpectrum:
     def cycles(self, t: float) -> float:
         return 0.0
 
+    def derivatives(self, t: float) -> tuple[float, float, float, float]:
+        """F_r and its first three time derivatives at t: what a rig that knows its programme can feed forward.
+        Steps have no derivative here (they are shaped by the command filter)."""
+        return self.value(t), 0.0, 0.0, 0.0
+
     def event_times(self, duration: float) -> list[float]:
         """Times of discontinuities (steps) up to ``duration``, for the metrics."""
         return []
@@ -62,6 +67,9 @@ class Ramp(LoadSpectrum):
     def value(self, t: float) -> float:
         return self.start + self.rate * min(t, self.end_time)
 
+    def derivatives(self, t: float) -> tuple[float, float, float, float]:
+        return self.value(t), (self.rate if t < self.end_time else 0.0), 0.0, 0.0
+
 
 @dataclass(frozen=True)
 class Sine(LoadSpectrum):
@@ -80,6 +88,14 @@ class Sine(LoadSpectrum):
     def cycles(self, t: float) -> float:
         n = math.floor(self.frequency * max(t, 0.0))
         return float(min(n, self.cycle_limit) if self.cycle_limit else n)
+
+    def derivatives(self, t: float) -> tuple[float, float, float, float]:
+        if self.cycle_limit and self.frequency * t >= self.cycle_limit:
+            return self.mean, 0.0, 0.0, 0.0
+        w = 2.0 * math.pi * self.frequency
+        sn, cs = math.sin(w * t), math.cos(w * t)
+        a = self.amplitude
+        return self.mean + a * sn, a * w * cs, -a * w * w * sn, -a * w**3 * cs
 
 
 @dataclass(frozen=True)
@@ -126,6 +142,21 @@ class BlockProgram(LoadSpectrum):
         if seg.kind == "sine":
             return seg.level + seg.amplitude * math.sin(2.0 * math.pi * seg.frequency * tau)
         return seg.level
+
+    def derivatives(self, t: float) -> tuple[float, float, float, float]:
+        i = bisect.bisect_right(self._starts, t) - 1
+        if i < 0 or t >= self.total_duration:
+            return self.value(t), 0.0, 0.0, 0.0
+        seg, start_level = self._items[i]
+        tau = t - self._starts[i]
+        if seg.kind == "ramp":
+            return self.value(t), (seg.level - start_level) / seg.duration, 0.0, 0.0
+        if seg.kind == "sine":
+            w = 2.0 * math.pi * seg.frequency
+            sn, cs = math.sin(w * tau), math.cos(w * tau)
+            a = seg.amplitude
+            return seg.level + a * sn, a * w * cs, -a * w * w * sn, -a * w**3 * cs
+        return seg.level, 0.0, 0.0, 0.0
 
     def cycles(self, t: float) -> float:
         if t >= self.total_duration:
@@ -188,6 +219,13 @@ class CsvPlayback(LoadSpectrum):
         i = bisect.bisect_right(ts, t) - 1
         a = (t - ts[i]) / (ts[i + 1] - ts[i])
         return self.forces[i] + a * (self.forces[i + 1] - self.forces[i])
+
+    def derivatives(self, t: float) -> tuple[float, float, float, float]:
+        ts = self.times
+        if t <= ts[0] or t >= ts[-1]:
+            return self.value(t), 0.0, 0.0, 0.0
+        i = bisect.bisect_right(ts, t) - 1
+        return self.value(t), (self.forces[i + 1] - self.forces[i]) / (ts[i + 1] - ts[i]), 0.0, 0.0
 
 
 def build_spectrum(p: SpectrumParams, base_dir: Path | None = None) -> LoadSpectrum:

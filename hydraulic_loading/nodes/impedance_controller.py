@@ -7,11 +7,11 @@ from typing import Any
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 
-from ..contract import IMPEDANCE_NAMES, sample_index, stamp_ns
+from ..contract import COMMAND_NAMES, IMPEDANCE_NAMES, sample_index, stamp_ns
 from ..core.outer import ImpedanceController
 from ..core.params import EstimatorParams, OuterParams, SpectrumParams
 from ..core.spectra import build_spectrum
-from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint
+from ..ros.messages import NamedValuesPublisher, StampedPublisher
 from ..ros.node import RigNode
 from ._main import run_nodes
 
@@ -27,7 +27,7 @@ class ImpedanceControllerNode(RigNode):
         self.next_k = 0
         self._pos: dict[int, float] = {}
         self._force: dict[int, float] = {}
-        self.p_cmd = StampedPublisher(self.pub(JointState, "/rig/position_command"), joint("piston", 0.0, 0))
+        self.p_cmd = NamedValuesPublisher(self.pub(JointState, "/rig/position_command"), COMMAND_NAMES)
         self.p_ref = StampedPublisher(self.pub(WrenchStamped, "/rig/force_reference"), WrenchStamped())
         self.p_state = NamedValuesPublisher(self.pub(JointState, "/rig/impedance_state"), IMPEDANCE_NAMES)
         self.sub(JointState, "/rig/joint_states", self.on_joint)
@@ -54,8 +54,7 @@ class ImpedanceControllerNode(RigNode):
         self.step_boundary(dt)
         out = self.core.step(dt, k * dt, position, force)
         ns = self.stamp_ns(k)
-        self.p_cmd.msg.position = [out.position_command]
-        self.p_cmd.publish_stamped(ns)
+        self.p_cmd.publish((out.position_command, *out.feedforward), ns)
         self.p_ref.msg.wrench.force.x = out.force_reference
         self.p_ref.publish_stamped(ns)
         self.p_state.publish((

@@ -6,7 +6,7 @@ from typing import Any
 
 from sensor_msgs.msg import FluidPressure, JointState
 
-from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
+from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
 from ..core.inner import BacksteppingController, ControllerInputError
 from ..core.observer import StateEstimate
 from ..core.params import InnerParams
@@ -29,7 +29,7 @@ class PositionControllerNode(RigNode):
         self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.put(m, "pa", m.fluid_pressure))
         self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.put(m, "pb", m.fluid_pressure))
         self.sub(JointState, "/rig/state_estimate", lambda m: self.put(m, "est", named_values(m, ESTIMATE_NAMES)))
-        self.sub(JointState, "/rig/position_command", lambda m: self.put(m, "cmd", m.position[0]))
+        self.sub(JointState, "/rig/position_command", lambda m: self.put(m, "cmd", named_values(m, COMMAND_NAMES)))
 
     def put(self, msg: Any, key: str, value: Any) -> None:
         k = sample_index(stamp_ns(msg), self.period)
@@ -48,7 +48,8 @@ class PositionControllerNode(RigNode):
         self.step_boundary(dt)
         est = StateEstimate(*s["est"])
         try:
-            out = self.core.step(dt, s["pos"], est, s["cmd"], s["pa"] - s["pb"])
+            cmd = s["cmd"]
+            out = self.core.step(dt, s["pos"], est, cmd[0], s["pa"] - s["pb"], cmd[1:])
             values = (out.voltage, out.flow_input, float(out.saturated), out.position_command, out.velocity_command)
         except ControllerInputError as exc:
             # defined safe action: valve null (never a NaN on the wire), counted and logged
