@@ -18,12 +18,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.analysis.analyze import analyze_bag  # noqa: E402
-from hydraulic_loading.bags.offline_bag import write_run  # noqa: E402
-from hydraulic_loading.bags.reader import open_bag  # noqa: E402
-from hydraulic_loading.graph_run import run_on_graph  # noqa: E402
-from hydraulic_loading.offline import simulate  # noqa: E402
-from hydraulic_loading.scenarios import load_scenario  # noqa: E402
+from hydraulic_loading.analysis.analyze import analyze_bag
+from hydraulic_loading.bags.offline_bag import write_run
+from hydraulic_loading.bags.reader import open_bag
+from hydraulic_loading.graph_run import run_on_graph
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.scenarios import load_scenario
 
 
 def main() -> int:

@@ -19,7 +19,8 @@ F_1 = F_r, and a force error that only reflects the position loop catching up (t
 step) is not integrated, so nothing winds up. The error dynamics s^2 + 2 zeta w_i s + w_i^2 are the
 same on every specimen. The command moves no faster than ``approach_speed`` and brakes at
 ``approach_deceleration`` near its target (a trapezoidal profile whose corners the command filter
-rounds, so the first contact does not overshoot); and when the load programme is known, x_r's
+rounds, so the first contact does not overshoot); a load asked for but no contact yet where the
+estimate expected it keeps the command approaching; and when the load programme is known, x_r's
 derivatives F_r^(i) / K_m_hat and e's own are fed forward to the command filter.
 """
 
@@ -145,6 +146,10 @@ class ImpedanceController:
             # what the model error term cannot see: the position loop's own steady error
             self.i_pos += dt * p.integral_bandwidth * f_e / k
         target = x_r + self.e + self.i_pos
+        if not est.in_contact and f_r > self.estimator.params.contact_force_threshold:
+            # no contact yet where the estimate put it: keep approaching (beyond the braking distance)
+            target = max(target, self._command + p.approach_speed**2 / (2.0 * p.approach_deceleration)
+                         + p.approach_speed * dt)
         smooth = f1 / k + self.e_dot  # velocity of the target's smooth part (fed forward)
         pred = self._command + smooth * dt
         delta = target - pred

@@ -203,7 +203,7 @@ class OuterParams:
         40.0, "scheduled: the command brakes at most this hard where it nears its target", "m/s^2", 1e-3, 1e5
     )
     integral_bandwidth: float = param(
-        30.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error)", "rad/s",
+        100.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error)", "rad/s",
         0.0, 1e4,
     )
     integral_band: float = param(2.0, "scheduled: the integral runs only while |F_E| is below this", "N", 0.0, 1e6)

@@ -53,3 +53,48 @@ def test_stiffness_stays_in_bounds():
     for _ in range(1000):
         est.step(2e-4, 0.2, 1e6)
     assert est.stiffness == 3e4
+
+
+def _rls():
+    from hydraulic_loading.core.estimator import RLSEstimator
+
+    return RLSEstimator(EstimatorParams(method="rls"))
+
+
+def test_rls_identifies_stiffness_and_contact_position():
+    est = _rls()
+    for k in range(200):  # 40 ms of a 1 Hz, 21.7 mm sine around 0.143 m
+        xp = X_E + 0.0433 + 0.0217 * math.sin(2 * math.pi * k * 2e-4)
+        est.step(2e-4, xp, K_M * (xp - X_E))
+    assert est.stiffness == pytest.approx(K_M, rel=1e-6)
+    assert est.contact_position == pytest.approx(X_E, abs=1e-8)
+
+
+def test_rls_confidence_reflects_excitation():
+    static, moving = _rls(), _rls()
+    for k in range(2000):
+        static.step(2e-4, 0.14, K_M * 0.04)
+        xp = 0.14 + 0.01 * math.sin(2 * math.pi * k * 2e-4)
+        moving.step(2e-4, xp, K_M * (xp - X_E))
+    assert moving.confidence()[0] < 0.01 * static.confidence()[0]  # K_m is only known once the load moved
+
+
+def test_rls_resets_and_relearns_after_a_stiffness_jump():
+    est = _rls()
+    for k in range(500):
+        xp = 0.14 + 0.005 * math.sin(2 * math.pi * 5 * k * 2e-4)
+        est.step(2e-4, xp, K_M * (xp - X_E))
+    new_k = 25000.0
+    for k in range(500, 1000):
+        xp = 0.14 + 0.005 * math.sin(2 * math.pi * 5 * k * 2e-4)
+        est.step(2e-4, xp, new_k * (xp - X_E))
+    assert est.resets >= 1
+    assert est.stiffness == pytest.approx(new_k, rel=1e-3)
+
+
+def test_auto_method_keeps_the_paper_law_with_the_paper_laws():
+    from hydraulic_loading.core.estimator import EnvironmentEstimator, RLSEstimator, make_estimator
+
+    assert isinstance(make_estimator(EstimatorParams(), "fixed"), EnvironmentEstimator)
+    assert isinstance(make_estimator(EstimatorParams(), "variable"), EnvironmentEstimator)
+    assert isinstance(make_estimator(EstimatorParams(), "scheduled"), RLSEstimator)
