@@ -92,8 +92,16 @@ def _paper_job(job: tuple[str, str, dict[str, Any]]) -> tuple[str, str, Any]:
     from .offline import simulate
 
     case, law, overrides = job
-    config, _ = load_scenario(case, {"outer.damping_mode": law, **overrides})
+    config, _ = load_scenario(case, {**paper_law_overrides(law), **overrides})
     return case, law, simulate(config)
+
+
+def paper_law_overrides(law: str) -> dict[str, Any]:
+    """The paper's laws run as published: no limit detector acts on them (trips only indicate)."""
+    over: dict[str, Any] = {"outer.damping_mode": law}
+    if law in ("fixed", "variable"):
+        over["safety.enforce"] = False
+    return over
 
 
 def run_paper_cases(
@@ -156,7 +164,7 @@ def run_paper_cases_on_graph(laws: list[str], overrides: dict[str, Any], out: Pa
     results: dict[str, dict[str, Any]] = {}
     total = len(CASES) * len(laws)
     for i, (case, law) in enumerate(((c, lw) for c in CASES for lw in laws), start=1):
-        over = {"outer.damping_mode": law, **overrides}
+        over = {**paper_law_overrides(law), **overrides}
         config, path = load_scenario(case, over)
         run_dir = out / f"{case}_{law}"
         run_dir.mkdir(parents=True)
@@ -298,6 +306,34 @@ def cmd_bag_recover(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reset(args: argparse.Namespace) -> int:
+    """Clear the latched safety action (the std_srvs/Trigger service of the outer loop)."""
+    import rclpy
+    from std_srvs.srv import Trigger
+
+    from .ros.param_tool import full_name
+
+    own = not rclpy.ok()
+    if own:
+        rclpy.init(args=[])
+    node = rclpy.create_node("reset_tool")
+    try:
+        client = node.create_client(Trigger, f"{full_name(args.node)}/reset")
+        if not client.wait_for_service(timeout_sec=args.timeout):
+            raise CliError(f"{full_name(args.node)}/reset did not answer within {args.timeout:g} s; "
+                           "is the rig running in this ROS_DOMAIN_ID?")
+        fut = client.call_async(Trigger.Request())
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=args.timeout)
+        if fut.result() is None:
+            raise CliError("no answer from the reset service")
+        print(fut.result().message)
+    finally:
+        node.destroy_node()
+        if own:
+            rclpy.try_shutdown()
+    return 0
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     """The main job: the paper comparison offline, then the constant-force case on the node graph with
     both damping laws, recorded, analysed and compared; prints where the reports are."""
@@ -315,7 +351,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     bags = []
     for i, law in enumerate(DAMPING_CHOICES, start=2):
         print(f"== {i}/4 constant_force ({args.duration:g} s) on the four-node graph, {law} damping, recorded ==")
-        over = {"outer.damping_mode": law, "duration": args.duration}
+        over = {**paper_law_overrides(law), "duration": args.duration}
         config, path = load_scenario("constant_force", over)
         run_dir = out / f"graph_{law}"
         run_dir.mkdir(parents=True)
@@ -390,6 +426,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--timeout", type=float, default=10.0)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_param)
+
+    p = sub.add_parser("reset", help="clear the latched safety action of a running rig")
+    p.add_argument("--node", default="impedance_controller")
+    p.add_argument("--timeout", type=float, default=10.0)
+    p.set_defaults(func=cmd_reset)
 
     p = sub.add_parser("paper", help="the paper's four cases under both damping laws, next to Tables 2-5")
     p.add_argument("--json", action="store_true")

@@ -25,7 +25,7 @@ IMPEDANCE_NAMES = (
 ESTIMATE_NAMES = ("position", "velocity", "acceleration")
 VALVE_NAMES = ("voltage", "flow_input", "saturated", "position_command", "velocity_command")
 RECORDER_NAMES = ("last_sample",)
-COMMAND_NAMES = ("position", "velocity", "acceleration", "jerk")
+COMMAND_NAMES = ("position", "velocity", "acceleration", "jerk", "valve_enable")
 NAMED_VALUES = {
     "/rig/ground_truth": GROUND_TRUTH_NAMES,
     "/rig/impedance_state": IMPEDANCE_NAMES,
@@ -150,7 +150,7 @@ class SeriesAssembler:
         imp = named_values(m["/rig/impedance_state"], IMPEDANCE_NAMES)
         est = named_values(m["/rig/state_estimate"], ESTIMATE_NAMES)
         valve = named_values(m["/rig/valve_command"], VALVE_NAMES)
-        cmd = named_values(m["/rig/position_command"], COMMAND_NAMES)
+        cmd = named_values(m["/rig/position_command"], COMMAND_NAMES[:4])
         row = {
             "time": k * self.period,
             "force_reference": m["/rig/force_reference"].wrench.force.x,

@@ -16,10 +16,10 @@ from .core.params import PART_TYPES, RunParams, describe
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 NODE_PARTS = {
-    "bench_simulator": ["plant"],
+    "bench_simulator": ["plant", "fault"],
     "rbf_observer": ["observer"],
     "position_controller": ["inner"],
-    "impedance_controller": ["outer", "estimator", "spectrum"],
+    "impedance_controller": ["outer", "estimator", "spectrum", "safety"],
 }
 
 

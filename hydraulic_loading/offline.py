@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
@@ -109,9 +109,15 @@ def simulate(
         append(row(step()))
         if progress is not None and k % every == 0:
             progress(k * config.run.control_period, config.run.duration)
+        if loop.stopped:
+            break  # a `stop` action ends the run
     wall = time.perf_counter() - t0
     series = to_series(rows)
     if not np.all(np.isfinite(series["force"])):
         bad = float(series["time"][np.flatnonzero(~np.isfinite(series["force"]))[0]])
         raise FloatingPointError(f"the run diverged at t = {bad:.4f} s")
-    return RunResult(config, series, run_metrics(config, series, spectrum), wall)
+    result = RunResult(config, series, run_metrics(config, series, spectrum), wall)
+    result.extra["trips"] = [asdict(tr) for tr in loop.safety.trips]
+    result.extra["safety_action"] = loop.safety.action
+    result.extra["invalid_samples"] = loop.safety.invalid_samples
+    return result

@@ -31,13 +31,13 @@ topics:
   - name: /rig/pressure_a
     type: sensor_msgs/msg/FluidPressure
     publisher: bench_simulator
-    subscribers: [rbf_observer, position_controller]
+    subscribers: [rbf_observer, position_controller, impedance_controller]
     qos: control
     fields: {header.stamp: "t_k", fluid_pressure: "P_A cap-side chamber (Pa)"}
   - name: /rig/pressure_b
     type: sensor_msgs/msg/FluidPressure
     publisher: bench_simulator
-    subscribers: [rbf_observer, position_controller]
+    subscribers: [rbf_observer, position_controller, impedance_controller]
     qos: control
     fields: {header.stamp: "t_k", fluid_pressure: "P_B rod-side chamber (Pa)"}
   - name: /rig/ground_truth
@@ -61,7 +61,7 @@ topics:
     qos: control
     fields:
       header.stamp: "t_k"
-      named values: "position r = x_r + e raw command (m), velocity r1 (m/s), acceleration r2 (m/s^2), jerk r3 (m/s^3): derivative feed-forward for the command filter (0 under the paper's laws)"
+      named values: "position r = x_r + e raw command (m), velocity r1 (m/s), acceleration r2 (m/s^2), jerk r3 (m/s^3): derivative feed-forward for the command filter (0 under the paper's laws); valve_enable (1, or 0 after a stop: valve null)"
   - name: /rig/impedance_state
     type: sensor_msgs/msg/JointState
     publisher: impedance_controller
@@ -73,7 +73,7 @@ topics:
   - name: /rig/state_estimate
     type: sensor_msgs/msg/JointState
     publisher: rbf_observer
-    subscribers: [position_controller]
+    subscribers: [position_controller, impedance_controller]
     qos: control
     fields:
       header.stamp: "t_k"
@@ -81,7 +81,7 @@ topics:
   - name: /rig/valve_command
     type: sensor_msgs/msg/JointState
     publisher: position_controller
-    subscribers: [bench_simulator, rbf_observer]
+    subscribers: [bench_simulator, rbf_observer, impedance_controller]
     qos: control
     fields:
       header.stamp: "t_k"
@@ -95,6 +95,15 @@ topics:
     fields:
       header.stamp: "t_k of the newest sample recorded"
       named values: "last_sample k (flow control: lockstep waits when the recorder falls behind)"
+  - name: /rig/safety_status
+    type: diagnostic_msgs/msg/DiagnosticStatus
+    publisher: impedance_controller
+    subscribers: [bench_simulator]
+    qos: latched
+    fields:
+      level: "OK / WARN (indicate) / ERROR (hold, unload, stop)"
+      message: "the latched action and the newest trip"
+      values: "action, trips, invalid_samples, and per trip: source, time (s), value, bound, action, cycles"
   - name: /diagnostics
     type: diagnostic_msgs/msg/DiagnosticArray
     publisher: bench_simulator

@@ -75,7 +75,7 @@ def test_estimator_follows_a_stiffness_change(runs):
 
 
 def test_paper_laws_are_unchanged_by_the_new_default():
-    config, _ = load_scenario("constant_force", {"outer.damping_mode": "fixed", "duration": 1.0})
+    config, _ = load_scenario("constant_force", {"outer.damping_mode": "fixed", "duration": 1.0, "safety.enforce": False})
     assert simulate(config).metrics["headline"]["overshoot_pct"] > 20  # the paper's law still rams the specimen
 
 

@@ -13,7 +13,8 @@ from hydraulic_loading.scenarios import load_scenario
 @pytest.mark.parametrize("damping", ["fixed", "variable"])
 @pytest.mark.parametrize("case", CASES)
 def test_paper_case_converges(case, damping):
-    config, _ = load_scenario(case, {"outer.damping_mode": damping})
+    # the paper's laws as published: limit detectors only indicate (they would hold the overshooting laws)
+    config, _ = load_scenario(case, {"outer.damping_mode": damping, "safety.enforce": False})
     result = simulate(config)
     s = result.series
     u = s["valve_voltage"]
@@ -44,6 +45,6 @@ def test_seeded_noise_run_is_reproducible():
 
 def test_stiffness_jump_is_the_physical_floor():
     """At fixed position F_1 jumps with K_m: 25000 / 23077 - 1 = 8.33 % (E17); no law can do less."""
-    config, _ = load_scenario("stiffness_change", {"duration": 6.0})
+    config, _ = load_scenario("stiffness_change", {"duration": 6.0, "outer.damping_mode": "fixed", "safety.enforce": False})
     ev = next(e for e in simulate(config).metrics["events"] if e["kind"] == "stiffness_change")
     assert ev["overshoot_pct"] == pytest.approx(8.33, abs=0.1)

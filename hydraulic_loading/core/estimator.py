@@ -76,7 +76,8 @@ class RLSEstimator:
     paper's [x_p, -1] is nearly collinear, E13). Exponential forgetting with memory ``rls_memory``
     tracks slow changes; forgetting pauses while the covariance is at its prior (no excitation), so
     a static load does not wind it up. A prediction error above ``rls_reset_force`` (a sudden
-    stiffness change, a fracture) resets the covariance, so the next motion re-identifies K_m.
+    stiffness change, a fracture; and above six times the estimated force noise) resets the
+    covariance, so the next motion re-identifies K_m.
     It reports its own confidence: the standard deviations of K_m_hat and x_e_hat implied by the
     covariance and the residual noise (small only once the load has moved the piston).
     Runs only in contact, like (34).
@@ -92,6 +93,7 @@ class RLSEstimator:
         self.p = [self._p0[0], 0.0, 0.0, self._p0[1]]
         self.noise_var = params.rls_noise_floor**2
         self.resets = 0
+        self._outliers = 0
 
     def set_params(self, params: EstimatorParams) -> None:
         self.params = params
@@ -114,7 +116,9 @@ class RLSEstimator:
         err = force - f_hat
         in_contact = force > p.contact_force_threshold
         if in_contact:
-            if abs(err) > p.rls_reset_force:
+            big = abs(err) > max(p.rls_reset_force, 6.0 * math.sqrt(self.noise_var))
+            self._outliers = self._outliers + 1 if big else 0
+            if self._outliers == p.rls_reset_samples:  # a persistent change, not a noisy sample
                 self.p = [self._p0[0], 0.0, 0.0, self._p0[1]]
                 self.resets += 1
             p00, p01, p10, p11 = self.p
@@ -130,7 +134,8 @@ class RLSEstimator:
             self.stiffness = min(max(k_new, p.stiffness_min), p.stiffness_max)
             self.contact_position = self.x_ref - self.b / self.stiffness
             post = force - (self.stiffness * phi0 + self.b)
-            self.noise_var += (max(post * post, p.rls_noise_floor**2) - self.noise_var) * min(1.0, dt / p.rls_memory)
+            # the force-noise estimate adapts in ~20 ms, so a noise burst raises the reset threshold at once
+            self.noise_var += (max(post * post, p.rls_noise_floor**2) - self.noise_var) * min(1.0, dt / 0.02)
         return EnvironmentEstimate(self.stiffness, self.contact_position, in_contact, err)
 
 

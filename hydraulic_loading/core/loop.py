@@ -13,11 +13,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .faults import SensorFaults, plant_fault_params
 from .inner import BacksteppingController, ValveCommand
 from .observer import RBFObserver, StateEstimate, load_flow_input
 from .outer import ImpedanceController, OuterOutput
 from .params import ObserverParams, RigConfig
 from .plant import BenchPlant, GroundTruth, SensorSample
+from .safety import SafetySignals, SafetySupervisor
 from .spectra import LoadSpectrum, build_spectrum
 
 
@@ -60,28 +62,69 @@ class ObserverStage:
 
 
 class RigLoop:
-    """Plant and controllers wired in the canonical order; ``step()`` runs one control period."""
+    """Plant and controllers wired in the canonical order; ``step()`` runs one control period.
+
+    Around the canonical order sit the protections (core.safety): injected sensor faults (core.faults)
+    are applied to the samples; a missing or invalid sample is not given to the controllers (they
+    keep the last valid one) and counts toward the watchdog; the supervisor's latched action goes
+    to the outer loop (hold / unload) and, for ``stop``, the valve goes to null and the run ends.
+    """
 
     def __init__(self, config: RigConfig, spectrum: LoadSpectrum | None = None) -> None:
         self.config = config
         self.dt = config.run.control_period
-        self.plant = BenchPlant(config.plant)
+        self.plant = BenchPlant(plant_fault_params(config.plant, config.fault, 0.0)
+                                if config.fault.kind in ("fracture", "degradation") else config.plant)
         self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
         self.observer = ObserverStage(config.observer)
         self.inner = BacksteppingController(config.inner)
+        self.faults = SensorFaults(config.fault)
+        self.safety = SafetySupervisor(config.safety, cycle_counter=self.outer.spectrum.cycles)
+        self._faulty = config.fault.kind != "none"
         self.k = 0
+        self.stopped = False
+        self._last_valid: SensorSample | None = None
+        self._stale = 0
+        self._supply_fault = False
+        self._last_valve: ValveCommand | None = None
+
+    def _plant_faults(self, t: float) -> None:
+        f = self.config.fault
+        if f.kind != "supply_loss":
+            return
+        active = f.start <= t < f.start + f.duration
+        if active != self._supply_fault:
+            self._supply_fault = active
+            self.plant.set_params(plant_fault_params(self.config.plant, f, t) if active else self.config.plant)
 
     def step(self) -> StepRecord:
         dt = self.dt
-        y = self.plant.measure()
-        truth = self.plant.truth()
         t = self.k * dt
+        self._plant_faults(t)
+        raw = self.plant.measure()
+        truth = self.plant.truth()
+        y = self.faults.apply(t, raw) if self._faulty else raw
+        sup = self.safety
+        if y is not None and sup.sample_ok(t, y.position, y.force, y.pressure_a, y.pressure_b, dt):
+            self._last_valid, self._stale = y, 0
+        else:
+            self._stale += 1
+            sup.stale(t, "sensor sample", self._stale, sup.cycles_at(t))
+        y = self._last_valid if self._last_valid is not None else raw
         out = self.outer.step(dt, t, y.position, y.force)
         est = self.observer.step(dt, y.position)
         p_l = y.pressure_a - y.pressure_b
-        valve = self.inner.step(dt, y.position, est, out.position_command, p_l, out.feedforward)
+        if sup.action == "stop":
+            valve = ValveCommand(0.0, 0.0, False, y.position, 0.0)  # valve null, controllers frozen
+            self.stopped = True
+        else:
+            valve = self.inner.step(dt, y.position, est, out.position_command, p_l, out.feedforward)
         self.observer.applied(valve.voltage, p_l)
+        sig = SafetySignals(t, y.force, out.force_reference, y.position, est.velocity, y.pressure_a, y.pressure_b,
+                            valve.saturated, out.stiffness, out.in_contact)
+        action = sup.step(dt, sig)
+        self.outer.set_action(action, t, self.config.safety.unload_rate)
         self.plant.step(dt, valve.voltage)
         self.k += 1
         self.plant.time = self.k * dt  # sample times exactly k * T_s, as the node graph stamps them
-        return StepRecord(y, truth, out, est, valve)
+        return StepRecord(raw if raw is not None else y, truth, out, est, valve)

@@ -73,6 +73,12 @@ class ImpedanceController:
         self._prev_error: float | None = None
         self.error_rate = 0.0
         self._command: float | None = None  # scheduled: the speed-limited raw command
+        self.action = "none"  # the safety action in force (core.safety)
+        self._held: OuterOutput | None = None
+        self._last: OuterOutput | None = None
+        self._unload_from: tuple[float, float] | None = None  # (time, reference) when unloading began
+        self._unload_cap = math.inf
+        self.unload_rate = 5000.0
         self.i_pos = 0.0  # scheduled: integral correction of the command, m
 
     def set_params(self, params: OuterParams) -> None:
@@ -98,14 +104,51 @@ class ImpedanceController:
             return variable_damping(self.params, force_error, force_error_rate)
         return self.params.impedance_damping
 
+    def set_action(self, action: str, t: float, unload_rate: float) -> None:
+        """Apply a safety action from the next step: hold / stop freeze the command where it is;
+        unload ramps the force reference to zero at ``unload_rate``, then holds; none resumes."""
+        if action == self.action:
+            return
+        self.action = action
+        self.unload_rate = unload_rate
+        self._held = self._last if action in ("hold", "stop") else None
+        if action == "unload" and self._last is not None:
+            self._unload_from = (t, self._last.force_reference)
+            self._unload_cap = self._last.position_command  # unloading never pushes further in
+        if action == "none":
+            self._unload_from = None
+
+    def reference(self, t: float) -> tuple[float, float, float, float]:
+        """F_r and its derivatives at t, with an unload in progress overriding the spectrum."""
+        if self._unload_from is not None:
+            t0, f0 = self._unload_from
+            f = max(0.0, f0 - self.unload_rate * (t - t0))
+            return f, (-self.unload_rate if f > 0.0 else 0.0), 0.0, 0.0
+        if self.params.damping_mode == "scheduled" and self.params.reference_feedforward:
+            return self.spectrum.derivatives(t)
+        return self.spectrum.value(t), 0.0, 0.0, 0.0
+
     def step(self, dt: float, t: float, position: float, force: float) -> OuterOutput:
         """One outer-loop step at sample time t with the measured x_p and F_1."""
         if not (math.isfinite(position) and math.isfinite(force)):
             raise OuterInputError(f"non-finite outer-loop input: x_p={position!r}, F_1={force!r}")
+        if self._held is not None:
+            return self._held
+        out = self._step_law(dt, t, position, force)
+        if self._unload_from is not None and out.position_command > self._unload_cap:
+            # the estimate may be wrong after a fault: an unload only ever moves away from the specimen
+            out = OuterOutput(self._unload_cap, out.reference_position, out.force_reference, out.force_error,
+                              out.force_error_rate, out.damping, out.stiffness, out.contact_position, out.in_contact)
+        self._last = out
+        if self._unload_from is not None and out.force_reference <= 0.0 and self.action == "unload":
+            self._held = out  # unloaded: hold there
+        return out
+
+    def _step_law(self, dt: float, t: float, position: float, force: float) -> OuterOutput:
         p = self.params
         if p.damping_mode == "scheduled":
             return self._step_scheduled(dt, t, position, force)
-        f_r = self.spectrum.value(t)
+        f_r = self.reference(t)[0]
         est = self.estimator.step(dt, position, force)
         x_r = f_r / est.stiffness + est.contact_position
         f_e = f_r - force
@@ -125,10 +168,7 @@ class ImpedanceController:
 
     def _step_scheduled(self, dt: float, t: float, position: float, force: float) -> OuterOutput:
         p = self.params
-        if p.reference_feedforward:
-            f_r, f1, f2, f3 = self.spectrum.derivatives(t)
-        else:
-            f_r, f1, f2, f3 = self.spectrum.value(t), 0.0, 0.0, 0.0
+        f_r, f1, f2, f3 = self.reference(t)
         est = self.estimator.step(dt, position, force)
         k = est.stiffness
         x_r = f_r / k + est.contact_position

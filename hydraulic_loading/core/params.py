@@ -11,29 +11,11 @@ import math
 from dataclasses import MISSING, dataclass, field, fields, replace
 from typing import Any
 
+from .faults import FaultParams
+from .safety import SafetyParams
+from .schema import ParameterError, param
 
-class ParameterError(ValueError):
-    """A parameter value is invalid: ``name`` says which, the message says why and what to do."""
-
-    def __init__(self, name: str, reason: str) -> None:
-        super().__init__(f"{name}: {reason}")
-        self.name = name
-        self.reason = reason
-
-
-def param(
-    default: Any,
-    description: str,
-    unit: str = "",
-    low: float | None = None,
-    high: float | None = None,
-    choices: tuple[str, ...] | None = None,
-) -> Any:
-    """A dataclass field with its description, unit and range (inclusive) as metadata."""
-    meta = {"description": description, "unit": unit, "low": low, "high": high, "choices": choices}
-    if isinstance(default, (list, tuple)):
-        return field(default_factory=lambda: tuple(default), metadata=meta)
-    return field(default=default, metadata=meta)
+__all__ = ["FaultParams", "ParameterError", "SafetyParams", "param"]
 
 
 @dataclass(frozen=True)
@@ -170,6 +152,8 @@ class EstimatorParams:
     )
     rls_memory: float = param(0.5, "RLS forgetting time constant", "s", 1e-3, 1e6)
     rls_reset_force: float = param(5.0, "RLS: a prediction error above this resets the covariance", "N", 1e-3, 1e6)
+    rls_reset_samples: int = param(3, "RLS: that many consecutive large prediction errors reset the covariance", "",
+                                   1, 10**6)
     rls_stiffness_prior: float = param(1e5, "RLS: prior standard deviation of K_m (per unit force noise)", "N/m", 1.0, 1e12)
     rls_force_prior: float = param(1e4, "RLS: prior standard deviation of the force at x_ref (per unit noise)", "N", 1e-3, 1e12)
     rls_noise_floor: float = param(0.01, "RLS: floor of the force-noise estimate used for its confidence", "N", 1e-9, 1e3)
@@ -260,6 +244,8 @@ PART_TYPES: dict[str, type] = {
     "estimator": EstimatorParams,
     "outer": OuterParams,
     "spectrum": SpectrumParams,
+    "safety": SafetyParams,
+    "fault": FaultParams,
 }
 
 
@@ -274,6 +260,8 @@ class RigConfig:
     estimator: EstimatorParams = field(default_factory=EstimatorParams)
     outer: OuterParams = field(default_factory=OuterParams)
     spectrum: SpectrumParams = field(default_factory=SpectrumParams)
+    safety: SafetyParams = field(default_factory=SafetyParams)
+    fault: FaultParams = field(default_factory=FaultParams)
 
     def with_values(self, flat: dict[str, Any]) -> RigConfig:
         """A copy with flat dotted values applied (``{'outer.damping_mode': 'variable'}``), validated."""
@@ -409,3 +397,4 @@ def describe(obj_type: type) -> list[dict[str, Any]]:
         default = f.default if f.default is not MISSING else f.default_factory()
         rows.append({"name": f.name, "default": default, **f.metadata})
     return rows
+

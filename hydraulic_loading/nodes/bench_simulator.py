@@ -19,11 +19,13 @@ from rclpy.clock import Clock, ClockType
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, JointState
 
-from ..contract import GROUND_TRUTH_NAMES, RECORDER_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
+from ..contract import GROUND_TRUTH_NAMES, RECORDER_NAMES, SERIES_TOPICS, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
+from ..core.faults import FaultParams, SensorFaults, plant_fault_params
 from ..core.params import PlantParams, param
 from ..core.plant import BenchPlant
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
 from ..ros.node import NodeParams, RigNode
+from ..ros.qos import for_topic
 from ._main import run_nodes
 
 
@@ -33,7 +35,8 @@ class SimulatorParams(NodeParams):
     wait_for_graph: bool = param(True, "wait until every contract topic has its publisher and subscribers")
     graph_timeout: float = param(30.0, "give up waiting for the graph after this long", "s", 0.1, 600.0)
     exit_at_end: bool = param(True, "exit when the run's duration is reached")
-    extra_subscribers: int = param(0, "wait for this many more subscribers (recorders) on every /rig topic", "", 0, 16)
+    extra_subscribers: int = param(0, "wait for this many more subscribers (recorders) on every series topic", "", 0, 16)
+    stale_periods: int = param(20, "realtime: a valve command stale this many periods means valve null", "", 1, 10**6)
     recorder_window: int = param(
         0, "lockstep: pause while a recorder lags more than this many samples behind (0: no flow control)", "", 0, 10**9
     )
@@ -41,8 +44,14 @@ class SimulatorParams(NodeParams):
 
 class BenchSimulator(RigNode):
     def __init__(self) -> None:
-        super().__init__("bench_simulator", {"plant": ("plant.", PlantParams())}, SimulatorParams())
-        self.plant = BenchPlant(self.part("plant"))
+        super().__init__("bench_simulator", {"plant": ("plant.", PlantParams()), "fault": ("fault.", FaultParams())},
+                         SimulatorParams())
+        fault = self.part("fault")
+        self.plant = BenchPlant(plant_fault_params(self.part("plant"), fault, 0.0)
+                                if fault.kind in ("fracture", "degradation") else self.part("plant"))
+        self.faults = SensorFaults(fault)
+        self._supply_fault = False
+        self.stale_commands = 0
         self.k = 0
         self.n_steps = int(round(self.part("run").duration / self.period))
         self.held_voltage = 0.0
@@ -65,6 +74,8 @@ class BenchSimulator(RigNode):
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.sub(JointState, "/rig/valve_command", self.on_valve)
         self.sub(JointState, "/rig/recorder_status", self.on_recorder)
+        self.create_subscription(DiagnosticStatus, "safety_status", self.on_safety, for_topic("/rig/safety_status"))
+        self.safety_action = "none"
         self.recorded = -1
         self._paused = False
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -86,7 +97,7 @@ class BenchSimulator(RigNode):
             if t.name == "/clock" or t.name == "/diagnostics" or t.optional:
                 continue
             full = ns + "/" + self.relative(t.name) if t.name.startswith("/rig/") else t.name
-            need = len(t.subscribers) + self.part("node").extra_subscribers
+            need = len(t.subscribers) + (self.part("node").extra_subscribers if t.name in SERIES_TOPICS else 0)
             if self.count_publishers(full) < 1 or self.count_subscribers(full) < need:
                 return False
         return True
@@ -105,6 +116,13 @@ class BenchSimulator(RigNode):
             self._graph_ok_at = now
         if now - self._graph_ok_at < (0.3 if p.wait_for_graph else 0.0):
             return  # let endpoint matching settle
+        y = self.faults.apply(0.0, self.plant.measure()) if self.part("fault").kind != "none" else self.plant.measure()
+        vals = (y.position, y.force, y.pressure_a, y.pressure_b) if y is not None else (math.nan,)
+        if not all(math.isfinite(v) for v in vals):
+            self.get_logger().error(f"refusing to start: a feedback signal is invalid at t = 0 ({vals})")
+            self.t_start.cancel()
+            self.finish_process(5)
+            return
         self.started = True
         self.t_start.cancel()
         self.get_logger().info("graph complete: starting")
@@ -116,13 +134,25 @@ class BenchSimulator(RigNode):
         self.publish_sample()
 
     # -- stepping ---------------------------------------------------------------------------
-    def publish_sample(self) -> None:
+    def publish_sample(self) -> bool:
+        """Publish sample k; False if a dropout fault swallowed the sensor messages."""
         ns = self.stamp_ns(self.k)
+        t = self.k * self.period
+        self._plant_faults(t)
         y = self.plant.measure()
         g = self.plant.truth()
+        if self.part("fault").kind != "none":
+            y = self.faults.apply(t, y)  # injected sensor fault: what the rig's sensors would send
         clock = self._clock_msg.clock
         clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
         self.p_clock.publish(self._clock_msg)
+        self.p_truth.publish(
+            (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
+        )
+        self._sent_at = time.monotonic()
+        self._waiting_since = self._sent_at
+        if y is None:
+            return False  # sensor dropout: nothing on the sensor topics
         self.p_joint.msg.position = [y.position]
         self.p_joint.publish_stamped(ns)
         self.p_force.msg.wrench.force.x = y.force
@@ -131,30 +161,53 @@ class BenchSimulator(RigNode):
         self.p_pa.publish_stamped(ns)
         self.p_pb.msg.fluid_pressure = y.pressure_b
         self.p_pb.publish_stamped(ns)
-        self.p_truth.publish(
-            (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
-        )
-        self._sent_at = time.monotonic()
-        self._waiting_since = self._sent_at
+        return True
+
+    def _plant_faults(self, t: float) -> None:
+        f = self.part("fault")
+        if f.kind != "supply_loss":
+            return
+        active = f.start <= t < f.start + f.duration
+        if active != self._supply_fault:
+            self._supply_fault = active
+            self.plant.set_params(plant_fault_params(self.part("plant"), f, t) if active else self.part("plant"))
+
+    def on_safety(self, msg: DiagnosticStatus) -> None:
+        values = {kv.key: kv.value for kv in msg.values}
+        self.safety_action = values.get("action", "none")
+        if self.safety_action == "stop" and self.started and self.k < self.n_steps:
+            self.get_logger().error(f"safety stop: {msg.message}; valve null, the run ends")
+            self.held_voltage = 0.0
+            self.finish()
 
     def advance(self, voltage: float) -> None:
-        """Integrate one period with ``voltage`` held, then publish the next sample (or finish)."""
-        self.step_boundary(self.period)
-        if not math.isfinite(voltage):
-            self.get_logger().error(f"non-finite valve command {voltage!r} at sample {self.k}: valve null")
-            voltage = 0.0
-        self.held_voltage = voltage
-        self.plant.step(self.period, voltage)
-        self.k += 1
-        self.plant.time = self.k * self.period
-        if self.k >= self.n_steps:
-            self.finish()
-            return
-        window = self.part("node").recorder_window
-        if window and self.part("node").pacing == "lockstep" and self.k - self.recorded > window:
-            self._paused = True  # flow control: resumed by on_recorder
-            return
-        self.publish_sample()
+        """Integrate one period with ``voltage`` held, then publish the next sample (or finish).
+
+        While a dropout swallows the samples no command can answer them: the valve driver holds the
+        last command and, once it is stale for ``stale_periods`` periods, applies valve null."""
+        dropped = 0
+        while True:
+            self.step_boundary(self.period)
+            if not math.isfinite(voltage):
+                self.get_logger().error(f"non-finite valve command {voltage!r} at sample {self.k}: valve null")
+                voltage = 0.0
+            self.held_voltage = voltage
+            self.plant.step(self.period, voltage)
+            self.k += 1
+            self.plant.time = self.k * self.period
+            if self.k >= self.n_steps:
+                self.finish()
+                return
+            window = self.part("node").recorder_window
+            if window and self.part("node").pacing == "lockstep" and self.k - self.recorded > window:
+                self._paused = True  # flow control: resumed by on_recorder
+                return
+            if self.publish_sample() or self.part("node").pacing == "realtime":
+                return
+            dropped += 1
+            self.stale_commands += 1
+            if dropped >= self.part("node").stale_periods:
+                voltage = 0.0
 
     def on_recorder(self, msg: JointState) -> None:
         self.recorded = max(self.recorded, int(named_values(msg, RECORDER_NAMES)[0]))
@@ -181,23 +234,47 @@ class BenchSimulator(RigNode):
             self._waiting_since = time.monotonic()
             return
         if time.monotonic() - self._waiting_since > self.part("node").lockstep_timeout:
+            silent = self.silent_nodes()
+            if silent:
+                # the valve driver's own safe action: no controller, valve null; the run cannot go on
+                self.get_logger().error(f"no valve command for sample {self.k}: {', '.join(silent)} left the graph; "
+                                        "valve null, ending the run")
+                self.held_voltage = 0.0
+                self.plant.step(self.period, 0.0)
+                self.finish(code=6)
+                return
+            if self.resends >= 2:
+                self.stale_commands += 1
+                self.get_logger().error(f"no valve command for sample {self.k} after two resends: valve null",
+                                        throttle_duration_sec=1.0)
+                self.advance(0.0)
+                return
             self.resends += 1
             self.get_logger().warning(f"no valve command for sample {self.k} within the timeout: resending it")
             self.publish_sample()
+
+    def silent_nodes(self) -> list[str]:
+        """Rig nodes that have left the graph (a crashed or killed process)."""
+        present = {name for name, _ns in self.get_node_names_and_namespaces()}
+        return [n for n in ("impedance_controller", "rbf_observer", "position_controller") if n not in present]
 
     def realtime_tick(self) -> None:
         if self.k >= self.n_steps:
             return
         if self._latest is not None and self._latest[0] == self.k:
             voltage = self._latest[1]
+            self._stale_ticks = 0
         else:
             self.misses += 1
-            voltage = self.held_voltage
+            self._stale_ticks = getattr(self, "_stale_ticks", 0) + 1
+            # a command stale for stale_periods periods: valve null (the valve driver's safe action)
+            voltage = self.held_voltage if self._stale_ticks < self.part("node").stale_periods else 0.0
         self.advance(voltage)
 
-    def finish(self) -> None:
+    def finish(self, code: int = 0) -> None:
         if self.t_watch is not None:
             self.t_watch.cancel()
+        self._finish_code = code
         self._run_wall = time.monotonic() - self._t_first
         self.publish_diagnostics()
         self.get_logger().info(
@@ -205,7 +282,7 @@ class BenchSimulator(RigNode):
         )
         if self.part("node").exit_at_end:
             # a grace period lets in-flight answers to the last sample reach recorders before exit
-            self._t_exit = self.create_timer(0.5, lambda: self.finish_process(0), clock=self._steady)
+            self._t_exit = self.create_timer(0.5, lambda: self.finish_process(self._finish_code), clock=self._steady)
 
     def publish_diagnostics(self) -> None:
         lat = sorted(self.latencies[-5000:])
@@ -217,7 +294,7 @@ class BenchSimulator(RigNode):
             message=f"{self.part('node').pacing}: step {self.k}/{self.n_steps}",
             values=[KeyValue(key=k, value=str(v)) for k, v in (
                 ("pacing", self.part("node").pacing), ("step", self.k), ("steps_total", self.n_steps),
-                ("deadline_misses", self.misses), ("resends", self.resends),
+                ("deadline_misses", self.misses), ("resends", self.resends), ("stale_commands", self.stale_commands),
                 ("latency_p50_s", f"{pct(0.5):.6g}"), ("latency_p99_s", f"{pct(0.99):.6g}"),
                 ("run_wall_s", f"{self._run_wall:.6g}"),
             )],

@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
+import json
+from dataclasses import asdict
 from typing import Any
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import FluidPressure, JointState
+from std_srvs.srv import Trigger
 
-from ..contract import COMMAND_NAMES, IMPEDANCE_NAMES, sample_index, stamp_ns
+from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, IMPEDANCE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
 from ..core.outer import ImpedanceController
 from ..core.params import EstimatorParams, OuterParams, SpectrumParams
+from ..core.safety import SafetyParams, SafetySignals, SafetySupervisor
 from ..core.spectra import build_spectrum
-from ..ros.messages import NamedValuesPublisher, StampedPublisher
+from ..ros.messages import NamedValuesPublisher, StampedPublisher, stamp
 from ..ros.node import RigNode
+from ..ros.qos import for_topic
 from ._main import run_nodes
 
 
@@ -22,9 +28,21 @@ class ImpedanceControllerNode(RigNode):
             "outer": ("outer.", OuterParams()),
             "estimator": ("estimator.", EstimatorParams()),
             "spectrum": ("spectrum.", SpectrumParams()),
+            "safety": ("safety.", SafetyParams()),
         })
         self.core = ImpedanceController(self.part("outer"), self.part("estimator"), build_spectrum(self.part("spectrum")))
+        self.supervisor = SafetySupervisor(self.part("safety"), cycle_counter=self.core.spectrum.cycles)
+        self._latest: dict[str, Any] = {"velocity": 0.0, "pa": 0.0, "pb": 0.0, "saturated": False}
+        self._n_trips = 0
+        self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
+        self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_service(Trigger, "~/reset", self.on_reset)
+        self.sub(JointState, "/rig/state_estimate", lambda m: self._set("velocity", named_values(m, ESTIMATE_NAMES)[1]))
+        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self._set("pa", m.fluid_pressure))
+        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self._set("pb", m.fluid_pressure))
+        self.sub(JointState, "/rig/valve_command", lambda m: self._set("saturated", named_values(m, VALVE_NAMES)[2] > 0.5))
         self.next_k = 0
+        self._last_valid = (0.0, 0.0)
         self._pos: dict[int, float] = {}
         self._force: dict[int, float] = {}
         self.p_cmd = NamedValuesPublisher(self.pub(JointState, "/rig/position_command"), COMMAND_NAMES)
@@ -49,19 +67,70 @@ class ImpedanceControllerNode(RigNode):
             for k in [k for k in buf if k < self.next_k]:
                 del buf[k]
 
+    def _set(self, key: str, value: Any) -> None:
+        self._latest[key] = value
+
     def step(self, k: int, position: float, force: float) -> None:
         dt = self.period
+        t = k * dt
         self.step_boundary(dt)
-        out = self.core.step(dt, k * dt, position, force)
+        sup = self.supervisor
+        if not sup.sample_ok(t, position, force, self._latest["pa"], self._latest["pb"], dt):
+            position, force = self._last_valid  # an invalid sample is not given to the loop
+        else:
+            self._last_valid = (position, force)
+        out = self.core.step(dt, t, position, force)
         ns = self.stamp_ns(k)
-        self.p_cmd.publish((out.position_command, *out.feedforward), ns)
+        self.p_cmd.publish((out.position_command, *out.feedforward, 0.0 if sup.action == "stop" else 1.0), ns)
         self.p_ref.msg.wrench.force.x = out.force_reference
         self.p_ref.publish_stamped(ns)
         self.p_state.publish((
             out.stiffness, out.contact_position, out.damping, out.force_error, out.force_error_rate,
             out.reference_position, float(out.in_contact),
         ), ns)
+        # the supervisor sees this sample with the newest estimate and valve state (the previous sample's)
+        lat = self._latest
+        action = sup.step(dt, SafetySignals(t, force, out.force_reference, position, lat["velocity"], lat["pa"],
+                                            lat["pb"], lat["saturated"], out.stiffness, out.in_contact))
+        self.core.set_action(action, t, self.part("safety").unload_rate)
+        if len(sup.trips) != self._n_trips or k == 0:
+            self.publish_status(ns)
         self.next_k = k + 1
+
+    def publish_status(self, ns: int) -> None:
+        """Latched /rig/safety_status and each new trip on /diagnostics."""
+        sup = self.supervisor
+        new = sup.trips[self._n_trips:]
+        self._n_trips = len(sup.trips)
+        level = {"none": DiagnosticStatus.OK, "indicate": DiagnosticStatus.WARN}.get(sup.action, DiagnosticStatus.ERROR)
+        values = [KeyValue(key="action", value=sup.action), KeyValue(key="trips", value=str(len(sup.trips))),
+                  KeyValue(key="invalid_samples", value=str(sup.invalid_samples))]
+        for i, tr in enumerate(sup.trips):
+            values.append(KeyValue(key=f"trip{i}", value=json.dumps(asdict(tr), default=str)))
+        last = sup.trips[-1].message if sup.trips else "no trip"
+        status = DiagnosticStatus(level=level, name="impedance_controller: safety", hardware_id="rig",
+                                  message=f"{sup.action}: {last}", values=values)
+        self.p_status.publish(status)
+        if new:
+            arr = DiagnosticArray(status=[DiagnosticStatus(
+                level=DiagnosticStatus.WARN if tr.action == "indicate" else DiagnosticStatus.ERROR,
+                name=f"safety: {tr.source}", hardware_id="rig", message=tr.message,
+                values=[KeyValue(key=k, value=str(v)) for k, v in asdict(tr).items()]) for tr in new])
+            arr.header.stamp = stamp(ns)
+            self.p_diag.publish(arr)
+        for tr in new:
+            log = self.get_logger().warning if tr.action == "indicate" else self.get_logger().error
+            log(f"safety trip: {tr.message} -> {tr.action} (t = {tr.time:.4f} s, cycle {tr.cycles:g})")
+
+    def on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        """std_srvs/Trigger: clear the latched action (the trips stay in the history)."""
+        was = self.supervisor.action
+        self.supervisor.reset()
+        self.core.set_action("none", self.next_k * self.period, self.part("safety").unload_rate)
+        self.publish_status(self.stamp_ns(self.next_k))
+        response.success = True
+        response.message = f"reset (was {was})"
+        return response
 
     def apply_params(self, part: str, obj: Any) -> None:
         if part == "outer":
@@ -70,6 +139,9 @@ class ImpedanceControllerNode(RigNode):
             self.core.estimator.set_params(obj)
         elif part == "spectrum":
             self.core.spectrum = build_spectrum(obj)
+            self.supervisor.cycle_counter = self.core.spectrum.cycles
+        elif part == "safety":
+            self.supervisor.params = obj
 
 
 def main(args: list[str] | None = None) -> int:

@@ -49,7 +49,9 @@ class PositionControllerNode(RigNode):
         est = StateEstimate(*s["est"])
         try:
             cmd = s["cmd"]
-            out = self.core.step(dt, s["pos"], est, cmd[0], s["pa"] - s["pb"], cmd[1:])
+            if cmd[4] < 0.5:  # stop: valve null, the controller frozen
+                raise ControllerInputError("the outer loop's safety supervisor stopped the run")
+            out = self.core.step(dt, s["pos"], est, cmd[0], s["pa"] - s["pb"], cmd[1:4])
             values = (out.voltage, out.flow_input, float(out.saturated), out.position_command, out.velocity_command)
         except ControllerInputError as exc:
             # defined safe action: valve null (never a NaN on the wire), counted and logged

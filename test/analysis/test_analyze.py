@@ -21,7 +21,7 @@ def bags(tmp_path_factory):
     root = tmp_path_factory.mktemp("bags")
     out = {}
     for law in ("fixed", "variable"):
-        config, _ = load_scenario("step_spectrum", {"duration": 6.0, "outer.damping_mode": law})
+        config, _ = load_scenario("step_spectrum", {"duration": 6.0, "outer.damping_mode": law, "safety.enforce": False})
         res = simulate(config)
         out[law] = (write_run(res, root / law), res)
     return out

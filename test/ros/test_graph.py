@@ -16,7 +16,7 @@ from hydraulic_loading.scenarios import load_scenario
 
 from .helpers import env_for
 
-OVERRIDES = {"duration": 0.6, "outer.damping_mode": "variable"}
+OVERRIDES = {"duration": 0.6, "outer.damping_mode": "variable", "safety.enforce": False}
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +55,7 @@ def _param_set(domain: int, node: str, name: str, value: str) -> subprocess.Comp
 
 def test_live_tuning_takes_effect_without_a_bump():
     """k_3 doubled mid-run: the response changes, the valve does not jump; an invalid value is refused."""
-    over = {"duration": 2.0, "outer.damping_mode": "variable"}
+    over = {"duration": 2.0, "outer.damping_mode": "variable", "safety.enforce": False}
     config, path = load_scenario("constant_force", over)
     ref = simulate(config)
     results: dict[str, subprocess.CompletedProcess] = {}

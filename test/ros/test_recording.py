@@ -19,7 +19,7 @@ from hydraulic_loading.scenarios import load_scenario
 
 from .helpers import env_for
 
-OVER = {"duration": 0.4, "outer.damping_mode": "variable"}
+OVER = {"duration": 0.4, "outer.damping_mode": "variable", "safety.enforce": False}
 
 
 @pytest.fixture(scope="module")

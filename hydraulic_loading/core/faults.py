@@ -1,0 +1,89 @@
+"""Fault injection for the bench simulator: one scheduled fault per run (parameters ``fault.*``).
+
+Sensor faults act on the samples the rig publishes (``dropout``: no sample; ``stuck``: the value
+at the fault's start; ``spike``: +magnitude on the first sample; ``noise_burst``: Gaussian noise of
+std magnitude; ``nan``: NaN; ``latency``: samples delayed by magnitude seconds). Plant faults act on
+the physics (``supply_loss``: supply pressure x magnitude; ``fracture``: specimen stiffness to 1 %;
+``degradation``: specimen stiffness falls by magnitude N/m per second).
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections import deque
+from dataclasses import dataclass, replace
+from typing import Any
+
+from .schema import param
+
+SENSOR_FAULTS = ("dropout", "stuck", "spike", "noise_burst", "nan", "latency")
+PLANT_FAULTS = ("supply_loss", "fracture", "degradation")
+
+
+@dataclass(frozen=True)
+class FaultParams:
+    kind: str = param("none", "fault to inject", choices=("none", *SENSOR_FAULTS, *PLANT_FAULTS))
+    signal: str = param("force", "sensor a sensor fault hits", choices=("position", "force", "pressure_a", "pressure_b", "all"))
+    start: float = param(1.0, "when the fault begins", "s", 0.0, 1e6)
+    duration: float = param(math.inf, "how long it lasts (inf: to the end)", "s", 0.0, math.inf)
+    magnitude: float = param(0.0, "spike size (SI unit of the signal), noise std, latency (s), supply factor, "
+                             "degradation rate (N/(m s))", "", -1e9, 1e9)
+    seed: int = param(0, "seed of the noise-burst generator", "", 0, 2**31 - 1)
+
+
+class SensorFaults:
+    """Applies a sensor fault to (position, force, pressure_a, pressure_b) samples; None means dropout."""
+
+    FIELDS = ("position", "force", "pressure_a", "pressure_b")
+
+    def __init__(self, params: FaultParams) -> None:
+        self.params = params
+        self._rng = random.Random(params.seed)
+        self._stuck: dict[str, float] = {}
+        self._spiked = False
+        self._queue: deque[tuple[float, Any]] = deque()
+
+    def active(self, t: float) -> bool:
+        p = self.params
+        return p.kind in SENSOR_FAULTS and p.start <= t < p.start + p.duration
+
+    def apply(self, t: float, sample: Any) -> Any | None:
+        p = self.params
+        if p.kind == "latency" and p.start <= t:
+            self._queue.append((t, sample))
+            delay = p.magnitude if t < p.start + p.duration else 0.0
+            out = None
+            while self._queue and self._queue[0][0] <= t - delay + 1e-12:
+                out = self._queue.popleft()[1]
+            return out
+        if not self.active(t):
+            return sample
+        if p.kind == "dropout":
+            return None
+        hit = self.FIELDS if p.signal == "all" else (p.signal,)
+        values = {f: getattr(sample, f) for f in self.FIELDS}
+        for f in hit:
+            if p.kind == "stuck":
+                values[f] = self._stuck.setdefault(f, values[f])
+            elif p.kind == "spike" and not self._spiked:
+                values[f] += p.magnitude
+            elif p.kind == "noise_burst":
+                values[f] += self._rng.gauss(0.0, p.magnitude)
+            elif p.kind == "nan":
+                values[f] = math.nan
+        if p.kind == "spike":
+            self._spiked = True
+        return replace(sample, **values)
+
+
+def plant_fault_params(plant: Any, fault: FaultParams, t: float) -> Any:
+    """The plant parameters with a plant fault applied at time t (or unchanged)."""
+    if fault.kind == "supply_loss" and fault.start <= t < fault.start + fault.duration:
+        return replace(plant, supply_pressure=plant.supply_pressure * fault.magnitude)
+    if fault.kind == "fracture":  # scheduled: the specimen stiffness steps to 1 % at fault.start
+        return replace(plant, stiffness_step_time=min(plant.stiffness_step_time, fault.start),
+                       stiffness_step_value=0.01 * plant.specimen_stiffness)
+    if fault.kind == "degradation":
+        return replace(plant, stiffness_degradation_start=fault.start, stiffness_degradation_rate=fault.magnitude)
+    return plant

@@ -1,0 +1,277 @@
+"""Specimen protection: a limit table with graded, latching actions, signal validity and specimen health.
+
+Like a commercial test controller's limit detectors: each watched signal has a lower and an upper
+bound and an action, in rising severity ``indicate`` < ``hold`` (hold the current position
+command) < ``unload`` (ramp the force reference to zero at ``unload_rate``, then hold) < ``stop``
+(valve to null, controllers frozen, the run ends). A trip latches until ``reset()``; the most
+severe latched action is in force. Invalid samples (NaN, inf, outside the physical range) trip
+``validity_action``. Specimen health: once the stiffness estimate has settled after first contact
+its value is the reference; a drop beyond ``stiffness_drop_pct`` or a sudden loss of load
+(fracture) trips ``health_action`` and reports the cycle count at that moment.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from .schema import param
+
+ACTIONS = ("none", "indicate", "hold", "unload", "stop")
+SEVERITY = {a: i for i, a in enumerate(ACTIONS)}
+ACTION_CHOICES = ACTIONS[1:]
+
+# the physical range a sample of each signal can have on this rig; outside it the sample is invalid
+PHYSICAL_RANGE = {
+    "position": (-1.0, 1.0),
+    "force": (-1e6, 1e6),
+    "pressure_a": (-1e6, 1e8),
+    "pressure_b": (-1e6, 1e8),
+}
+
+
+@dataclass(frozen=True)
+class SafetyParams:
+    """The limit table and the protections (ROS parameters ``safety.*``)."""
+
+    contact_force_low: float = param(-50.0, "contact force lower limit (a pull on the specimen)", "N", -1e7, 1e7)
+    contact_force_high: float = param(3000.0, "contact force upper limit", "N", -1e7, 1e7)
+    contact_force_action: str = param("unload", "action on a contact-force limit", choices=ACTION_CHOICES)
+    position_low: float = param(-0.05, "piston position lower limit (stroke end)", "m", -1.0, 1.0)
+    position_high: float = param(0.30, "piston position upper limit (stroke end)", "m", -1.0, 1.0)
+    position_action: str = param("stop", "action on a stroke-end limit", choices=ACTION_CHOICES)
+    velocity_limit: float = param(1.5, "|piston velocity| limit (estimate)", "m/s", 0.0, 100.0)
+    velocity_action: str = param("hold", "action on the velocity limit", choices=ACTION_CHOICES)
+    pressure_low: float = param(-1e5, "chamber pressure lower limit (cavitation)", "Pa", -1e7, 1e8)
+    pressure_high: float = param(10.5e6, "chamber pressure upper limit", "Pa", -1e7, 1e8)
+    pressure_action: str = param("indicate", "action on a chamber-pressure limit", choices=ACTION_CHOICES)
+    force_error_limit: float = param(200.0, "|F_r - F_1| limit, checked once the force first reached its reference",
+                                     "N", 0.0, 1e7)
+    force_error_action: str = param("hold", "action on the tracking-error limit", choices=ACTION_CHOICES)
+    saturation_time_limit: float = param(0.5, "longest time the valve may stay saturated", "s", 0.0, 1e3)
+    saturation_action: str = param("hold", "action on valve saturation", choices=ACTION_CHOICES)
+    contact_overshoot_pct: float = param(2.0, "approach protection: peak contact force above the reference, % of it",
+                                         "%", 0.0, 1e3)
+    contact_overshoot_action: str = param("indicate", "action when the approach overshoots", choices=ACTION_CHOICES)
+    validity_action: str = param("stop", "action on an invalid (NaN, inf, out-of-range) sample", choices=ACTION_CHOICES)
+    max_force_rate: float = param(2e5, "plausibility: the load cell cannot change faster than this (SEA + valve: "
+                                  "~3e4 N/s)", "N/s", 1.0, 1e12)
+    stuck_samples: int = param(25, "a load-cell reading identical for this many samples ...", "", 2, 10**6)
+    stuck_motion: float = param(2e-5, "... while the piston moved more than this is a stuck sensor", "m", 0.0, 1.0)
+    implausible_action: str = param("indicate", "action on an implausible (rejected) load-cell sample",
+                                    choices=ACTION_CHOICES)
+    stale_periods: int = param(20, "an input missing for this many periods trips the watchdog", "", 1, 10**6)
+    watchdog_action: str = param("stop", "action when an input is stale", choices=ACTION_CHOICES)
+    unload_rate: float = param(5000.0, "unload: the force reference ramps to zero this fast", "N/s", 1.0, 1e9)
+    stiffness_drop_pct: float = param(10.0, "specimen health: stiffness drop (vs. its value after contact) that trips",
+                                      "%", 0.1, 100.0)
+    fracture_drop_pct: float = param(50.0, "specimen health: sudden loss of this much of the load is a fracture",
+                                     "%", 1.0, 100.0)
+    health_settle_time: float = param(0.3, "the stiffness reference is taken this long after first contact", "s",
+                                      0.0, 1e3)
+    health_action: str = param("unload", "action on a stiffness drop or fracture", choices=ACTION_CHOICES)
+    health_confirm_time: float = param(0.02, "a stiffness drop must last this long to trip", "s", 0.0, 1e3)
+    force_error_delay: float = param(0.5, "the tracking-error limit is checked only this long after a jump of F_r",
+                                     "s", 0.0, 1e3)
+    enforce: bool = param(True, "apply the actions (false: every trip only indicates, e.g. to run the paper's laws as "
+                          "published)")
+
+
+@dataclass(frozen=True)
+class Trip:
+    """One limit trip: what, when, how far, which action, and the cycle count then."""
+
+    time: float
+    source: str
+    value: float
+    bound: float
+    action: str
+    cycles: float
+    message: str
+
+
+@dataclass(slots=True)
+class SafetySignals:
+    """What the supervisor watches at one sample."""
+
+    time: float
+    force: float
+    force_reference: float
+    position: float
+    velocity: float
+    pressure_a: float
+    pressure_b: float
+    valve_saturated: bool
+    stiffness_estimate: float
+    in_contact: bool
+    cycles: float = 0.0
+
+
+@dataclass
+class SafetySupervisor:
+    """``step(dt, signals)`` -> the action in force; trips latch until ``reset()``."""
+
+    params: SafetyParams = field(default_factory=SafetyParams)
+    trips: list[Trip] = field(default_factory=list)
+    action: str = "none"
+    invalid_samples: int = 0
+    cycle_counter: Any = None  # t -> completed load cycles (the spectrum's), reported with each trip
+
+    def __post_init__(self) -> None:
+        self._sat_time = 0.0
+        self._reached = False
+        self._first_contact: float | None = None
+        self._k_ref: float | None = None
+        self._force_avg: float | None = None
+        self._tripped: set[str] = set()
+        self._ref_last: float | None = None
+        self._last_force: float | None = None
+        self._frozen = 0
+        self._frozen_at = 0.0
+        self._drop_time = 0.0
+        self._ref_jump = -math.inf
+
+    def reset(self) -> None:
+        """Clear the latched action (the trips stay in the history)."""
+        self.action = "none"
+        self._tripped.clear()
+        self._sat_time = 0.0
+
+    def trip(self, t: float, source: str, value: float, bound: float, action: str, cycles: float, why: str) -> None:
+        if source in self._tripped:
+            return
+        self._tripped.add(source)
+        if not self.params.enforce:
+            action = "indicate"
+        self.trips.append(Trip(t, source, value, bound, action, cycles, why))
+        if SEVERITY[action] > SEVERITY[self.action]:
+            self.action = action
+
+    def sample_ok(self, t: float, position: float, force: float, pressure_a: float, pressure_b: float,
+                  dt: float = 0.0) -> bool:
+        """``validate`` for the rig's four sensors (the hot path: no allocation when valid), plus a
+        plausibility check: the load cell cannot jump more than ``max_force_rate`` x dt between samples
+        (a spike); such a sample is rejected and counted, and trips ``implausible_action``."""
+        if (-1.0 <= position <= 1.0 and -1e6 <= force <= 1e6 and -1e6 <= pressure_a <= 1e8
+                and -1e6 <= pressure_b <= 1e8):
+            last = self._last_force
+            self._last_force = force  # compared with the previous raw sample: a spike is 2 jumps, a step 1
+            if force == last and force != 0.0:  # a frozen reading while the piston moves: a stuck load cell
+                self._frozen += 1
+                if self._frozen == 1:
+                    self._frozen_at = position
+                if self._frozen >= self.params.stuck_samples and abs(position - self._frozen_at) > self.params.stuck_motion:
+                    self.invalid_samples += 1
+                    self.trip(t, "stuck force", force, float(self._frozen), self.params.validity_action,
+                              self.cycles_at(t), f"load cell frozen at {force:.3f} N for {self._frozen} samples "
+                              f"while the piston moved {abs(position - self._frozen_at) * 1e3:.3f} mm")
+                    return False
+            else:
+                self._frozen = 0
+            if dt > 0.0 and last is not None and abs(force - last) > self.params.max_force_rate * dt:
+                self.invalid_samples += 1
+                self.trip(t, "implausible force", force - last, self.params.max_force_rate * dt,
+                          self.params.implausible_action, self.cycles_at(t),
+                          f"load cell jumped {force - last:+.1f} N in one sample")
+                return False
+            return True  # NaN fails every comparison, so it lands below
+        return self.validate(t, {"position": position, "force": force, "pressure_a": pressure_a,
+                                 "pressure_b": pressure_b}, self.cycles_at(t))
+
+    def cycles_at(self, t: float) -> float:
+        return self.cycle_counter(t) if self.cycle_counter is not None else 0.0
+
+    def validate(self, t: float, samples: dict[str, float], cycles: float = 0.0) -> bool:
+        """True if every sample is finite and physical; else count it and trip the validity action."""
+        ok = True
+        for name, value in samples.items():
+            lo, hi = PHYSICAL_RANGE.get(name, (-math.inf, math.inf))
+            if not (math.isfinite(value) and lo <= value <= hi):
+                ok = False
+                self.invalid_samples += 1
+                self.trip(t, f"invalid {name}", value, math.nan, self.params.validity_action, cycles,
+                          f"{name} sample {value!r} is not a valid reading")
+        return ok
+
+    def stale(self, t: float, what: str, periods: int, cycles: float = 0.0) -> None:
+        """An input has been missing for ``periods`` periods."""
+        if periods >= self.params.stale_periods:
+            self.trip(t, f"stale {what}", float(periods), float(self.params.stale_periods),
+                      self.params.watchdog_action, cycles, f"no valid {what} for {periods} periods")
+
+    def step(self, dt: float, s: SafetySignals) -> str:
+        p, t = self.params, s.time
+        if s.in_contact and self._first_contact is None:
+            self._first_contact = t
+        c = s.cycles
+        if not (p.contact_force_low <= s.force <= p.contact_force_high):
+            self._range(t, "contact force", s.force, p.contact_force_low, p.contact_force_high, p.contact_force_action,
+                        self.cycles_at(t))
+        if not (p.position_low <= s.position <= p.position_high):
+            self._range(t, "position", s.position, p.position_low, p.position_high, p.position_action, self.cycles_at(t))
+        if abs(s.velocity) > p.velocity_limit:
+            self._range(t, "velocity", abs(s.velocity), -math.inf, p.velocity_limit, p.velocity_action, self.cycles_at(t))
+        if not (p.pressure_low <= s.pressure_a <= p.pressure_high and p.pressure_low <= s.pressure_b <= p.pressure_high):
+            for name, value in (("pressure A", s.pressure_a), ("pressure B", s.pressure_b)):
+                self._range(t, name, value, p.pressure_low, p.pressure_high, p.pressure_action, self.cycles_at(t))
+        if self.cycle_counter is not None:
+            c = None  # computed on demand below
+        self._sat_time = self._sat_time + dt if s.valve_saturated else 0.0
+        if self._sat_time > p.saturation_time_limit:
+            self.trip(t, "valve saturation", self._sat_time, p.saturation_time_limit, p.saturation_action, self._c(t, c),
+                      f"valve saturated for {self._sat_time:.3f} s")
+        ref = s.force_reference
+        if self._ref_last is not None and abs(ref - self._ref_last) > 0.02 * max(abs(ref), 1.0):
+            self._ref_jump = t  # a step of the reference: the error needs time to settle
+        self._ref_last = ref
+        if ref > 0 and s.force >= ref:
+            self._reached = True
+        if self._reached and t - self._ref_jump >= p.force_error_delay:
+            err = abs(ref - s.force)
+            if err > p.force_error_limit and self.action not in ("unload", "stop"):
+                self.trip(t, "force error", err, p.force_error_limit, p.force_error_action, self._c(t, c),
+                          f"|F_r - F_1| = {err:.1f} N")
+        if (self._first_contact is not None and t - self._first_contact <= 0.5 and ref > 0
+                and s.force - ref > p.contact_overshoot_pct / 100.0 * ref):
+            self.trip(t, "approach overshoot", s.force - ref, p.contact_overshoot_pct / 100.0 * ref,
+                      p.contact_overshoot_action, self._c(t, c), f"contact force {s.force - ref:.2f} N above the reference")
+        self._health(dt, s, c)
+        return self.action
+
+    def _c(self, t: float, c: float | None) -> float:
+        return self.cycles_at(t) if c is None else c
+
+    def _range(self, t: float, name: str, value: float, lo: float, hi: float, action: str, cycles: float) -> None:
+        if value > hi:
+            self.trip(t, f"{name} high", value, hi, action, cycles, f"{name} {value:.6g} above {hi:.6g}")
+        elif value < lo:
+            self.trip(t, f"{name} low", value, lo, action, cycles, f"{name} {value:.6g} below {lo:.6g}")
+
+    def _health(self, dt: float, s: SafetySignals, c: float | None) -> None:
+        p = self.params
+        if self._first_contact is None:
+            return
+        if self._k_ref is None and s.time - self._first_contact >= p.health_settle_time:
+            self._k_ref = s.stiffness_estimate
+        if self._k_ref is not None:
+            drop = (1.0 - s.stiffness_estimate / self._k_ref) * 100.0
+            self._drop_time = self._drop_time + dt if drop > p.stiffness_drop_pct else 0.0
+            if self._drop_time >= p.health_confirm_time:
+                cyc = self._c(s.time, c)
+                self.trip(s.time, "stiffness drop", drop, p.stiffness_drop_pct, p.health_action, cyc,
+                          f"specimen stiffness down {drop:.1f} % from {self._k_ref:.0f} N/m at cycle {cyc:g}")
+            # fracture: the load falls far below its recent level while the reference did not
+            if self._force_avg is not None and self._force_avg > 1.0 and s.force_reference > 0:
+                lost = (1.0 - s.force / self._force_avg) * 100.0
+                ref_drop = (1.0 - s.force_reference / self._ref_avg) * 100.0 if self._ref_avg > 1.0 else 0.0
+                if lost > p.fracture_drop_pct and ref_drop < 0.5 * p.fracture_drop_pct:
+                    cyc = self._c(s.time, c)
+                    self.trip(s.time, "fracture", lost, p.fracture_drop_pct, p.health_action, cyc,
+                              f"load fell {lost:.0f} % within ~10 ms at cycle {cyc:g}")
+        a = min(1.0, dt / 0.01)  # 10 ms averages of the load and its reference
+        if self._force_avg is None:
+            self._force_avg, self._ref_avg = s.force, s.force_reference
+        else:
+            self._force_avg += a * (s.force - self._force_avg)
+            self._ref_avg += a * (s.force_reference - self._ref_avg)

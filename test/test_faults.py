@@ -1,0 +1,67 @@
+"""The fault matrix (hydraulic_loading/fault_cases.py): every injected fault and every limit, offline.
+
+For each row: the expected detector trips, its action comes within the stated bound of the onset,
+the final action and whether the run ended are as specified, and the true contact force never
+exceeds the programme's highest level by more than the stated margin. The README's fault matrix is
+printed from the same definitions (`python -m hydraulic_loading.fault_cases`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from hydraulic_loading.core.safety import SafetyParams, SafetySignals, SafetySupervisor
+from hydraulic_loading.fault_cases import CASES, run_case
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+def test_fault_matrix_row(case):
+    m = run_case(case)
+    if case.detector is None:
+        assert all(tr["action"] == "indicate" for tr in m.trips), m.trips
+    else:
+        assert m.detector == case.detector, m.trips
+        assert m.action == case.action
+        assert 0.0 <= m.time_to_action_s <= case.bound_s + 1e-9, m.time_to_action_s
+    assert m.final_action == case.final_action, m.trips
+    assert m.run_ended == case.ends_run
+    assert m.excursion_n <= case.max_excursion_n
+
+
+def _signals(**kw):
+    base = dict(time=1.0, force=1000.0, force_reference=1000.0, position=0.14, velocity=0.0, pressure_a=6e6,
+                pressure_b=4e6, valve_saturated=False, stiffness_estimate=23000.0, in_contact=True)
+    base.update(kw)
+    return SafetySignals(**base)
+
+
+def test_actions_latch_by_severity_until_reset():
+    sup = SafetySupervisor(SafetyParams(pressure_high=5e6))
+    assert sup.step(2e-4, _signals()) == "indicate"  # P_A above 5 MPa
+    assert sup.step(2e-4, _signals(position=0.5)) == "stop"  # stroke end
+    assert sup.step(2e-4, _signals()) == "stop"  # latched
+    sup.reset()
+    assert sup.action == "none" and len(sup.trips) == 2  # the history stays
+    assert sup.step(2e-4, _signals(pressure_a=4e6)) == "none"
+
+
+def test_enforce_false_only_indicates():
+    sup = SafetySupervisor(SafetyParams(enforce=False))
+    assert sup.step(2e-4, _signals(position=0.5)) == "indicate"
+    assert sup.trips[0].source == "position high"
+
+
+def test_invalid_samples_are_counted_and_trip_validity():
+    sup = SafetySupervisor(SafetyParams())
+    assert sup.sample_ok(0.0, 0.1, 10.0, 5e6, 5e6, 2e-4)
+    assert not sup.sample_ok(0.0, 0.1, math.inf, 5e6, 5e6, 2e-4)
+    assert not sup.sample_ok(0.0, 5.0, 10.0, 5e6, 5e6, 2e-4)  # 5 m: out of the physical range
+    assert sup.invalid_samples == 2 and sup.action == "stop"
+
+
+def test_trip_reports_the_cycle_count():
+    sup = SafetySupervisor(SafetyParams(), cycle_counter=lambda t: math.floor(2 * t))
+    sup.step(2e-4, _signals(time=3.3, force=5000.0))
+    assert sup.trips[0].cycles == 6 and sup.action == "unload"
