@@ -42,7 +42,7 @@ CASES: list[FaultCase] = [
               {**SENSOR, "fault.kind": "dropout", "fault.signal": "all", "fault.duration": 0.1},
               "stale sensor sample", "stop", 20 * P + 3 * P, "stop", True, 5.0, note="watchdog: 20 periods"),
     FaultCase("NaN on the load cell", "constant_force",
-              {**SENSOR, "fault.kind": "nan", "fault.signal": "force", "fault.duration": 0.05},
+              {**SENSOR, "fault.kind": "nan_value", "fault.signal": "force", "fault.duration": 0.05},
               "invalid force", "stop", 3 * P, "stop", True, 5.0, note="validity check"),
     FaultCase("load cell stuck, sine loading", "sine", {**SENSOR, "fault.kind": "stuck", "fault.signal": "force"},
               "stuck force", "stop", 30 * P, "stop", True, 5.0, note="frozen reading while the piston moves"),

@@ -2,7 +2,7 @@
 
 Sensor faults act on the samples the rig publishes (``dropout``: no sample; ``stuck``: the value
 at the fault's start; ``spike``: +magnitude on the first sample; ``noise_burst``: Gaussian noise of
-std magnitude; ``nan``: NaN; ``latency``: samples delayed by magnitude seconds). Plant faults act on
+std magnitude; ``nan_value``: NaN; ``latency``: samples delayed by magnitude seconds). Plant faults act on
 the physics (``supply_loss``: supply pressure x magnitude; ``fracture``: specimen stiffness to 1 %;
 ``degradation``: specimen stiffness falls by magnitude N/m per second).
 """
@@ -17,7 +17,7 @@ from typing import Any
 
 from .schema import param
 
-SENSOR_FAULTS = ("dropout", "stuck", "spike", "noise_burst", "nan", "latency")
+SENSOR_FAULTS = ("dropout", "stuck", "spike", "noise_burst", "nan_value", "latency")
 PLANT_FAULTS = ("supply_loss", "fracture", "degradation")
 
 
@@ -70,7 +70,7 @@ class SensorFaults:
                 values[f] += p.magnitude
             elif p.kind == "noise_burst":
                 values[f] += self._rng.gauss(0.0, p.magnitude)
-            elif p.kind == "nan":
+            elif p.kind == "nan_value":
                 values[f] = math.nan
         if p.kind == "spike":
             self._spiked = True

@@ -281,10 +281,12 @@ class RigConfig:
         return new
 
     def check(self) -> None:
-        """Checks across parts: the control period against the stability limit of the gains."""
-        from .stability import check_control_period
+        """Checks across parts: the control period against the stability limit of the gains, the
+        impedance damping against a floor for the stiffness estimate."""
+        from .stability import check_control_period, check_damping
 
         check_control_period(self.run.control_period, self.observer, self.inner)
+        check_damping(self.outer, self.estimator.initial_stiffness)
 
     def flat(self) -> dict[str, Any]:
         """All values as flat dotted names (run parameters without prefix)."""

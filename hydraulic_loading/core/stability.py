@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 
-from .params import InnerParams, ObserverParams, ParameterError
+from .params import InnerParams, ObserverParams, OuterParams, ParameterError
 
 MARGIN = 0.9
 
@@ -41,3 +41,22 @@ def check_control_period(period: float, observer: ObserverParams, inner: InnerPa
             f"{observer.bandwidth:g} rad/s and inner.k_1/k_2 {inner.k_1:g}/{inner.k_2:g} 1/s; "
             "shorten the period or lower the bandwidth and gains",
         )
+
+
+MIN_DAMPING_RATIO = 0.1
+
+
+def check_damping(outer: OuterParams, stiffness: float) -> None:
+    """Reject impedance damping below a floor for the stiffness estimate: the fixed law's
+    m_d e'' + B_d e' + (K_d + K_m) e = ... needs zeta = B_d / (2 sqrt(m_d (K_d + K_m))) >= 0.1,
+    and the variable law's B_i is its damping whenever it does not switch."""
+    k = outer.impedance_stiffness + stiffness
+    floor = 2.0 * MIN_DAMPING_RATIO * math.sqrt(outer.impedance_mass * k)
+    for name, value, used in (("impedance_damping", outer.impedance_damping, outer.damping_mode == "fixed"),
+                              ("damping_initial", outer.damping_initial, outer.damping_mode == "variable")):
+        if used and value < floor:
+            raise ParameterError(
+                f"outer.{name}",
+                f"{value:g} N s/m gives a damping ratio below {MIN_DAMPING_RATIO} with m_d = {outer.impedance_mass:g} kg "
+                f"and K_d + K_m_hat = {k:.0f} N/m; raise it to at least {floor:.0f} N s/m or lower outer.impedance_mass",
+            )

@@ -50,12 +50,24 @@ class ImpedanceControllerNode(RigNode):
         self.p_state = NamedValuesPublisher(self.pub(JointState, "/rig/impedance_state"), IMPEDANCE_NAMES)
         self.sub(JointState, "/rig/joint_states", self.on_joint)
         self.sub(WrenchStamped, "/rig/load_cell", self.on_force)
+        self.start_watchdog(["joint_states", "load_cell"])
+
+    def on_stale(self, names: list[str]) -> None:
+        """Stale sensor inputs: the outer loop holds its command (a latched trip, cleared by reset)."""
+        if names:
+            t = self.next_k * self.period
+            self.supervisor.trip(t, "stale " + "/".join(names), 0.0, 0.0, "hold", self.supervisor.cycles_at(t),
+                                 f"no {', '.join(names)} for the watchdog time")
+            self.core.set_action(self.supervisor.action, t, self.part("safety").unload_rate)
+            self.publish_status(self.stamp_ns(self.next_k))
 
     def on_joint(self, msg: JointState) -> None:
+        self.input_seen("joint_states")
         self._pos[sample_index(stamp_ns(msg), self.period)] = msg.position[0]
         self.try_step()
 
     def on_force(self, msg: WrenchStamped) -> None:
+        self.input_seen("load_cell")
         self._force[sample_index(stamp_ns(msg), self.period)] = msg.wrench.force.x
         self.try_step()
 
@@ -66,6 +78,13 @@ class ImpedanceControllerNode(RigNode):
         for buf in (self._pos, self._force):
             for k in [k for k in buf if k < self.next_k]:
                 del buf[k]
+
+    def _cross_check(self, values: dict[str, Any]) -> None:
+        super()._cross_check(values)
+        if self._started and "outer" in values:
+            from ..core.stability import check_damping
+
+            check_damping(values["outer"], self.core.estimator.stiffness)  # against the current estimate
 
     def _set(self, key: str, value: Any) -> None:
         self._latest[key] = value

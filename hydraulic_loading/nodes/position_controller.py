@@ -30,8 +30,14 @@ class PositionControllerNode(RigNode):
         self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.put(m, "pb", m.fluid_pressure))
         self.sub(JointState, "/rig/state_estimate", lambda m: self.put(m, "est", named_values(m, ESTIMATE_NAMES)))
         self.sub(JointState, "/rig/position_command", lambda m: self.put(m, "cmd", named_values(m, COMMAND_NAMES)))
+        self.start_watchdog(list(INPUTS))
+
+    def on_stale(self, names: list[str]) -> None:
+        """Stale inputs: no command can be computed, so none is sent; the valve driver (bench_simulator
+        or the rig's driver) applies valve null to a stale command. Logged by the watchdog."""
 
     def put(self, msg: Any, key: str, value: Any) -> None:
+        self.input_seen(key)
         k = sample_index(stamp_ns(msg), self.period)
         if k < self.next_k:
             return

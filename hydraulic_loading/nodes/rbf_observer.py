@@ -32,11 +32,13 @@ class RBFObserverNode(RigNode):
         self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.on_pressure(self._pa, m))
         self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.on_pressure(self._pb, m))
         self.sub(JointState, "/rig/valve_command", self.on_valve)
+        self.start_watchdog(["joint_states"])
 
     def _k(self, msg: Any) -> int:
         return sample_index(stamp_ns(msg), self.period)
 
     def on_joint(self, msg: JointState) -> None:
+        self.input_seen("joint_states")
         self._pos[self._k(msg)] = msg.position[0]
         self.advance()
 

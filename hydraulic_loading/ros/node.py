@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -24,6 +25,8 @@ class NodeParams:
     pacing: str = param("lockstep", "lockstep: every step waits for its inputs; realtime: paced by the wall clock",
                         choices=("lockstep", "realtime"))
     parameter_ramp_time: float = param(0.05, "accepted numeric changes ramp linearly over this time (0: at once)", "s", 0.0, 10.0)
+    watchdog_periods: int = param(20, "realtime: an input missing this many control periods is stale", "", 1, 10**6)
+    watchdog_timeout: float = param(2.0, "lockstep: an input missing this long (wall clock) is stale", "s", 0.01, 600.0)
 
 
 STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",)}
@@ -72,6 +75,34 @@ class RigNode(Node):
             self.apply_params(part, obj)
             if ramp.done:
                 del self._ramps[part]
+
+    # -- watchdog ---------------------------------------------------------------------------
+    def start_watchdog(self, inputs: list[str]) -> None:
+        """Watch ``inputs`` (mark each with ``input_seen``); ``on_stale(names)`` when some go stale."""
+        from rclpy.clock import Clock, ClockType
+
+        self._seen: dict[str, float | None] = dict.fromkeys(inputs)
+        self._stale: list[str] = []
+        self.create_timer(0.05, self._watchdog_tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    def input_seen(self, name: str) -> None:
+        self._seen[name] = time.monotonic()
+
+    def _watchdog_tick(self) -> None:
+        if any(v is None for v in self._seen.values()):
+            return  # not all inputs have started yet
+        p = self.part("node")
+        timeout = p.watchdog_timeout if p.pacing == "lockstep" else p.watchdog_periods * self.period
+        now = time.monotonic()
+        stale = sorted(n for n, t in self._seen.items() if now - t > timeout)
+        if stale != self._stale:
+            self._stale = stale
+            if stale:
+                self.get_logger().error(f"stale inputs: {', '.join(stale)} (nothing for {timeout:g} s)")
+            self.on_stale(stale)
+
+    def on_stale(self, names: list[str]) -> None:
+        """The node's defined action on stale inputs (default: the log above)."""
 
     def finish_process(self, code: int = 0) -> None:
         """End this process's spin (all nodes of a composed process stop together)."""

@@ -1,0 +1,89 @@
+"""Protection on the node graph: a killed node leads to valve null and a named error; a trip is in the
+bag; the reset service clears a latched action and the run goes on."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from hydraulic_loading.graph_run import run_on_graph
+from hydraulic_loading.launch import GraphError, ros_env, start_graph, supervise
+from hydraulic_loading.scenarios import load_scenario
+
+from .helpers import env_for
+
+
+def test_killing_the_position_controller(tmp_path, domain):
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+
+    _, path = load_scenario("constant_force")
+    params = {"duration": 30.0, "lockstep_timeout": 0.5}
+    graph = start_graph(path, params, ros_env(domain), tmp_path, False)
+    rclpy.init(args=[])
+    node = rclpy.create_node("watch")
+    seen: list[int] = []
+    node.create_subscription(Clock, "/clock", lambda m: seen.append(m.clock.sec * 10**9 + m.clock.nanosec), 10)
+    try:
+        deadline = time.monotonic() + 60
+        while (not seen or seen[-1] < 0.3e9) and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        assert seen and seen[-1] >= 0.3e9, "the run did not get going"
+        victim = next(c for c in graph.children if c.name == "position_controller")
+        victim.proc.send_signal(signal.SIGKILL)
+        sim = next(c for c in graph.children if c.name == "bench_simulator")
+        with pytest.raises(GraphError, match="position_controller exited"):
+            supervise(graph, lambda: rclpy.spin_once(node, timeout_sec=0.05), 60.0, "bench_simulator")
+        sim.proc.wait(15)  # the simulator reaches its safe action (valve null) and ends by itself
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        graph.stop()
+    assert sim.proc.returncode == 6
+    log = (tmp_path / "bench_simulator.log").read_text()
+    assert "position_controller left the graph" in log and "valve null" in log
+    assert all(c.proc.poll() is not None for c in graph.children)  # every child reaped
+
+
+def test_trip_recorded_and_reset(tmp_path):
+    """A one-sample spike during the approach trips `hold` (latched); `hydraulic-loading reset` clears
+    it and the run goes on to its target; the trip is in the bag."""
+    from hydraulic_loading.bags.reader import open_bag
+
+    over = {"duration": 1.5, "fault.kind": "spike", "fault.signal": "force", "fault.start": 0.05,
+            "fault.magnitude": 500.0, "safety.implausible_action": "hold"}
+    config, path = load_scenario("constant_force", over)
+    result: dict[str, subprocess.CompletedProcess] = {}
+
+    def resetter(domain: int) -> None:
+        def work() -> None:
+            time.sleep(4.0)
+            result["reset"] = subprocess.run([sys.executable, "-m", "hydraulic_loading", "reset"], env=env_for(domain),
+                                             capture_output=True, text=True, timeout=60)
+        threading.Thread(target=work, daemon=True).start()
+
+    res = run_on_graph(config, path, over, "lockstep", True, tmp_path, on_start=resetter, record=True)
+    assert result["reset"].returncode == 0, result["reset"].stderr
+    assert "was hold" in result["reset"].stdout
+    assert res.series["force"][-1] == pytest.approx(1000.0, rel=0.01)  # resumed after the reset
+    contents = open_bag(Path(res.extra["bag"]))
+    names = [st.name for msg in contents.decoded("/diagnostics") for st in msg.status]
+    assert "safety: implausible force" in names
+    assert contents.raw.get("/rig/safety_status")
+
+
+def test_refuses_to_start_on_an_invalid_feedback_signal(domain):
+    from .helpers import SCENARIOS, node_process, wait_until
+
+    args = ["--params-file", str(SCENARIOS / "constant_force.yaml"), "-p", "wait_for_graph:=false",
+            "-p", "fault.kind:=nan_value", "-p", "fault.start:=0.0"]
+    with node_process("bench_simulator", domain, args) as proc:
+        assert wait_until(lambda: proc.poll() is not None, 20.0)
+    out = proc.stdout.read()
+    assert proc.returncode == 5 and "refusing to start" in out
