@@ -18,10 +18,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.metrics import LoadEvent, event_metrics  # noqa: E402
-from hydraulic_loading.offline import simulate  # noqa: E402
-from hydraulic_loading.progress import Progress  # noqa: E402
-from hydraulic_loading.scenarios import load_scenario  # noqa: E402
+from hydraulic_loading.core.metrics import LoadEvent, event_metrics
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.progress import Progress
+from hydraulic_loading.scenarios import load_scenario
 
 
 def main() -> int:
@@ -41,7 +41,7 @@ def main() -> int:
         config, _ = load_scenario("constant_force", over)
         try:
             s = simulate(config).series
-        except Exception as exc:  # noqa: BLE001 - a divergence is a result here
+        except Exception as exc:
             rows.append({"k1": k1, "x_e": xe, "diverged": True, "error": str(exc)})
             continue
         f = np.maximum(s["stiffness_true"] * (s["position"] - s["contact_position_true"]), 0.0)

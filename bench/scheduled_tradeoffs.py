@@ -38,7 +38,8 @@ def main() -> int:
             "integral_bandwidth": v,
             "contact_overshoot_n": headline("constant_force", **{"outer.integral_bandwidth": v})["peak_contact_overshoot_n"],
             "sine_max_known_n": headline("sine", **{"outer.integral_bandwidth": v})["max_error_n"],
-            "sine_max_live_n": headline("sine", **{"outer.integral_bandwidth": v, "outer.reference_feedforward": False})["max_error_n"],
+            "sine_max_live_n": headline(
+                "sine", **{"outer.integral_bandwidth": v, "outer.reference_feedforward": False})["max_error_n"],
         })
     fb_values = [150.0, 300.0, 600.0, 1200.0]
     fb = []
@@ -56,7 +57,8 @@ def main() -> int:
     else:
         print(f"{'integral bw':>11} {'contact overshoot N':>20} {'sine max (known) N':>19} {'sine max (live) N':>18}")
         for r in ib:
-            print(f"{r['integral_bandwidth']:>11g} {r['contact_overshoot_n']:>20.3f} {r['sine_max_known_n']:>19.4f} {r['sine_max_live_n']:>18.3f}")
+            print(f"{r['integral_bandwidth']:>11g} {r['contact_overshoot_n']:>20.3f} {r['sine_max_known_n']:>19.4f} "
+                  f"{r['sine_max_live_n']:>18.3f}")
         print(f"\n{'filter bw':>9} {'sine fixed N':>13} {'sine sched N':>13} {'sine sched live N':>18} {'4.2 recovery s':>15}")
         for r in fb:
             print(f"{r['filter_bandwidth']:>9g} {r['sine_max_fixed_n']:>13.3f} {r['sine_max_scheduled_n']:>13.4f} "
@@ -76,10 +78,11 @@ def main() -> int:
     a.set_title("scheduled law: integral bandwidth")
     a.legend(fontsize=8)
     b.loglog([r["filter_bandwidth"] for r in fb], [r["sine_max_fixed_n"] for r in fb], "o-", label="sine max error, paper fixed law")
-    b.loglog([r["filter_bandwidth"] for r in fb], [r["sine_max_scheduled_live_n"] for r in fb], "^-", label="sine max error, scheduled live")
-    b.loglog([r["filter_bandwidth"] for r in fb], [r["sine_max_scheduled_n"] for r in fb], "s-", label="sine max error, scheduled known")
+    fbw = [r["filter_bandwidth"] for r in fb]
+    b.loglog(fbw, [r["sine_max_scheduled_live_n"] for r in fb], "^-", label="sine max error, scheduled live")
+    b.loglog(fbw, [r["sine_max_scheduled_n"] for r in fb], "s-", label="sine max error, scheduled known")
     b2 = b.twinx()
-    b2.plot([r["filter_bandwidth"] for r in fb], [r["recovery_s"] * 1e3 for r in fb], "d--", color="C3", label="4.2 recovery (ms, right)")
+    b2.plot(fbw, [r["recovery_s"] * 1e3 for r in fb], "d--", color="C3", label="4.2 recovery (ms, right)")
     b2.set_ylabel("recovery after stiffness change (ms)")
     b.axvline(600.0, color="k", ls=":", lw=1)
     b.set_xlabel("command filter bandwidth (rad/s)")

@@ -68,7 +68,7 @@ CASES: list[FaultCase] = [
               onset=5.0, note="unload at 5000 N/s"),
     FaultCase("limit: stroke end at 0.12 m", "constant_force", {"safety.position_high": 0.12},
               "position high", "stop", 0.2, "stop", True, 5.0, onset=0.0, note="target position is 0.143 m"),
-    FaultCase("limit: |velocity| above 0.5 m/s", "constant_force", {"safety.velocity_limit": 0.5},
+    FaultCase("limit: velocity magnitude above 0.5 m/s", "constant_force", {"safety.velocity_limit": 0.5},
               "velocity high", "hold", 0.1, "hold", False, 5.0, onset=0.0, note="the approach is at 1 m/s"),
     FaultCase("limit: chamber pressure above 6 MPa", "constant_force", {"safety.pressure_high": 6.0e6},
               "pressure A high", "indicate", 0.3, "indicate", False, 5.0, onset=0.0, note="P_A reaches 6.06 MPa"),

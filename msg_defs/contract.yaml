@@ -109,4 +109,4 @@ topics:
     publisher: bench_simulator
     subscribers: []
     qos: control
-    fields: {status: "pacing, deadline misses, loop latency (s)"}
+    fields: {status: "bench_simulator: pacing, deadline misses, stale commands, loop latency (s); impedance_controller (also publishing): one status per safety trip"}

@@ -13,7 +13,7 @@ NODE_CLASSES = {
     "rbf_observer": ("hydraulic_loading.nodes.rbf_observer", "RBFObserverNode"),
     "position_controller": ("hydraulic_loading.nodes.position_controller", "PositionControllerNode"),
 }
-INFRA = {"/parameter_events", "/rosout"}
+INFRA = {"/parameter_events", "/rosout", "/diagnostics"}  # shared by convention: every node may publish diagnostics
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +38,8 @@ def test_node_matches_contract(ros, node_name):
         subs = {n: _norm(t) for n, t in node.get_subscriber_names_and_types_by_node(node_name, "/rig") if n not in INFRA}
     finally:
         node.destroy_node()
-    assert pubs == {t.name: {t.type} for t in published_by(node_name)}
-    assert subs == {t.name: {t.type} for t in subscribed_by(node_name)}
+    assert pubs == {t.name: {t.type} for t in published_by(node_name) if t.name not in INFRA}
+    assert subs == {t.name: {t.type} for t in subscribed_by(node_name) if t.name not in INFRA}
 
 
 def test_contract_is_complete_and_consistent():
@@ -51,7 +51,7 @@ def test_contract_is_complete_and_consistent():
         assert t.publisher in (*NODE_CLASSES, "bag_recorder"), t.name
         assert set(t.subscribers) <= set(NODE_CLASSES), t.name
         assert t.name.startswith("/rig/") or t.name in ("/clock", "/diagnostics")
-        assert any("header" in f or f == "clock" or f == "status" for f in t.fields), t.name
+        assert any("header" in f or f in ("clock", "status", "level") for f in t.fields), t.name
     for topic_name, value_names in NAMED_VALUES.items():
         text = " ".join(next(t for t in topics() if t.name == topic_name).fields.values())
         for v in value_names:
