@@ -46,7 +46,8 @@ def realtime(periods: list[float], duration: float, composed: bool) -> list[dict
     for ts in periods:
         g = 1000.0 * 0.25e-3 / ts
         over = {"duration": duration, "control_period": ts, "observer.bandwidth": g,
-                "inner.k_1": g, "inner.k_2": g, "inner.k_3": 1.5 * g}
+                "inner.k_1": g, "inner.k_2": g, "inner.k_3": 1.5 * g,
+                "safety.enforce": False}  # measure the pacing, do not let the limits end the runs
         config, path = load_scenario("constant_force", over)
         n = round(duration / ts)
         try:
@@ -67,7 +68,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     lock = lockstep(args.duration)
-    rt = realtime([0.5e-3, 1e-3, 2e-3, 5e-3], 2.0, composed=False) + realtime([0.5e-3, 1e-3, 2e-3], 2.0, composed=True)
+    rt = realtime([0.5e-3, 1e-3, 2e-3, 5e-3, 10e-3], 2.0, composed=False) + realtime([0.5e-3, 1e-3, 2e-3, 5e-3], 2.0, composed=True)
     best = {c: min((r["control_period_ms"] for r in rt if r["composed"] == c and r["miss_pct"] < 1.0), default=None)
             for c in (False, True)}
     if args.json:

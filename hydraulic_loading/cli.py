@@ -208,6 +208,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(run_table(summary))
         if summary.get("bag"):
             print(f"bag: {summary['bag']}")
+        if summary.get("ended_early_at_s") is not None:
+            print(f"the run ended early at t = {summary['ended_early_at_s']:.4f} s (a safety stop or a node "
+                  "that left; see /diagnostics in the bag or the node logs)")
         print(f"graph: {'composed' if args.composed else 'separate processes'}, pacing {args.pacing}, "
               f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses")
     return 0

@@ -91,8 +91,9 @@ def run_on_graph(
             rows = collector.assembler.complete_rows()
             series = to_series(rows) if rows else None
             loss = {"samples_complete": len(rows), "samples_seen": n_steps, "samples_lost": n_steps - len(rows)}
-        if series is None or len(series["time"]) < n_steps:
+        if series is None or len(series["time"]) < 2:
             raise GraphError(f"the graph produced {loss['samples_complete']} of {n_steps} complete samples; see {log_dir}")
+        ended_early = len(series["time"]) < n_steps
         if out is None and record:
             bag = None  # the temporary bag is gone with the run
     graph_wall = float(diagnostics.get("run_wall_s", "nan"))
@@ -105,6 +106,7 @@ def run_on_graph(
         "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),
         "bag": str(bag) if record and bag is not None else None,
         "samples_lost": loss["samples_lost"],
+        "ended_early_at_s": float(series["time"][-1]) if ended_early else None,
     }
     return result
 

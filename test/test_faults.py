@@ -65,3 +65,18 @@ def test_trip_reports_the_cycle_count():
     sup = SafetySupervisor(SafetyParams(), cycle_counter=lambda t: math.floor(2 * t))
     sup.step(2e-4, _signals(time=3.3, force=5000.0))
     assert sup.trips[0].cycles == 6 and sup.action == "unload"
+
+
+def test_trips_are_in_the_bag_and_the_report(tmp_path):
+    from hydraulic_loading.analysis.analyze import analyze_bag, write_report
+    from hydraulic_loading.bags.offline_bag import write_run
+    from hydraulic_loading.offline import simulate
+    from hydraulic_loading.scenarios import load_scenario
+
+    config, _ = load_scenario("constant_force", {"duration": 1.2, "fault.kind": "nan_value", "fault.start": 1.0})
+    bag = write_run(simulate(config), tmp_path / "run")
+    result = analyze_bag(bag)
+    trips = result["summary"]["safety_trips"]
+    assert trips and trips[0]["source"] == "invalid force" and trips[0]["action"] == "stop"
+    assert abs(trips[0]["time_s"] - 1.0) < 1e-9
+    assert "## Safety trips" in write_report(result, tmp_path / "rep").read_text()

@@ -52,10 +52,23 @@ def analyze_bag(path: Path) -> dict[str, Any]:
         "manifest": {k: m.get(k) for k in ("source", "pacing", "seed", "version", "git_revision", "host")},
         "loss": loss,
         "parameter_changes": parameter_changes(contents),
+        "safety_trips": safety_trips(contents),
         **metrics,
         "analyze_time_s": time.perf_counter() - t0,
     }
     return {"summary": summary, "series": series, "config": config}
+
+
+def safety_trips(contents: Any) -> list[dict[str, Any]]:
+    """Safety trips recorded on /diagnostics (graph and offline bags alike)."""
+    out = []
+    for msg in contents.decoded("/diagnostics"):
+        for st in msg.status:
+            if st.name.startswith("safety: "):
+                values = {kv.key: kv.value for kv in st.values}
+                out.append({"source": st.name[len("safety: "):], "time_s": float(values.get("time", "nan")),
+                            "action": values.get("action"), "cycles": values.get("cycles"), "message": st.message})
+    return out
 
 
 FIELD_BY_TYPE = {1: "bool_value", 2: "integer_value", 3: "double_value", 4: "string_value"}
@@ -104,6 +117,11 @@ def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:
               f"- x_e_hat {est['contact_position_estimate_m'] * 1e3:.3f} mm, true {est['contact_position_true_m'] * 1e3:.3f} mm",
               f"- observer RMS error: velocity {obs['velocity_rms_error_m_s']:.3g} m/s, "
               f"acceleration {obs['acceleration_rms_error_m_s2']:.3g} m/s^2", ""]
+    if s["safety_trips"]:
+        lines += ["## Safety trips", "",
+                  grid(["t (s)", "source", "action", "cycles", "message"],
+                       [[fmt(tr["time_s"]), tr["source"], str(tr["action"]), str(tr["cycles"]), tr["message"]]
+                        for tr in s["safety_trips"]], True), ""]
     if s["parameter_changes"]:
         lines += ["## Parameter changes during the run", "",
                   grid(["t (s)", "node", "parameter", "value"],

@@ -71,11 +71,15 @@ def write_bag(result: Any, bag: Path) -> Path:
             names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
             layout = FixedLayout.probe(msgtype, values[name].shape[1], names)
             per_topic.append((w.add_connection(name, msgtype, typestore=TYPESTORE), layout.encode(sec, nsec, values[name])))
+        diag = w.add_connection("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", typestore=TYPESTORE)
+        trips = {int(round(tr["time"] / period)): tr for tr in result.extra.get("trips", [])}
         write = w.write
         for i, t in enumerate(ns.tolist()):
             write(clock, t, clock_raw[i])
             for conn, raws in per_topic:
                 write(conn, t, raws[i])
+            if i in trips:
+                write(diag, t, _trip_message(trips[i], t))
     finally:
         w.close()
     return bag
@@ -87,3 +91,16 @@ def write_run(result: Any, out: Path) -> Path:
     bag = write_bag(result, out / BAG_NAME)
     (out / "metrics.json").write_text(json.dumps(result.summary(), indent=1, default=str))
     return bag
+
+
+def _trip_message(trip: dict[str, Any], t_ns: int) -> bytes:
+    """A safety trip as the DiagnosticArray the node graph publishes for it."""
+    t = TYPESTORE.types
+    level = b"\x01" if trip["action"] == "indicate" else b"\x02"
+    status = t["diagnostic_msgs/msg/DiagnosticStatus"](
+        level=level[0], name=f"safety: {trip['source']}", message=trip["message"], hardware_id="rig",
+        values=[t["diagnostic_msgs/msg/KeyValue"](key=k, value=str(v)) for k, v in trip.items()],
+    )
+    stamp = t["builtin_interfaces/msg/Time"](sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+    msg = t["diagnostic_msgs/msg/DiagnosticArray"](header=t["std_msgs/msg/Header"](stamp=stamp, frame_id=""), status=[status])
+    return TYPESTORE.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticArray")

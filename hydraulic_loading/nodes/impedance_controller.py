@@ -137,9 +137,12 @@ class ImpedanceControllerNode(RigNode):
                 values=[KeyValue(key=k, value=str(v)) for k, v in asdict(tr).items()]) for tr in new])
             arr.header.stamp = stamp(ns)
             self.p_diag.publish(arr)
-        for tr in new:
-            log = self.get_logger().warning if tr.action == "indicate" else self.get_logger().error
-            log(f"safety trip: {tr.message} -> {tr.action} (t = {tr.time:.4f} s, cycle {tr.cycles:g})")
+        for tr in new:  # one call site per severity (rclpy refuses to change it between calls)
+            text = f"safety trip: {tr.message} -> {tr.action} (t = {tr.time:.4f} s, cycle {tr.cycles:g})"
+            if tr.action == "indicate":
+                self.get_logger().warning(text)
+            else:
+                self.get_logger().error(text)
 
     def on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         """std_srvs/Trigger: clear the latched action (the trips stay in the history)."""

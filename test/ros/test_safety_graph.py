@@ -19,7 +19,10 @@ from hydraulic_loading.scenarios import load_scenario
 from .helpers import env_for
 
 
-def test_killing_the_position_controller(tmp_path, domain):
+@pytest.mark.parametrize("victim_name", ["position_controller", "rbf_observer", "impedance_controller", "bench_simulator"])
+def test_killing_a_node(tmp_path, domain, victim_name):
+    """Any single node killed mid-run: the run reports it by name; when a controller dies, the
+    simulator (the valve driver) applies valve null and ends by itself; every child is reaped."""
     import rclpy
     from rosgraph_msgs.msg import Clock
 
@@ -35,19 +38,21 @@ def test_killing_the_position_controller(tmp_path, domain):
         while (not seen or seen[-1] < 0.3e9) and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.05)
         assert seen and seen[-1] >= 0.3e9, "the run did not get going"
-        victim = next(c for c in graph.children if c.name == "position_controller")
+        victim = next(c for c in graph.children if c.name == victim_name)
         victim.proc.send_signal(signal.SIGKILL)
         sim = next(c for c in graph.children if c.name == "bench_simulator")
-        with pytest.raises(GraphError, match="position_controller exited"):
+        with pytest.raises(GraphError, match=f"{victim_name} exited"):
             supervise(graph, lambda: rclpy.spin_once(node, timeout_sec=0.05), 60.0, "bench_simulator")
-        sim.proc.wait(15)  # the simulator reaches its safe action (valve null) and ends by itself
+        if victim_name != "bench_simulator":
+            sim.proc.wait(15)  # the simulator reaches its safe action (valve null) and ends by itself
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
         graph.stop()
-    assert sim.proc.returncode == 6
-    log = (tmp_path / "bench_simulator.log").read_text()
-    assert "position_controller left the graph" in log and "valve null" in log
+    if victim_name != "bench_simulator":
+        assert sim.proc.returncode == 6
+        log = (tmp_path / "bench_simulator.log").read_text()
+        assert f"{victim_name} left the graph" in log and "valve null" in log
     assert all(c.proc.poll() is not None for c in graph.children)  # every child reaped
 
 
