@@ -22,6 +22,7 @@ class PositionControllerNode(RigNode):
         super().__init__("position_controller", {"inner": ("inner.", InnerParams())})
         self.core = BacksteppingController(self.part("inner"))
         self.invalid_inputs = 0
+        self.stale_inputs: list[str] = []
         self.next_k = 0
         self._buf: dict[int, dict[str, Any]] = {}
         self.p_valve = NamedValuesPublisher(self.pub(JointState, "/rig/valve_command"), VALVE_NAMES)
@@ -33,13 +34,21 @@ class PositionControllerNode(RigNode):
         self.start_watchdog(list(INPUTS))
 
     def on_stale(self, names: list[str]) -> None:
-        """Stale inputs: no command can be computed, so none is sent; the valve driver (bench_simulator
-        or the rig's driver) applies valve null to a stale command. Logged by the watchdog."""
+        """Stale inputs: while any is stale, every new position sample is answered with valve null
+        (if the position itself is stale nothing can be answered, and the valve driver, which
+        nulls a stale command, takes over)."""
+        self.stale_inputs = list(names)
 
     def put(self, msg: Any, key: str, value: Any) -> None:
         self.input_seen(key)
         k = sample_index(stamp_ns(msg), self.period)
         if k < self.next_k:
+            return
+        if self.stale_inputs and key == "pos":
+            self.invalid_inputs += 1
+            self.p_valve.publish((0.0, 0.0, 0.0, value, 0.0), self.stamp_ns(k))
+            self.next_k = k + 1
+            self._buf.pop(k, None)
             return
         slot = self._buf.setdefault(k, {})
         slot[key] = value

@@ -26,7 +26,7 @@ class NodeParams:
                         choices=("lockstep", "realtime"))
     parameter_ramp_time: float = param(0.05, "accepted numeric changes ramp linearly over this time (0: at once)", "s", 0.0, 10.0)
     watchdog_periods: int = param(20, "realtime: an input missing this many control periods is stale", "", 1, 10**6)
-    watchdog_timeout: float = param(2.0, "lockstep: an input missing this long (wall clock) is stale", "s", 0.01, 600.0)
+    watchdog_timeout: float = param(5.0, "lockstep: an input missing this long (wall clock) is stale", "s", 0.01, 600.0)
 
 
 STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",)}
