@@ -87,3 +87,24 @@ def plant_fault_params(plant: Any, fault: FaultParams, t: float) -> Any:
     if fault.kind == "degradation":
         return replace(plant, stiffness_degradation_start=fault.start, stiffness_degradation_rate=fault.magnitude)
     return plant
+
+
+class PlantFaultSchedule:
+    """Switches the plant's parameters as a plant fault begins and ends: ``update(plant, t)``."""
+
+    def __init__(self, base: Any, fault: FaultParams) -> None:
+        self.base, self.fault = base, fault
+        self._active = False
+
+    def initial(self) -> Any:
+        """The parameters to build the plant with (fracture and degradation are scheduled in them)."""
+        return plant_fault_params(self.base, self.fault, 0.0) if self.fault.kind in ("fracture", "degradation") else self.base
+
+    def update(self, plant: Any, t: float) -> None:
+        f = self.fault
+        if f.kind != "supply_loss":
+            return
+        active = f.start <= t < f.start + f.duration
+        if active != self._active:
+            self._active = active
+            plant.set_params(plant_fault_params(self.base, f, t) if active else self.base)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .faults import SensorFaults, plant_fault_params
+from .faults import PlantFaultSchedule, SensorFaults
 from .inner import BacksteppingController, ValveCommand
 from .observer import RBFObserver, StateEstimate, load_flow_input
 from .outer import ImpedanceController, OuterOutput
@@ -73,8 +73,8 @@ class RigLoop:
     def __init__(self, config: RigConfig, spectrum: LoadSpectrum | None = None) -> None:
         self.config = config
         self.dt = config.run.control_period
-        self.plant = BenchPlant(plant_fault_params(config.plant, config.fault, 0.0)
-                                if config.fault.kind in ("fracture", "degradation") else config.plant)
+        self.plant_faults = PlantFaultSchedule(config.plant, config.fault)
+        self.plant = BenchPlant(self.plant_faults.initial())
         self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
         self.observer = ObserverStage(config.observer)
         self.inner = BacksteppingController(config.inner)
@@ -85,22 +85,12 @@ class RigLoop:
         self.stopped = False
         self._last_valid: SensorSample | None = None
         self._stale = 0
-        self._supply_fault = False
         self._last_valve: ValveCommand | None = None
-
-    def _plant_faults(self, t: float) -> None:
-        f = self.config.fault
-        if f.kind != "supply_loss":
-            return
-        active = f.start <= t < f.start + f.duration
-        if active != self._supply_fault:
-            self._supply_fault = active
-            self.plant.set_params(plant_fault_params(self.config.plant, f, t) if active else self.config.plant)
 
     def step(self) -> StepRecord:
         dt = self.dt
         t = self.k * dt
-        self._plant_faults(t)
+        self.plant_faults.update(self.plant, t)
         raw = self.plant.measure()
         truth = self.plant.truth()
         y = self.faults.apply(t, raw) if self._faulty else raw

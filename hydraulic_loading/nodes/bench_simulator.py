@@ -20,7 +20,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import GROUND_TRUTH_NAMES, RECORDER_NAMES, SERIES_TOPICS, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
-from ..core.faults import FaultParams, SensorFaults, plant_fault_params
+from ..core.faults import FaultParams, PlantFaultSchedule, SensorFaults
 from ..core.params import PlantParams, param
 from ..core.plant import BenchPlant
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
@@ -46,11 +46,9 @@ class BenchSimulator(RigNode):
     def __init__(self) -> None:
         super().__init__("bench_simulator", {"plant": ("plant.", PlantParams()), "fault": ("fault.", FaultParams())},
                          SimulatorParams())
-        fault = self.part("fault")
-        self.plant = BenchPlant(plant_fault_params(self.part("plant"), fault, 0.0)
-                                if fault.kind in ("fracture", "degradation") else self.part("plant"))
-        self.faults = SensorFaults(fault)
-        self._supply_fault = False
+        self.plant_faults = PlantFaultSchedule(self.part("plant"), self.part("fault"))
+        self.plant = BenchPlant(self.plant_faults.initial())
+        self.faults = SensorFaults(self.part("fault"))
         self.stale_commands = 0
         self.k = 0
         self.n_steps = int(round(self.part("run").duration / self.period))
@@ -138,7 +136,7 @@ class BenchSimulator(RigNode):
         """Publish sample k; False if a dropout fault swallowed the sensor messages."""
         ns = self.stamp_ns(self.k)
         t = self.k * self.period
-        self._plant_faults(t)
+        self.plant_faults.update(self.plant, t)
         y = self.plant.measure()
         g = self.plant.truth()
         if self.part("fault").kind != "none":
@@ -162,15 +160,6 @@ class BenchSimulator(RigNode):
         self.p_pb.msg.fluid_pressure = y.pressure_b
         self.p_pb.publish_stamped(ns)
         return True
-
-    def _plant_faults(self, t: float) -> None:
-        f = self.part("fault")
-        if f.kind != "supply_loss":
-            return
-        active = f.start <= t < f.start + f.duration
-        if active != self._supply_fault:
-            self._supply_fault = active
-            self.plant.set_params(plant_fault_params(self.part("plant"), f, t) if active else self.part("plant"))
 
     def on_safety(self, msg: DiagnosticStatus) -> None:
         values = {kv.key: kv.value for kv in msg.values}
