@@ -10,6 +10,7 @@ from typing import Any
 
 from ..bags.finalize import BagError
 from ..bags.reader import bag_series, open_bag
+from ..contract import SERIES_TOPICS
 from ..core.params import ParameterError, RigConfig
 from ..offline import run_metrics
 from ..tables import UNITS, fmt, grid
@@ -35,7 +36,9 @@ def config_from_manifest(manifest: dict[str, Any]) -> RigConfig:
 def analyze_bag(path: Path) -> dict[str, Any]:
     """Metrics of a bag, with its manifest summary and what (if anything) was lost."""
     t0 = time.perf_counter()
-    contents = open_bag(Path(path))
+    # only what the analysis reads (skipping /clock and /rosout saves ~10 % of the reading)
+    wanted = {*SERIES_TOPICS, "/rig/run_manifest", "/diagnostics", "/parameter_events"}
+    contents = open_bag(Path(path), topics=wanted)
     config = config_from_manifest(contents.manifest)
     series, loss = bag_series(contents, config.run.control_period)
     if series["time"].size < 2:
