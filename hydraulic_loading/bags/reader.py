@@ -46,7 +46,8 @@ def open_bag(path: Path, topics: set[str] | None = None) -> BagContents:
                 out.types[c.topic] = c.msgtype
                 out.raw.setdefault(c.topic, [])
                 out.log_times.setdefault(c.topic, [])
-            for conn, t, raw in reader.messages(connections=conns):
+            # (rosbags reads every connection when given none: skip the loop then)
+            for conn, t, raw in reader.messages(connections=conns) if conns else ():
                 out.raw[conn.topic].append(bytes(raw))
                 out.log_times[conn.topic].append(t)
             try:
