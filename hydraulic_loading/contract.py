@@ -6,7 +6,6 @@ decoded by rosbags has the same attribute names as an rclpy one.
 
 from __future__ import annotations
 
-import math
 import sys
 from dataclasses import dataclass
 from functools import lru_cache
@@ -182,7 +181,3 @@ class SeriesAssembler:
     def missing(self) -> int:
         """Samples seen partially but never completed."""
         return len(self._parts)
-
-
-def finite(*values: float) -> bool:
-    return all(math.isfinite(v) for v in values)

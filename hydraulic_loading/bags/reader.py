@@ -139,7 +139,3 @@ def bag_series(bag: BagContents, period: float) -> tuple[dict[str, np.ndarray], 
     loss = {"samples_complete": int(common.size), "samples_seen": n_expected,
             "samples_lost": int(n_expected - common.size)}
     return {f: np.asarray(series[f], dtype=float) for f in SERIES_FIELDS}, loss
-
-
-def topic_type(name: str) -> str:
-    return topic(name).type

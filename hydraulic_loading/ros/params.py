@@ -8,7 +8,6 @@ at its next step boundary (``take_pending``); a rejected one returns the reason 
 
 from __future__ import annotations
 
-import math
 from dataclasses import fields
 from typing import Any
 
@@ -136,7 +135,3 @@ class NodeParameters:
         out, self._pending = self._pending, {}
         self.values.update(out)
         return out
-
-
-def finite_or_none(x: float) -> float | None:
-    return x if math.isfinite(x) else None
