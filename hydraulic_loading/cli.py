@@ -174,16 +174,11 @@ def run_paper_cases_on_graph(laws: list[str], overrides: dict[str, Any], out: Pa
     return results
 
 
-def _graph_overrides(args: argparse.Namespace) -> dict[str, Any]:
-    """CLI overrides as ROS parameter names (run parameters have no prefix)."""
-    return _overrides(args)
-
-
 def cmd_run(args: argparse.Namespace) -> int:
     from .progress import Progress
     from .tables import run_table
 
-    overrides = _graph_overrides(args)
+    overrides = _overrides(args)
     config, path = load_scenario(args.scenario, overrides)
     out = _prepare_out(args.out)
     bar = Progress(f"run {config.run.scenario}", enabled=None if not args.json else False)

@@ -94,10 +94,6 @@ class RBFObserver:
         ea = [exp(-(a - c) * (a - c) * ia) for c in self._a_centres]
         return [x * y for x in ev for y in ea]
 
-    def network_output(self) -> float:
-        """W^T h(x_hat) at the current estimate."""
-        return sum(w * h for w, h in zip(self.weights, self.basis(self.x2, self.x3), strict=True))
-
     def step(self, dt: float, position: float, flow_input: float) -> StateEstimate:
         """Advance one period with the newest position sample and the U applied over it."""
         if not (math.isfinite(position) and math.isfinite(flow_input)):
@@ -117,6 +113,3 @@ class RBFObserver:
         self.x1, self.x2, self.x3 = x1, x2, x3
         return StateEstimate(x1, x2, x3)
 
-    def estimate(self) -> StateEstimate:
-        """The current estimate."""
-        return StateEstimate(self.x1, self.x2, self.x3)

@@ -33,5 +33,3 @@ class Collector(Node):
             if st.hardware_id == "bench_simulator":
                 self.diagnostics = {kv.key: kv.value for kv in st.values}
 
-    def matched(self) -> bool:
-        return all(s.get_publisher_count() > 0 for s in self.subs)

@@ -20,15 +20,6 @@ def stamp(ns: int) -> Time:
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
-def named(names: Sequence[str], values: Sequence[float], ns: int) -> JointState:
-    """A named-values JointState: name[i] <-> position[i]."""
-    msg = JointState()
-    msg.header.stamp = stamp(ns)
-    msg.name = list(names)
-    msg.position = [float(v) for v in values]
-    return msg
-
-
 def joint(name: str, position: float, ns: int) -> JointState:
     msg = JointState()
     msg.header.stamp = stamp(ns)
