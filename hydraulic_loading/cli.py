@@ -97,11 +97,10 @@ def _paper_job(job: tuple[str, str, dict[str, Any]]) -> tuple[str, str, Any]:
 
 
 def paper_law_overrides(law: str) -> dict[str, Any]:
-    """The paper's laws run as published: no limit detector acts on them (trips only indicate)."""
-    over: dict[str, Any] = {"outer.damping_mode": law}
-    if law in ("fixed", "variable"):
-        over["safety.enforce"] = False
-    return over
+    """The paper's laws run as published: no limit detector or protection acts on them (trips only indicate)."""
+    from .paper import run_overrides
+
+    return run_overrides(law)
 
 
 def run_paper_cases(
@@ -123,12 +122,12 @@ def run_paper_cases(
 
 def cmd_paper(args: argparse.Namespace) -> int:
     from .core.params import PlantParams
-    from .paper import claim_verdicts, compare_case
+    from .paper import PAPER_RUNS, claim_verdicts, compare_case
     from .progress import Progress
     from .tables import paper_table
 
     out = _prepare_out(args.out)
-    laws = list(DAMPING_CHOICES)
+    laws = list(PAPER_RUNS)
     bar = Progress("paper", enabled=None if not args.json else False)
     if getattr(args, "ros", False):
         if out is None:

@@ -72,9 +72,10 @@ CASES: list[FaultCase] = [
               "velocity high", "hold", 0.1, "hold", False, 5.0, onset=0.0, note="the approach is at 1 m/s"),
     FaultCase("limit: chamber pressure above 6 MPa", "constant_force", {"safety.pressure_high": 6.0e6},
               "pressure A high", "indicate", 0.3, "indicate", False, 5.0, onset=0.0, note="P_A reaches 6.06 MPa"),
-    FaultCase("limit: valve saturated > 20 ms (the paper's fixed law)", "constant_force",
-              {"outer.damping_mode": "fixed", "safety.saturation_time_limit": 0.02}, "valve saturation", "hold",
-              0.03, "hold", False, 1e9, onset=0.0, note="it rams at full valve opening"),
+    FaultCase("limit: valve saturated > 20 ms (the paper's fixed law, old start e(0) = 0)", "constant_force",
+              {"outer.damping_mode": "fixed", "outer.initial_state": "reference", "safety.approach_protection": False,
+               "safety.saturation_time_limit": 0.02}, "valve saturation", "hold",
+              0.03, "hold", False, 1e9, onset=0.0, note="the command steps to x_r: it rams at full valve opening"),
 ]
 
 

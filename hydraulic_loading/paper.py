@@ -20,6 +20,35 @@ METRIC_ROWS = {
     "sine": ("max_error_n", "mean_error_n", "std_error_n"),
 }
 
+# ours only (the paper prints none): the first contact and the estimator's end values
+EXTRA_ROWS = ("contact_time_s", "impact_velocity_m_s", "peak_contact_overshoot_n", "stiffness_error_pct",
+              "contact_position_error_mm")
+
+# the runs `paper` makes: the paper's laws as published (no protection acts), the same laws with the default
+# protections (approach to contact at limited speed, core.approach), and ours
+PAPER_RUNS = ("fixed", "variable", "fixed_protected", "variable_protected", "scheduled")
+
+
+def run_overrides(run: str) -> dict[str, Any]:
+    """Parameter overrides of one of PAPER_RUNS: '<law>' or '<law>_protected'."""
+    law, _, protected = run.partition("_")
+    over: dict[str, Any] = {"outer.damping_mode": law}
+    if law in ("fixed", "variable") and not protected:
+        over["safety.enforce"] = False  # as published: every trip only indicates, no protection acts
+    return over
+
+
+def _metric(metrics: dict[str, Any], name: str) -> Any:
+    if name in metrics["headline"]:
+        return metrics["headline"][name]
+    if name in metrics["contact"]:
+        return metrics["contact"][name]
+    est = metrics["estimator"]
+    if name == "contact_position_error_mm":
+        return est["contact_position_error_m"] * 1e3
+    return est.get(name)
+
+
 # printed values: (traditional = fixed, variable damping)
 TABLES: dict[str, dict[str, tuple[float, float]]] = {
     "constant_force": {
@@ -124,9 +153,16 @@ def compare_case(case: str, ours: dict[str, dict[str, Any]], plant: PlantParams)
             "text_claim": TEXT_CLAIMS[case].get(metric),
         }
         for law, metrics in ours.items():
-            row[f"ours_{law}"] = metrics["headline"].get(metric)
+            row[f"ours_{law}"] = _metric(metrics, metric)
         row["ours_change_pct"] = relative_change(row.get("ours_fixed"), row.get("ours_variable"))
         row["ours_scheduled_change_pct"] = relative_change(row.get("ours_fixed"), row.get("ours_scheduled"))
+        rows.append(row)
+    for metric in EXTRA_ROWS:
+        row = {"metric": metric, "paper_fixed": None, "paper_variable": None, "paper_change_pct": None,
+               "paper_marks": [], "text_claim": None}
+        for law, metrics in ours.items():
+            row[f"ours_{law}"] = _metric(metrics, metric)
+        row["ours_change_pct"] = row["ours_scheduled_change_pct"] = None
         rows.append(row)
     return rows
 

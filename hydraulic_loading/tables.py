@@ -9,7 +9,8 @@ from .paper import CASE_TITLES, CASES
 UNITS = {
     "overshoot_pct": "%", "rise_time_s": "s", "settling_time_s": "s", "steady_state_error_n": "N",
     "max_error_n": "N", "mean_error_n": "N", "std_error_n": "N",
-    "peak_contact_overshoot_n": "N", "impact_velocity_m_s": "m/s",
+    "peak_contact_overshoot_n": "N", "impact_velocity_m_s": "m/s", "contact_time_s": "s",
+    "stiffness_error_pct": "%", "contact_position_error_mm": "mm",
 }
 
 
@@ -87,7 +88,7 @@ def paper_table(comparison: dict[str, list[dict[str, Any]]], laws: list[str], ma
                 cells.append(fmt(r["ours_scheduled_change_pct"], 3))
             rows.append(cells)
         header = ["metric", "paper fixed", "paper variable", "paper chg %"]
-        header += [f"ours {law}" for law in laws] + ["var vs fixed %"]
+        header += [f"ours {law.replace('_', ' ')}" for law in laws] + ["var vs fixed %"]
         if "scheduled" in laws:
             header.append("scheduled vs fixed %")
         out.append(("### " if markdown else "== ") + CASE_TITLES[case])

@@ -74,9 +74,10 @@ def test_estimator_follows_a_stiffness_change(runs):
     assert t_in <= 0.05
 
 
-def test_paper_laws_are_unchanged_by_the_new_default():
-    config, _ = load_scenario("constant_force", {"outer.damping_mode": "fixed", "duration": 1.0, "safety.enforce": False})
-    assert simulate(config).metrics["headline"]["overshoot_pct"] > 20  # the paper's law still rams the specimen
+def test_the_old_start_is_one_option_away():
+    config, _ = load_scenario("constant_force", {"outer.damping_mode": "fixed", "duration": 1.0, "safety.enforce": False,
+                                                  "outer.initial_state": "reference"})
+    assert simulate(config).metrics["headline"]["overshoot_pct"] > 20  # e(0) = 0: the command steps and rams
 
 
 def _approach(case_over: dict, noise: bool) -> tuple[float, float, float]:

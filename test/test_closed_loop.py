@@ -28,9 +28,15 @@ def test_paper_case_converges(case, damping):
         # step spectrum end while the fixed law's slow impedance pole (-5.1 rad/s) is still settling
         assert events[-1]["steady_state_error_n"] < 0.05, events[-1]
         assert result.metrics["headline"]["steady_state_error_n"] < 0.05
+        contact = result.metrics["contact"]["contact_time_s"]
         for ev in events:
-            assert ev["steady_state_error_n"] < 0.5, ev
-            assert ev["settling_time_s"] is not None and ev["settling_time_s"] < 2.0, ev
+            # the bumpless approach takes F_r / B_d (0.04 m/s over 0.1 m at 200 N, 0.1 m/s at 500 N): settling
+            # counts from contact, and the step spectrum's first 2.5 s window ends 1.6 s after contact, with
+            # the slow pole's remainder still ~1 % of the level
+            approach = ev["kind"] == "approach"
+            assert ev["steady_state_error_n"] < (0.02 * ev["level_after"] if approach else 0.5), ev
+            start = contact if approach else 0.0
+            assert ev["settling_time_s"] is not None and ev["settling_time_s"] - start < 2.0, ev
 
 
 def test_seeded_noise_run_is_reproducible():

@@ -76,6 +76,7 @@ class RigLoop:
         self.plant_faults = PlantFaultSchedule(config.plant, config.fault)
         self.plant = BenchPlant(self.plant_faults.initial())
         self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
+        self.outer.set_protection(config.safety)
         self.observer = ObserverStage(config.observer)
         self.inner = BacksteppingController(config.inner)
         self.faults = SensorFaults(config.fault)

@@ -27,10 +27,12 @@ derivatives F_r^(i) / K_m_hat and e's own are fed forward to the command filter.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+from .approach import ApproachGuard, ApproachLimits
 from .estimator import make_estimator
 from .params import EstimatorParams, OuterParams
+from .safety import SafetyParams
 from .spectra import LoadSpectrum
 
 
@@ -80,6 +82,27 @@ class ImpedanceController:
         self._unload_cap = math.inf
         self.unload_rate = 5000.0
         self.i_pos = 0.0  # scheduled: integral correction of the command, m
+        self._x_r_prev: float | None = None  # fixed/variable: x_r at the previous sample (None: not started)
+        self._rebase = False  # fixed/variable: re-initialise e from the last command at the next step (reset)
+        self.guard: ApproachGuard | None = None  # approach protection of the paper's laws (set_protection)
+        self.overload_fraction = 0.02  # hold: the force may stay at most this fraction above F_r (set_protection)
+
+    def set_protection(self, safety: SafetyParams) -> None:
+        """Approach protection (core.approach) for the fixed and variable laws while ``safety.enforce`` and
+        ``safety.approach_protection`` are on; its progress is kept across changes of the limits."""
+        self.overload_fraction = safety.contact_overshoot_pct / 100.0
+        if not (safety.enforce and safety.approach_protection):
+            self.guard = None
+            return
+        limits = ApproachLimits(safety.approach_speed, safety.approach_contact_speed, safety.approach_deceleration,
+                                safety.approach_margin, safety.approach_loading_speed)
+        if self.guard is None:
+            self.guard = ApproachGuard(limits)
+            if self._last is not None:
+                self.guard.previous = self._last.position_command
+                self.guard.done = self._last.in_contact
+        else:
+            self.guard.limits = limits
 
     def set_params(self, params: OuterParams) -> None:
         """New impedance / damping parameters, applied from the next step (state kept: no bump).
@@ -89,8 +112,6 @@ class ImpedanceController:
         self.params = params
         est_params = self.estimator.params
         if est_params.method == "auto" and (old.damping_mode == "scheduled") != (params.damping_mode == "scheduled"):
-            from dataclasses import replace
-
             start = replace(est_params, initial_stiffness=self.estimator.stiffness,
                             initial_contact_position=self.estimator.contact_position)
             self.estimator = make_estimator(start, params.damping_mode)
@@ -111,12 +132,27 @@ class ImpedanceController:
             return
         self.action = action
         self.unload_rate = unload_rate
-        self._held = self._last if action in ("hold", "stop") else None
+        held = self._last if action in ("hold", "stop") else None
+        self._held = None if held is None else replace(held, feedforward=(0.0, 0.0, 0.0))  # a hold does not move
         if action == "unload" and self._last is not None:
             self._unload_from = (t, self._last.force_reference)
             self._unload_cap = self._last.position_command  # unloading never pushes further in
         if action == "none":
             self._unload_from = None
+            self._rebase = True  # resume bumplessly from the command in force
+
+    def _back_off_overload(self, dt: float, force: float) -> None:
+        """``hold`` under force control: hold the position command, except while the measured force is more
+        than ``contact_overshoot_pct`` above the held reference; then back the command off (away from the
+        specimen only) at the unload rate, ``unload_rate / K_m_hat``, so no hold leaves the specimen
+        overloaded."""
+        held = self._held
+        if force <= held.force_reference * (1.0 + self.overload_fraction) or held.force_reference < 0.0:
+            return
+        cmd = held.position_command - dt * self.unload_rate / max(held.stiffness, 1.0)
+        self._held = OuterOutput(cmd, held.reference_position, held.force_reference, held.force_reference - force,
+                                 0.0, held.damping, held.stiffness, held.contact_position, held.in_contact)
+        self._last = self._held
 
     def reference(self, t: float) -> tuple[float, float, float, float]:
         """F_r and its derivatives at t, with an unload in progress overriding the spectrum."""
@@ -133,6 +169,8 @@ class ImpedanceController:
         if not (math.isfinite(position) and math.isfinite(force)):
             raise OuterInputError(f"non-finite outer-loop input: x_p={position!r}, F_1={force!r}")
         if self._held is not None:
+            if self.action == "hold":
+                self._back_off_overload(dt, force)
             return self._held
         out = self._step_law(dt, t, position, force)
         if self._unload_from is not None and out.position_command > self._unload_cap:
@@ -151,6 +189,7 @@ class ImpedanceController:
         f_r = self.reference(t)[0]
         est = self.estimator.step(dt, position, force)
         x_r = f_r / est.stiffness + est.contact_position
+        started = self._initialise(x_r, position, est.in_contact)
         f_e = f_r - force
         if self._prev_error is None:
             self._prev_error = f_e
@@ -159,12 +198,41 @@ class ImpedanceController:
         tau = p.error_rate_time_constant
         self.error_rate += (raw_rate - self.error_rate) * (dt / (tau + dt))
         b_d = self.damping(f_e, self.error_rate)
-        m = p.impedance_mass
-        self.e_dot = (self.e_dot + dt * (f_e - p.impedance_stiffness * self.e) / m) / (1.0 + dt * b_d / m)
-        self.e += dt * self.e_dot
+        if not started:  # the sample that (re)initialised e is given out as it is
+            m = p.impedance_mass
+            self.e_dot = (self.e_dot + dt * (f_e - p.impedance_stiffness * self.e) / m) / (1.0 + dt * b_d / m)
+            self.e += dt * self.e_dot
+        command = x_r + self.e
+        guard = self.guard
+        if guard is not None and p.damping_mode != "scheduled":
+            prev = guard.previous
+            limited = guard.limit(dt, command, est.contact_position, est.in_contact, force, f_r)
+            if limited != command and prev is not None:
+                # back-calculation: the impedance state follows the limited command, so the law takes over
+                # from where the command is when the guard lets go
+                self.e, self.e_dot = limited - x_r, (limited - prev) / dt
+                command = limited
         return OuterOutput(
-            x_r + self.e, x_r, f_r, f_e, self.error_rate, b_d, est.stiffness, est.contact_position, est.in_contact
+            command, x_r, f_r, f_e, self.error_rate, b_d, est.stiffness, est.contact_position, est.in_contact
         )
+
+    def _initialise(self, x_r: float, position: float, in_contact: bool) -> bool:
+        """Bumpless start of (28) (``initial_state: measured``): at the first sample e = x_p - x_r and
+        e' = 0, so the raw command x_r + e starts at the piston; after a reset e restarts from the last
+        command; out of contact a change of x_r (an estimate or reference jump) is absorbed by e, so the
+        command never steps. ``reference`` keeps e(0) = 0: the command jumps to x_r at t = 0.
+        True when e was (re)initialised at this sample."""
+        started = False
+        if self.params.initial_state == "measured":
+            if self._x_r_prev is None:
+                self.e, self.e_dot, started = position - x_r, 0.0, True
+            elif self._rebase and self._last is not None:
+                self.e, self.e_dot, started = self._last.position_command - x_r, 0.0, True
+            elif not in_contact:
+                self.e -= x_r - self._x_r_prev
+        self._rebase = False
+        self._x_r_prev = x_r
+        return started
 
     def _step_scheduled(self, dt: float, t: float, position: float, force: float) -> OuterOutput:
         p = self.params

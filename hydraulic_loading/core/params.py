@@ -167,6 +167,11 @@ class OuterParams:
         "scheduled", "damping law: fixed B_d or variable (eqs. 38-39) as the paper; scheduled (ours, see README)", "",
         choices=("fixed", "variable", "scheduled"),
     )
+    initial_state: str = param(
+        "measured", "impedance state at the first sample (and after a reset): measured: e(0) = x_p(0) - x_r(0), "
+        "e'(0) = 0, so the command starts where the piston is (bumpless); reference: e(0) = 0, the command steps "
+        "to x_r (the literal reading of eq. 28)", "", choices=("measured", "reference"),
+    )
     impedance_mass: float = param(50.0, "m_d, eq. (28)", "kg", 1e-3, 1e6)
     impedance_damping: float = param(5000.0, "B_d for the fixed law, eq. (28)", "N s/m", 0.0, 1e8)
     impedance_stiffness: float = param(1000.0, "K_d, eq. (28)", "N/m", 0.0, 1e8)

@@ -32,6 +32,7 @@ class ImpedanceControllerNode(RigNode):
         })
         self.core = ImpedanceController(self.part("outer"), self.part("estimator"), build_spectrum(self.part("spectrum")))
         self.supervisor = SafetySupervisor(self.part("safety"), cycle_counter=self.core.spectrum.cycles)
+        self.core.set_protection(self.part("safety"))
         self._latest: dict[str, Any] = {"velocity": 0.0, "pa": 0.0, "pb": 0.0, "saturated": False}
         self._n_trips = 0
         self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
@@ -164,6 +165,7 @@ class ImpedanceControllerNode(RigNode):
             self.supervisor.cycle_counter = self.core.spectrum.cycles
         elif part == "safety":
             self.supervisor.params = obj
+            self.core.set_protection(obj)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -121,5 +121,5 @@ def test_paper_report(tmp_path, capsys):
     doc = json.loads(capsys.readouterr().out)
     report = Path(doc["report"]).read_text()
     assert "reproduced" in report and "Table 2" in report
-    assert len(list((tmp_path / "paper").glob("*_*/bag/metadata.yaml"))) == 12  # 4 cases x 3 laws
+    assert len(list((tmp_path / "paper").glob("*_*/bag/metadata.yaml"))) == 20  # 4 cases x 5 runs (PAPER_RUNS)
     assert {c["verdict"] for c in doc["claims"]} <= {"reproduced", "not reproduced", "not measurable"}
