@@ -15,6 +15,7 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml") + glob("config/*.xml")),
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*.yaml")),
+        (f"share/{PACKAGE}/config/sensors", glob("config/sensors/*.yaml")),
         (f"share/{PACKAGE}/msg_defs", glob("msg_defs/*")),
     ],
     install_requires=["setuptools"],

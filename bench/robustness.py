@@ -37,7 +37,7 @@ def main() -> int:
     for i, (k1, xe) in enumerate(grid, start=1):
         over = {"plant.specimen_stiffness": k1, "plant.contact_position": xe, "duration": 1.5}
         if args.noise:
-            over.update({"plant.force_noise_std": 0.05, "plant.position_noise_std": 5e-7, "plant.seed": i})
+            over.update({"sensors.force_noise_std": 0.05, "sensors.position_noise_std": 5e-7, "plant.seed": i})
         config, _ = load_scenario("constant_force", over)
         try:
             s = simulate(config).series

@@ -32,6 +32,10 @@ class CliError(Exception):
 
 def _overrides(args: argparse.Namespace) -> dict[str, Any]:
     out: dict[str, Any] = {}
+    if getattr(args, "sensors", None):
+        from .scenarios import sensor_profile
+
+        out.update(sensor_profile(args.sensors))
     if getattr(args, "damping", None):
         out["outer.damping_mode"] = args.damping
     if getattr(args, "duration", None) is not None:
@@ -390,6 +394,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     def run_options(p: argparse.ArgumentParser) -> None:
         p.add_argument("--damping", choices=DAMPING_CHOICES, help="damping law of the outer loop")
+        p.add_argument("--sensors", metavar="PROFILE", help="sensor profile layered on the scenario: ideal, realistic "
+                       "(R1), r0.5, r2 (config/sensors) or a params file")
         p.add_argument("--duration", type=float, help="simulated duration in s (default: the scenario's)")
         p.add_argument("--control-period", type=float, help="control period in s (default: the scenario's)")
         p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter, e.g. outer.damping_range=1e5")
@@ -434,6 +440,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="write one bag per run and paper.json into this new directory")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter in every case")
     p.add_argument("--ros", action="store_true", help="run the cases on the node graph (recorded), not offline")
+    p.add_argument("--sensors", metavar="PROFILE", help="sensor profile for every case (default: ideal, the paper's)")
     p.set_defaults(func=cmd_paper)
 
     p = sub.add_parser("analyze", help="metrics, plots and report.md from a bag")

@@ -16,7 +16,7 @@ from .core.params import PART_TYPES, RunParams, describe
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 NODE_PARTS = {
-    "bench_simulator": ["plant", "fault"],
+    "bench_simulator": ["plant", "sensors", "fault"],
     "rbf_observer": ["observer"],
     "position_controller": ["inner"],
     "impedance_controller": ["outer", "estimator", "spectrum", "safety"],

@@ -59,7 +59,7 @@ CASES: list[FaultCase] = [
               {**SENSOR, "fault.kind": "supply_loss", "fault.magnitude": 0.2},
               "force error", "hold", 0.1, "hold", False, 5.0, note="tracking-error limit"),
     FaultCase("specimen fracture", "constant_force", {**SENSOR, "fault.kind": "fracture"},
-              "fracture", "unload", 3 * P, "stop", True, 5.0, note="health: load lost"),
+              "fracture", "unload", 3 * P, "unload", False, 5.0, note="health: load lost"),
     FaultCase("gradual stiffness degradation 2e4 N/(m s), sine", "sine",
               {**SENSOR, "fault.kind": "degradation", "fault.magnitude": 2e4},
               "stiffness drop", "unload", 3.0, "unload", False, 5.0, note="health: K_m_hat 10 % below its value"),

@@ -73,6 +73,8 @@ class RunResult:
             "sine": self.metrics["sine"],
             "contact": self.metrics["contact"],
             "valve": self.metrics["valve"],
+            "detections": self.metrics["detections"],
+            "headline_measured": self.metrics["headline_measured"],
             **self.extra,
         }
 
@@ -120,4 +122,7 @@ def simulate(
     result.extra["trips"] = [asdict(tr) for tr in loop.safety.trips]
     result.extra["safety_action"] = loop.safety.action
     result.extra["invalid_samples"] = loop.safety.invalid_samples
+    result.metrics["detections"]["estimator_resets"] = getattr(loop.outer.estimator, "resets", 0)
+    result.metrics["detections"]["force_offset_n"] = loop.outer.tare.offset
+    result.metrics["detections"]["force_noise_n"] = loop.outer.tare.sigma
     return result

@@ -90,3 +90,27 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) ->
         return RigConfig().with_values(flat), path
     except ParameterError as exc:
         raise ScenarioError(f"{path}: {exc}") from None
+
+
+def sensor_profiles() -> list[str]:
+    """Names of the sensor profiles shipped in ``config/sensors``."""
+    names: set[str] = set()
+    for d in config_dirs():
+        names.update(p.stem for p in (d / "sensors").glob("*.yaml"))
+    return sorted(names)
+
+
+def sensor_profile(name_or_path: str) -> dict[str, Any]:
+    """The flat ``sensors.*`` values of a profile (a name from config/sensors, or a params file)."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or os.sep in name_or_path:
+        if not p.is_file():
+            raise ScenarioError(f"sensor profile file '{p}' does not exist")
+    else:
+        found = [d / "sensors" / f"{name_or_path}.yaml" for d in config_dirs()]
+        found = [f for f in found if f.is_file()]
+        if not found:
+            raise ScenarioError(f"unknown sensor profile '{name_or_path}'; known: {', '.join(sensor_profiles())}; "
+                                "or give a path")
+        p = found[0]
+    return {k: v for k, v in parameters_of(p).items() if k not in RUN_ONLY}

@@ -83,7 +83,7 @@ def test_the_old_start_is_one_option_away():
 def _approach(case_over: dict, noise: bool) -> tuple[float, float, float]:
     over = {"duration": 1.5, **case_over}
     if noise:
-        over.update({"plant.force_noise_std": 0.05, "plant.position_noise_std": 5e-7, "plant.seed": 2})
+        over.update({"sensors.force_noise_std": 0.05, "sensors.position_noise_std": 5e-7, "plant.seed": 2})
     config, _ = load_scenario("constant_force", over)
     s = simulate(config).series
     assert np.all(np.isfinite(s["force"])) and np.max(np.abs(s["valve_voltage"])) <= 10.0

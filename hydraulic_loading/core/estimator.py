@@ -53,14 +53,17 @@ class EnvironmentEstimator:
         self.params = params
         self.stiffness = min(max(self.stiffness, params.stiffness_min), params.stiffness_max)
 
-    def step(self, dt: float, position: float, force: float) -> EnvironmentEstimate:
-        """One update of (34) if in contact; returns the estimate to use at this sample."""
+    def step(self, dt: float, position: float, force: float, in_contact: bool | None = None,
+             noise: float | None = None) -> EnvironmentEstimate:
+        """One update of (34) if in contact (``in_contact``, default: force above the threshold, E12);
+        returns the estimate to use at this sample."""
         if not (math.isfinite(position) and math.isfinite(force)):
             raise EstimatorInputError(f"non-finite estimator input: x_p={position!r}, F_1={force!r}")
         p = self.params
         k, xe = self.stiffness, self.contact_position
         f_tilde = force - k * (position - xe)
-        in_contact = force > p.contact_force_threshold
+        if in_contact is None:
+            in_contact = force > p.contact_force_threshold
         if in_contact:
             c_new = k * xe - dt * f_tilde / p.gamma_4
             k_new = min(max(k + dt * position * f_tilde / p.gamma_3, p.stiffness_min), p.stiffness_max)
@@ -74,68 +77,99 @@ class RLSEstimator:
 
     Centring the regressor at x_ref = x_e_hat(0) keeps the information matrix well conditioned (the
     paper's [x_p, -1] is nearly collinear, E13). Exponential forgetting with memory ``rls_memory``
-    tracks slow changes; forgetting pauses while the covariance is at its prior (no excitation), so
-    a static load does not wind it up. A prediction error above ``rls_reset_force`` (a sudden
-    stiffness change, a fracture; and above six times the estimated force noise) resets the
-    covariance, so the next motion re-identifies K_m.
-    It reports its own confidence: the standard deviations of K_m_hat and x_e_hat implied by the
-    covariance and the residual noise (small only once the load has moved the piston).
+    tracks slow changes; it pauses while the covariance is at its prior and while K_m_hat's std exceeds
+    ``rls_drift_limit`` of it (bounded covariance), so a static load does not wind it up.
+    Noise-aware (issue 10), with sigma = the measured load-cell noise (the tare's sigma_F, or the
+    residual's, floored by ``rls_noise_floor``):
+    - change detection on the innovation smoothed over ``rls_change_time``: beyond ``rls_change_sigmas``
+      of its own noise (and ``rls_reset_force``), at most once per ``rls_refractory``, it resets the
+      covariance to the physical prior P0 = diag(rls_stiffness_prior^2, rls_force_prior^2) / sigma^2;
+    - confidence: the standard deviations of K_m_hat and x_e_hat from the covariance and sigma; K_m_hat is
+      given out only while its std is below ``rls_confidence`` of it; until then the last confident value
+      is held and only x_e_hat is re-fitted to the current force, x_e = x_p - F1_hat(x_p) / K_held.
     Runs only in contact, like (34).
     """
 
     def __init__(self, params: EstimatorParams) -> None:
         self.params = params
         self.x_ref = params.initial_contact_position
-        self.stiffness = params.initial_stiffness
+        self.k_fit = params.initial_stiffness  # the RLS's own K_m
+        self.stiffness = params.initial_stiffness  # what is given out (held while not confident)
         self.contact_position = params.initial_contact_position
         self.b = 0.0  # F at x_ref
-        self._p0 = (params.rls_stiffness_prior**2, params.rls_force_prior**2)
-        self.p = [self._p0[0], 0.0, 0.0, self._p0[1]]
         self.noise_var = params.rls_noise_floor**2
+        self.sigma = params.rls_noise_floor
+        self.p = list(self._prior())
         self.resets = 0
-        self._outliers = 0
+        self.confident = False
+        self._innovation = 0.0
+        self._since_reset = math.inf
+        self._last_post = 0.0
+
+    def _prior(self) -> tuple[float, float, float, float]:
+        """The covariance of (K_m, b) after a reset, in absolute units."""
+        p = self.params
+        return p.rls_stiffness_prior**2, 0.0, 0.0, p.rls_force_prior**2
 
     def set_params(self, params: EstimatorParams) -> None:
         self.params = params
-        self._p0 = (params.rls_stiffness_prior**2, params.rls_force_prior**2)
 
     def confidence(self) -> tuple[float, float]:
-        """(std of K_m_hat in N/m, std of x_e_hat in m) from the covariance and the residual noise."""
-        s2 = self.noise_var
-        sk = math.sqrt(max(self.p[0], 0.0) * s2)
-        sb = math.sqrt(max(self.p[3], 0.0) * s2)
-        k = max(self.stiffness, 1e-9)
+        """(std of K_m_hat in N/m, std of x_e_hat in m) from the covariance."""
+        sk = math.sqrt(max(self.p[0], 0.0))
+        sb = math.sqrt(max(self.p[3], 0.0))
+        k = max(self.k_fit, 1e-9)
         return sk, math.hypot(sb / k, self.b * sk / (k * k))
 
-    def step(self, dt: float, position: float, force: float) -> EnvironmentEstimate:
+    def step(self, dt: float, position: float, force: float, in_contact: bool | None = None,
+             noise: float | None = None) -> EnvironmentEstimate:
         if not (math.isfinite(position) and math.isfinite(force)):
             raise EstimatorInputError(f"non-finite estimator input: x_p={position!r}, F_1={force!r}")
         p = self.params
         phi0 = position - self.x_ref
-        f_hat = self.stiffness * phi0 + self.b
-        err = force - f_hat
-        in_contact = force > p.contact_force_threshold
+        err = force - (self.k_fit * phi0 + self.b)
+        if in_contact is None:
+            in_contact = force > p.contact_force_threshold
         if in_contact:
-            big = abs(err) > max(p.rls_reset_force, 6.0 * math.sqrt(self.noise_var))
-            self._outliers = self._outliers + 1 if big else 0
-            if self._outliers == p.rls_reset_samples:  # a persistent change, not a noisy sample
-                self.p = [self._p0[0], 0.0, 0.0, self._p0[1]]
+            # the measured noise (tare), raised at once by a noise burst: the residual's white part, estimated from
+            # its sample-to-sample change (a model error is smooth and does not count, so it cannot stall the fit)
+            self.sigma = sigma = max(noise or 0.0, p.rls_noise_floor, math.sqrt(self.noise_var))
+            a = min(1.0, dt / p.rls_change_time)
+            self._innovation += a * (err - self._innovation)
+            self._since_reset += dt
+            level = max(p.rls_reset_force, p.rls_change_sigmas * sigma * math.sqrt(a / (2.0 - a)))
+            p0 = self._prior()
+            at_prior = self.p[0] >= p0[0] * 0.999 and self.p[3] >= p0[3] * 0.999  # nothing learnt yet to forget
+            if abs(self._innovation) > level and self._since_reset >= p.rls_refractory and not at_prior:
+                self.p = list(self._prior())  # a change: re-identify from the physical prior
                 self.resets += 1
+                self.confident = False
+                self._innovation, self._since_reset = 0.0, 0.0
             p00, p01, p10, p11 = self.p
             pp0 = p00 * phi0 + p01  # P phi, phi = (phi0, 1)
             pp1 = p10 * phi0 + p11
-            at_prior = p00 >= self._p0[0] * 0.999 or p11 >= self._p0[1] * 0.999
-            lam = 1.0 if at_prior else max(0.0, 1.0 - dt / p.rls_memory)
-            den = lam + phi0 * pp0 + pp1
+            prior = self._prior()
+            at_prior = p00 >= prior[0] * 0.999 or p11 >= prior[3] * 0.999
+            wound_up = p00 > (p.rls_drift_limit * self.k_fit) ** 2
+            lam = 1.0 if at_prior or wound_up else max(0.0, 1.0 - dt / p.rls_memory)
+            den = lam * sigma * sigma + phi0 * pp0 + pp1  # covariance in absolute units, measurement noise sigma^2
             g0, g1 = pp0 / den, pp1 / den
-            k_new = self.stiffness + g0 * err
+            self.k_fit = min(max(self.k_fit + g0 * err, p.stiffness_min), p.stiffness_max)
             self.b += g1 * err
             self.p = [(p00 - g0 * pp0) / lam, (p01 - g0 * pp1) / lam, (p10 - g1 * pp0) / lam, (p11 - g1 * pp1) / lam]
-            self.stiffness = min(max(k_new, p.stiffness_min), p.stiffness_max)
-            self.contact_position = self.x_ref - self.b / self.stiffness
-            post = force - (self.stiffness * phi0 + self.b)
-            # the force-noise estimate adapts in ~20 ms, so a noise burst raises the reset threshold at once
-            self.noise_var += (max(post * post, p.rls_noise_floor**2) - self.noise_var) * min(1.0, dt / 0.02)
+            post = force - (self.k_fit * phi0 + self.b)
+            d = post - self._last_post
+            self._last_post = post
+            self.noise_var += (max(0.5 * d * d, p.rls_noise_floor**2) - self.noise_var) * min(1.0, dt / 0.02)
+            if not all(math.isfinite(v) for v in (*self.p, self.k_fit, self.b)):
+                self.k_fit, self.b = self.stiffness, force - self.stiffness * phi0  # numerical failure: restart
+                self.p = list(prior)
+            self.confident = math.sqrt(max(self.p[0], 0.0)) <= p.rls_confidence * self.k_fit
+            if self.confident:
+                self.stiffness = self.k_fit
+                self.contact_position = self.x_ref - self.b / self.k_fit
+            else:  # hold K_m_hat, re-fit only x_e_hat to the force the RLS predicts here
+                self.contact_position = position - (self.k_fit * phi0 + self.b) / self.stiffness
         return EnvironmentEstimate(self.stiffness, self.contact_position, in_contact, err)
 
 

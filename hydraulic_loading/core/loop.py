@@ -74,7 +74,7 @@ class RigLoop:
         self.config = config
         self.dt = config.run.control_period
         self.plant_faults = PlantFaultSchedule(config.plant, config.fault)
-        self.plant = BenchPlant(self.plant_faults.initial())
+        self.plant = BenchPlant(self.plant_faults.initial(), config.sensors)
         self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
         self.outer.set_protection(config.safety)
         self.observer = ObserverStage(config.observer)
@@ -111,8 +111,9 @@ class RigLoop:
         else:
             valve = self.inner.step(dt, y.position, est, out.position_command, p_l, out.feedforward)
         self.observer.applied(valve.voltage, p_l)
-        sig = SafetySignals(t, y.force, out.force_reference, y.position, est.velocity, y.pressure_a, y.pressure_b,
-                            valve.saturated, out.stiffness, out.in_contact)
+        sig = SafetySignals(t, out.force, out.force_reference, y.position, est.velocity, y.pressure_a, y.pressure_b,
+                            valve.saturated, out.stiffness, out.in_contact,
+                            force_noise=out.force_noise)
         action = sup.step(dt, sig)
         self.outer.set_action(action, t, self.config.safety.unload_rate)
         self.plant.step(dt, valve.voltage)

@@ -6,7 +6,11 @@ Definitions (E18: the paper gives none):
 - rise time: 10 % -> 90 % of the step, from the event (not defined for a stiffness change);
 - settling time: from the event until the force enters and stays within +-2 % of the step size
   (stiffness change: +-2 % of the level) up to the next event or the end;
-- steady-state error: mean |F_r - F_1| over the last 1 s before the next event or the end;
+- steady-state error: mean |F_r - F_1| over the last 1 s before the next event or the end; none
+  (null) when the force has not settled before that window starts (the window would hold the
+  approach or the step itself, not a steady state);
+- F_1 is the true contact force K_m (x_p - x_e)+ from the ground truth (what the specimen feels);
+  ``headline_measured`` repeats the headline on the load-cell reading, which includes its noise;
 - sine: max |e|, mean |e| and std(e) of e = F_r - F_1 for t >= sine_start;
 - first contact: first sample with the true piston beyond x_e; impact velocity there; peak contact
   force above the reference within 0.5 s after it.
@@ -80,7 +84,8 @@ def event_metrics(t: np.ndarray, force: np.ndarray, ref: np.ndarray, ev: LoadEve
     else:
         settling = float(ts[outside[-1] + 1] - ev.time)
     win = (ts >= t_end - STEADY_WINDOW) & (ts >= ev.time)
-    sse = float(np.mean(np.abs(ref[sel][win] - fs[win]))) if np.any(win) else None
+    settled_before = math.isfinite(settling) and ev.time + settling <= t_end - STEADY_WINDOW + 1e-9
+    sse = float(np.mean(np.abs(ref[sel][win] - fs[win]))) if np.any(win) and settled_before else None
     return EventMetrics(ev.kind, ev.time, a, b, overshoot, rise, _none(settling), sse)
 
 
@@ -97,20 +102,32 @@ def sine_metrics(t: np.ndarray, force: np.ndarray, ref: np.ndarray, start: float
     }
 
 
-def contact_metrics(series: dict[str, np.ndarray]) -> dict[str, float | None]:
-    """First contact: its time, impact velocity, peak force above the reference within 0.5 s."""
+def contact_metrics(series: dict[str, np.ndarray], force: np.ndarray | None = None) -> dict[str, float | None]:
+    """First contact: its time, impact velocity, peak force (default: the true force) above the reference
+    within 0.5 s."""
+    force = true_force(series) if force is None else force
     t = series["time"]
     inside = np.flatnonzero(series["position"] > series["contact_position_true"])
     if inside.size == 0:
         return {"contact_time_s": None, "impact_velocity_m_s": None, "peak_contact_overshoot_n": None}
     i = int(inside[0])
     win = (t >= t[i]) & (t <= t[i] + CONTACT_WINDOW)
-    peak = float(np.max(series["force"][win] - series["force_reference"][win]))
+    peak = float(np.max(force[win] - series["force_reference"][win]))
     return {
         "contact_time_s": float(t[i]),
         "impact_velocity_m_s": float(series["velocity"][i]),
         "peak_contact_overshoot_n": max(0.0, peak),
     }
+
+
+def true_force(series: dict[str, np.ndarray]) -> np.ndarray:
+    """The contact force the specimen feels, K_m (x_p - x_e) where positive, from the ground truth."""
+    if "stiffness_true" not in series:
+        return series["force"]  # no ground truth (a real rig): the load cell is all there is
+    gap = series["position"] - series["contact_position_true"]
+    out = np.where(gap > 0.0, series["stiffness_true"] * gap, 0.0)
+    missing = ~np.isfinite(gap * series["stiffness_true"])
+    return np.where(missing, series["force"], out) if missing.any() else out
 
 
 def rms(x: np.ndarray) -> float:
@@ -122,15 +139,18 @@ def compute_metrics(
 ) -> dict[str, Any]:
     """The full metrics record of a run: events, sine, contact, estimator, observer, headline."""
     t = series["time"]
-    force, ref = series["force"], series["force_reference"]
+    force, ref = true_force(series), series["force_reference"]
     t_last = float(t[-1]) + (float(t[1] - t[0]) if t.size > 1 else 0.0)
     evs = sorted(events, key=lambda e: e.time)
-    rows = []
-    for i, ev in enumerate(evs):
-        end = evs[i + 1].time if i + 1 < len(evs) else t_last
-        rows.append(event_metrics(t, force, ref, ev, end))
-    sine = sine_metrics(t, force, ref, sine_start) if sine_start is not None else None
-    contact = contact_metrics(series)
+
+    def on(f: np.ndarray) -> tuple[list[EventMetrics], dict[str, Any] | None]:
+        out = [event_metrics(t, f, ref, ev, evs[i + 1].time if i + 1 < len(evs) else t_last)
+               for i, ev in enumerate(evs)]
+        return out, (sine_metrics(t, f, ref, sine_start) if sine_start is not None else None)
+
+    rows, sine = on(force)
+    rows_m, sine_m = on(series["force"])
+    contact = contact_metrics(series, force)
     estimator = {
         "stiffness_estimate_n_m": float(series["stiffness_estimate"][-1]),
         "stiffness_true_n_m": float(series["stiffness_true"][-1]),
@@ -147,19 +167,31 @@ def compute_metrics(
         "velocity_rms_error_m_s": rms(series["velocity_estimate"] - series["velocity"]),
         "acceleration_rms_error_m_s2": rms(series["acceleration_estimate"] - series["acceleration"]),
     }
+    u = series["valve_voltage"]
+    steady = (t >= t_last - STEADY_WINDOW) & (series["in_contact"] > 0.5)
+    du = np.diff(u[steady])
     valve = {
-        "max_abs_voltage_v": float(np.max(np.abs(series["valve_voltage"]))),
-        "all_finite": bool(np.all(np.isfinite(series["valve_voltage"]))),
+        "max_abs_voltage_v": float(np.max(np.abs(u))),
+        "all_finite": bool(np.all(np.isfinite(u))),
+        # chatter: RMS of u's sample-to-sample change / sqrt(2) (= u's RMS for white chatter) over the last 1 s in contact
+        "high_frequency_rms_v": float(np.std(du) / math.sqrt(2.0)) if du.size > 1 else None,
+    }
+    detections = {
+        # contact reported while the true piston is clear of the specimen by more than 10 um
+        "false_contact_samples": int(np.count_nonzero((series["in_contact"] > 0.5)
+                                                      & (series["position"] < series["contact_position_true"] - 1e-5))),
     }
     head = headline_metrics(rows, sine, contact, headline)
     return {
         "headline": head,
+        "headline_measured": headline_metrics(rows_m, sine_m, contact_metrics(series, series["force"]), headline),
         "events": [asdict(r) for r in rows],
         "sine": sine,
         "contact": contact,
         "estimator": estimator,
         "observer": observer,
         "valve": valve,
+        "detections": detections,
     }
 
 

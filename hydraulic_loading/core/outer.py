@@ -30,10 +30,12 @@ import math
 from dataclasses import dataclass, replace
 
 from .approach import ApproachGuard, ApproachLimits
+from .contact import ContactDetector
 from .estimator import make_estimator
 from .params import EstimatorParams, OuterParams
 from .safety import SafetyParams
 from .spectra import LoadSpectrum
+from .tare import LoadCellTare
 
 
 class OuterInputError(ValueError):
@@ -54,11 +56,20 @@ class OuterOutput:
     contact_position: float  # x_e_hat, m
     in_contact: bool
     feedforward: tuple[float, float, float] = (0.0, 0.0, 0.0)  # r1, r2, r3: derivatives fed to the command filter
+    force: float = 0.0  # the tared F_1 the loop used, N
+    force_noise: float = 0.0  # sigma_F measured by the tare, N
 
 
-def variable_damping(p: OuterParams, force_error: float, force_error_rate: float) -> float:
-    """B_d(t) of eqs. (38)-(39)."""
-    if abs(force_error_rate) > p.damping_rate_threshold:
+def rate_noise(sigma: float, dt: float, tau: float) -> float:
+    """Standard deviation of the filtered derivative of white force noise sigma: y_k = y_k-1 +
+    a ((n_k - n_k-1) / dt - y_k-1), a = dt / (tau + dt), has variance sigma^2 a^2 / dt^2 * 2 / (2 - a)."""
+    a = dt / (tau + dt)
+    return sigma * a / dt * math.sqrt(2.0 / (2.0 - a))
+
+
+def variable_damping(p: OuterParams, force_error: float, force_error_rate: float, rate_threshold: float = 0.0) -> float:
+    """B_d(t) of eqs. (38)-(39); the switch needs |F_E'| above D_max and above ``rate_threshold``."""
+    if abs(force_error_rate) > max(p.damping_rate_threshold, rate_threshold):
         return p.damping_initial + p.damping_range * math.exp(-force_error * force_error / p.damping_sigma)
     return p.damping_initial
 
@@ -69,6 +80,10 @@ class ImpedanceController:
     def __init__(self, params: OuterParams, estimator: EstimatorParams, spectrum: LoadSpectrum) -> None:
         self.params = params
         self.estimator = make_estimator(estimator, params.damping_mode)
+        self.tare = LoadCellTare(params.tare_time, params.force_noise_floor)
+        self.contact = ContactDetector(estimator.contact_force_threshold, estimator.contact_sigmas,
+                                       estimator.contact_persistence)
+        self._rate_threshold = 0.0  # variable law: D_max in units of the derivative's noise (set per step)
         self.spectrum = spectrum
         self.e = 0.0
         self.e_dot = 0.0
@@ -86,6 +101,7 @@ class ImpedanceController:
         self._rebase = False  # fixed/variable: re-initialise e from the last command at the next step (reset)
         self.guard: ApproachGuard | None = None  # approach protection of the paper's laws (set_protection)
         self.overload_fraction = 0.02  # hold: the force may stay at most this fraction above F_r (set_protection)
+        self._in_contact = False
 
     def set_protection(self, safety: SafetyParams) -> None:
         """Approach protection (core.approach) for the fixed and variable laws while ``safety.enforce`` and
@@ -119,10 +135,17 @@ class ImpedanceController:
         if params.damping_mode == "scheduled" and old.damping_mode != "scheduled":
             self._command = None
 
+    def set_estimator_params(self, params: EstimatorParams) -> None:
+        """New estimator parameters (gains, bounds, contact detection) at a step boundary."""
+        self.estimator.set_params(params)
+        c = self.contact
+        c.threshold, c.sigmas, c.persistence = params.contact_force_threshold, params.contact_sigmas, \
+            params.contact_persistence
+
     def damping(self, force_error: float, force_error_rate: float) -> float:
         """B_d by the selected law."""
         if self.params.damping_mode == "variable":
-            return variable_damping(self.params, force_error, force_error_rate)
+            return variable_damping(self.params, force_error, force_error_rate, self._rate_threshold)
         return self.params.impedance_damping
 
     def set_action(self, action: str, t: float, unload_rate: float) -> None:
@@ -168,15 +191,29 @@ class ImpedanceController:
         """One outer-loop step at sample time t with the measured x_p and F_1."""
         if not (math.isfinite(position) and math.isfinite(force)):
             raise OuterInputError(f"non-finite outer-loop input: x_p={position!r}, F_1={force!r}")
+        tare = self.tare
+        raw = force
+        force = raw - tare.offset
+        sigma = tare.sigma
+        in_contact = self.contact.step(force, sigma)
+        if not tare.frozen:
+            if in_contact:
+                tare.freeze()
+            elif abs(force) < self.contact.on_level(sigma) or tare.n < 2:
+                tare.step(dt, raw)  # a free-space reading: offset + noise
+        self._in_contact = in_contact
         if self._held is not None:
             if self.action == "hold":
                 self._back_off_overload(dt, force)
-            return self._held
+            held = self._held
+            held.force, held.force_noise = force, sigma
+            return held
         out = self._step_law(dt, t, position, force)
         if self._unload_from is not None and out.position_command > self._unload_cap:
             # the estimate may be wrong after a fault: an unload only ever moves away from the specimen
             out = OuterOutput(self._unload_cap, out.reference_position, out.force_reference, out.force_error,
                               out.force_error_rate, out.damping, out.stiffness, out.contact_position, out.in_contact)
+        out.force, out.force_noise = force, sigma
         self._last = out
         if self._unload_from is not None and out.force_reference <= 0.0 and self.action == "unload":
             self._held = out  # unloaded: hold there
@@ -187,7 +224,7 @@ class ImpedanceController:
         if p.damping_mode == "scheduled":
             return self._step_scheduled(dt, t, position, force)
         f_r = self.reference(t)[0]
-        est = self.estimator.step(dt, position, force)
+        est = self.estimator.step(dt, position, force, self._in_contact, self.tare.sigma)
         x_r = f_r / est.stiffness + est.contact_position
         started = self._initialise(x_r, position, est.in_contact)
         f_e = f_r - force
@@ -196,7 +233,12 @@ class ImpedanceController:
         raw_rate = (f_e - self._prev_error) / dt
         self._prev_error = f_e
         tau = p.error_rate_time_constant
+        if p.damping_rate_sigmas > 0.0 and p.damping_rate_threshold > 0.0:
+            # documented fix of (39): filter F_E' slowly enough that its noise stays damping_rate_sigmas below
+            # D_max (sigma_F' ~ sigma_F / tau), and never switch on less than that many sigmas of it
+            tau = max(tau, p.damping_rate_sigmas * self.tare.sigma / p.damping_rate_threshold)
         self.error_rate += (raw_rate - self.error_rate) * (dt / (tau + dt))
+        self._rate_threshold = p.damping_rate_sigmas * rate_noise(self.tare.sigma, dt, tau)
         b_d = self.damping(f_e, self.error_rate)
         if not started:  # the sample that (re)initialised e is given out as it is
             m = p.impedance_mass
@@ -237,7 +279,7 @@ class ImpedanceController:
     def _step_scheduled(self, dt: float, t: float, position: float, force: float) -> OuterOutput:
         p = self.params
         f_r, f1, f2, f3 = self.reference(t)
-        est = self.estimator.step(dt, position, force)
+        est = self.estimator.step(dt, position, force, self._in_contact, self.tare.sigma)
         k = est.stiffness
         x_r = f_r / k + est.contact_position
         f_e = f_r - force
@@ -245,16 +287,20 @@ class ImpedanceController:
             self._prev_error = f_e
         self.error_rate += ((f_e - self._prev_error) / dt - self.error_rate) * (dt / (p.error_rate_time_constant + dt))
         self._prev_error = f_e
-        w, zeta = p.scheduled_bandwidth, p.scheduled_damping_ratio
+        # noise-scheduled bandwidths: above noise_reference of measured load-cell noise the impedance bandwidth
+        # falls as 1/sigma_F and the integral's as 1/sigma_F^2, so the noise they pass to the true force stays
+        # bounded (the jitter of a loop of bandwidth w on white noise sigma grows as sigma sqrt(w))
+        scale = min(1.0, p.noise_reference / self.tare.sigma) if self.tare.sigma > 0.0 else 1.0
+        w, zeta = p.scheduled_bandwidth * scale, p.scheduled_damping_ratio
         m_d, b_d = k / (w * w), 2.0 * zeta * k / w
         if self._command is None:
             self._command = position
-        if est.in_contact and abs(f_e) < p.integral_band:
+        if est.in_contact and abs(f_e) < max(p.integral_band, 4.0 * self.tare.sigma):
             # slow integral of F_E (conditional: only once the force is near its reference) removes
             # what the model error term cannot see: the position loop's own steady error
-            self.i_pos += dt * p.integral_bandwidth * f_e / k
+            self.i_pos += dt * p.integral_bandwidth * scale * scale * f_e / k
         target = x_r + self.e + self.i_pos
-        if not est.in_contact and f_r > self.estimator.params.contact_force_threshold:
+        if not est.in_contact and f_r > self.contact.on_level(self.tare.sigma):
             # no contact yet where the estimate put it: keep approaching (beyond the braking distance)
             target = max(target, self._command + p.approach_speed**2 / (2.0 * p.approach_deceleration)
                          + p.approach_speed * dt)

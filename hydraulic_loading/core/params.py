@@ -14,8 +14,9 @@ from typing import Any
 from .faults import FaultParams
 from .safety import SafetyParams
 from .schema import ParameterError, param
+from .sensors import SensorParams
 
-__all__ = ["FaultParams", "ParameterError", "SafetyParams", "param"]
+__all__ = ["FaultParams", "ParameterError", "SafetyParams", "SensorParams", "param"]
 
 
 @dataclass(frozen=True)
@@ -57,10 +58,7 @@ class PlantParams:
     )
     disturbance_frequency: float = param(0.1, "frequency of Delta_1 (eq. 40: 0.2 pi rad/s)", "Hz", 0.0, 1e3)
     initial_position: float = param(0.0, "piston position at t = 0 (at rest, E18)", "m", -1.0, 1.0)
-    position_noise_std: float = param(0.0, "LVDT Gaussian noise standard deviation", "m", 0.0, 1e-2)
-    force_noise_std: float = param(0.0, "load-cell Gaussian noise standard deviation", "N", 0.0, 1e3)
-    pressure_noise_std: float = param(0.0, "chamber-pressure Gaussian noise standard deviation", "Pa", 0.0, 1e6)
-    seed: int = param(0, "seed of the sensor-noise generator", "", 0, 2**31 - 1)
+    seed: int = param(0, "seed of the bench's noise generator (sensors.*)", "", 0, 2**31 - 1)
 
     @property
     def combined_stiffness(self) -> float:
@@ -145,18 +143,33 @@ class EstimatorParams:
     initial_contact_position: float = param(0.095, "x_e_hat(0)", "m", -1.0, 1.0)
     stiffness_min: float = param(1e2, "lower bound of K_m_hat", "N/m", 1e-3, 1e10)
     stiffness_max: float = param(1e8, "upper bound of K_m_hat", "N/m", 1e-3, 1e10)
-    contact_force_threshold: float = param(1.0, "measured force above which the estimator runs", "N", 0.0, 1e4)
+    contact_force_threshold: float = param(1.0, "contact: the tared force must exceed this (and contact_sigmas "
+                                           "sigma_F) for the estimator to run (E12)", "N", 0.0, 1e4)
+    contact_sigmas: float = param(5.0, "contact: threshold in units of the measured load-cell noise sigma_F "
+                                  "(core.contact; 0: the paper's fixed threshold)", "", 0.0, 1e3)
+    contact_persistence: int = param(3, "contact: samples in a row beyond the threshold to enter / leave contact",
+                                     "", 1, 10**4)
     method: str = param(
         "auto", "gradient: eq. (34); rls: recursive least squares; auto: (34) for fixed/variable, rls for scheduled",
         choices=("auto", "gradient", "rls"),
     )
     rls_memory: float = param(0.5, "RLS forgetting time constant", "s", 1e-3, 1e6)
-    rls_reset_force: float = param(5.0, "RLS: a prediction error above this resets the covariance", "N", 1e-3, 1e6)
-    rls_reset_samples: int = param(3, "RLS: that many consecutive large prediction errors reset the covariance", "",
-                                   1, 10**6)
-    rls_stiffness_prior: float = param(1e5, "RLS: prior standard deviation of K_m (per unit force noise)", "N/m", 1.0, 1e12)
-    rls_force_prior: float = param(1e4, "RLS: prior standard deviation of the force at x_ref (per unit noise)", "N", 1e-3, 1e12)
-    rls_noise_floor: float = param(0.01, "RLS: floor of the force-noise estimate used for its confidence", "N", 1e-9, 1e3)
+    rls_reset_force: float = param(2.0, "RLS: the smoothed innovation must exceed this (and rls_change_sigmas of its "
+                                   "noise) to count as a change", "N", 1e-3, 1e6)
+    rls_change_time: float = param(1e-3, "RLS: time constant of the smoothed innovation (change detection)", "s",
+                                   1e-5, 10.0)
+    rls_change_sigmas: float = param(8.0, "RLS: change threshold in standard deviations of the smoothed "
+                                     "innovation's noise", "", 1.0, 1e3)
+    rls_refractory: float = param(0.05, "RLS: at most one change detection per this time", "s", 0.0, 1e3)
+    rls_confidence: float = param(0.01, "RLS: K_m_hat is given out only while its std is below this fraction of "
+                                  "it (else the last confident value is held)", "", 1e-6, 10.0)
+    rls_stiffness_prior: float = param(1e4, "RLS: prior standard deviation of K_m after a reset", "N/m", 1.0, 1e12)
+    rls_force_prior: float = param(1e4, "RLS: prior standard deviation of the force at x_ref after a reset", "N",
+                                   1e-3, 1e12)
+    rls_drift_limit: float = param(0.002, "RLS: forgetting stops while the std of K_m_hat exceeds this fraction of it "
+                                   "(bounded covariance)", "", 1e-6, 10.0)
+    rls_noise_floor: float = param(0.1, "RLS: floor of the force noise sigma in its gain and confidence (the model "
+                                   "error of an ideal bench)", "N", 1e-9, 1e3)
 
 
 @dataclass(frozen=True)
@@ -172,6 +185,9 @@ class OuterParams:
         "e'(0) = 0, so the command starts where the piston is (bumpless); reference: e(0) = 0, the command steps "
         "to x_r (the literal reading of eq. 28)", "", choices=("measured", "reference"),
     )
+    tare_time: float = param(1.0, "load-cell tare: offset and sigma_F measured in free space until the first "
+                             "contact, at most this long (0: no tare; the run must start out of contact)", "s", 0.0, 1e3)
+    force_noise_floor: float = param(0.0, "sigma_F is never taken below this (a known load-cell noise)", "N", 0.0, 1e3)
     impedance_mass: float = param(50.0, "m_d, eq. (28)", "kg", 1e-3, 1e6)
     impedance_damping: float = param(5000.0, "B_d for the fixed law, eq. (28)", "N s/m", 0.0, 1e8)
     impedance_stiffness: float = param(1000.0, "K_d, eq. (28)", "N/m", 0.0, 1e8)
@@ -179,6 +195,9 @@ class OuterParams:
     damping_range: float = param(2e5, "B_h, eq. (38)", "N s/m", 0.0, 1e9)
     damping_sigma: float = param(100.0, "sigma, eq. (38)", "N^2", 1e-6, 1e9)
     damping_rate_threshold: float = param(200.0, "D_max, eq. (39): switch on |dF_E/dt| (E14)", "N/s", 0.0, 1e9)
+    damping_rate_sigmas: float = param(
+        5.0, "variable law, documented fix: the switch of (39) needs |dF_E/dt| above this many standard deviations "
+        "of the filtered derivative's noise too (0: the paper's law as published)", "", 0.0, 1e3)
     error_rate_time_constant: float = param(1e-3, "time constant of the filtered derivative of F_E", "s", 0.0, 1.0)
     scheduled_bandwidth: float = param(
         150.0, "scheduled: impedance bandwidth w_i; m_d = K_m_hat / w_i^2, B_d = 2 zeta K_m_hat / w_i", "rad/s",
@@ -195,6 +214,9 @@ class OuterParams:
         100.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error)", "rad/s",
         0.0, 1e4,
     )
+    noise_reference: float = param(
+        0.27, "scheduled: above this measured load-cell noise sigma_F the impedance bandwidth falls as "
+        "noise_reference / sigma_F and the integral bandwidth as its square (inf: never)", "N", 1e-6, math.inf)
     integral_band: float = param(2.0, "scheduled: the integral runs only while |F_E| is below this", "N", 0.0, 1e6)
     reference_feedforward: bool = param(
         True, "scheduled: feed the load programme's derivatives forward (false: a reference streamed live)"
@@ -244,6 +266,7 @@ class RunParams:
 
 PART_TYPES: dict[str, type] = {
     "plant": PlantParams,
+    "sensors": SensorParams,
     "observer": ObserverParams,
     "inner": InnerParams,
     "estimator": EstimatorParams,
@@ -260,6 +283,7 @@ class RigConfig:
 
     run: RunParams = field(default_factory=RunParams)
     plant: PlantParams = field(default_factory=PlantParams)
+    sensors: SensorParams = field(default_factory=SensorParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
     inner: InnerParams = field(default_factory=InnerParams)
     estimator: EstimatorParams = field(default_factory=EstimatorParams)

@@ -17,10 +17,10 @@ a valve edge when |P_L| > P_s, which Assumption (8) excludes in normal work).
 from __future__ import annotations
 
 import math
-import random
 from dataclasses import dataclass
 
 from .params import PlantParams, series_stiffness
+from .sensors import SensorBank, SensorParams
 
 
 class PlantInputError(ValueError):
@@ -60,13 +60,14 @@ class GroundTruth:
 class BenchPlant:
     """The simulated rig. ``step(dt, u)`` integrates one control period with u held."""
 
-    def __init__(self, params: PlantParams) -> None:
+    def __init__(self, params: PlantParams, sensors: SensorParams | None = None) -> None:
         self.params = params
         self.time = 0.0
         self.position = params.initial_position
         self.velocity = 0.0
         self.load_pressure = 0.0
-        self._rng = random.Random(params.seed)
+        self.sensors = SensorBank(sensors or SensorParams(), params.seed)
+        self._measured_at: float | None = None
         self._configure()
 
     def _configure(self) -> None:
@@ -164,20 +165,15 @@ class BenchPlant:
 
     # -- outputs -----------------------------------------------------------------------------
     def measure(self) -> SensorSample:
-        """The sensor readings now, with the configured seeded Gaussian noise."""
+        """The sensor readings now, through the sensor models (core.sensors; once per sample)."""
         p = self.params
         f1 = self.contact_force(self.position, self.time)
         mean = 0.5 * (p.supply_pressure + p.return_pressure)
         pa = mean + 0.5 * self.load_pressure
         pb = mean - 0.5 * self.load_pressure
-        x = self.position
-        if p.position_noise_std:
-            x += self._rng.gauss(0.0, p.position_noise_std)
-        if p.force_noise_std:
-            f1 += self._rng.gauss(0.0, p.force_noise_std)
-        if p.pressure_noise_std:
-            pa += self._rng.gauss(0.0, p.pressure_noise_std)
-            pb += self._rng.gauss(0.0, p.pressure_noise_std)
+        dt = 0.0 if self._measured_at is None else self.time - self._measured_at
+        self._measured_at = self.time
+        x, f1, pa, pb = self.sensors.measure(dt, self.position, f1, pa, pb)
         return SensorSample(self.time, x, f1, pa, pb)
 
     def truth(self) -> GroundTruth:

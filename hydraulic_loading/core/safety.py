@@ -18,6 +18,7 @@ from typing import Any
 
 from .schema import param
 
+NOISE_SIGMAS = 5.0  # a force limit closer than this many sigma_F to its reference would trip on noise
 ACTIONS = ("none", "indicate", "hold", "unload", "stop")
 SEVERITY = {a: i for i, a in enumerate(ACTIONS)}
 ACTION_CHOICES = ACTIONS[1:]
@@ -119,6 +120,7 @@ class SafetySignals:
     stiffness_estimate: float
     in_contact: bool
     cycles: float = 0.0
+    force_noise: float = 0.0  # sigma_F measured by the tare, N: force thresholds are at least 5 sigma_F
 
 
 @dataclass
@@ -246,7 +248,7 @@ class SafetySupervisor:
                 self.trip(t, "force error", err, p.force_error_limit, p.force_error_action, self._c(t, c),
                           f"|F_r - F_1| = {err:.1f} N")
         if (self._first_contact is not None and t - self._first_contact <= 0.5 and ref > 0
-                and s.force - ref > p.contact_overshoot_pct / 100.0 * ref):
+                and s.force - ref > max(p.contact_overshoot_pct / 100.0 * ref, NOISE_SIGMAS * s.force_noise)):
             self.trip(t, "approach overshoot", s.force - ref, p.contact_overshoot_pct / 100.0 * ref,
                       p.contact_overshoot_action, self._c(t, c), f"contact force {s.force - ref:.2f} N above the reference")
         self._health(dt, s, c)

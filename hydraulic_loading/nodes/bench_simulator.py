@@ -23,6 +23,7 @@ from ..contract import GROUND_TRUTH_NAMES, RECORDER_NAMES, SERIES_TOPICS, VALVE_
 from ..core.faults import FaultParams, PlantFaultSchedule, SensorFaults
 from ..core.params import PlantParams, param
 from ..core.plant import BenchPlant
+from ..core.sensors import SensorParams
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
 from ..ros.node import NodeParams, RigNode
 from ..ros.qos import for_topic
@@ -44,10 +45,11 @@ class SimulatorParams(NodeParams):
 
 class BenchSimulator(RigNode):
     def __init__(self) -> None:
-        super().__init__("bench_simulator", {"plant": ("plant.", PlantParams()), "fault": ("fault.", FaultParams())},
+        super().__init__("bench_simulator", {"plant": ("plant.", PlantParams()), "sensors": ("sensors.", SensorParams()),
+                                             "fault": ("fault.", FaultParams())},
                          SimulatorParams())
         self.plant_faults = PlantFaultSchedule(self.part("plant"), self.part("fault"))
-        self.plant = BenchPlant(self.plant_faults.initial())
+        self.plant = BenchPlant(self.plant_faults.initial(), self.part("sensors"))
         self.faults = SensorFaults(self.part("fault"))
         self.stale_commands = 0
         self.k = 0
@@ -295,6 +297,8 @@ class BenchSimulator(RigNode):
     def apply_params(self, part: str, obj: Any) -> None:
         if part == "plant":
             self.plant.set_params(obj)
+        elif part == "sensors":
+            self.plant.sensors.set_params(obj)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -110,8 +110,9 @@ class ImpedanceControllerNode(RigNode):
         ), ns)
         # the supervisor sees this sample with the newest estimate and valve state (the previous sample's)
         lat = self._latest
-        action = sup.step(dt, SafetySignals(t, force, out.force_reference, position, lat["velocity"], lat["pa"],
-                                            lat["pb"], lat["saturated"], out.stiffness, out.in_contact))
+        action = sup.step(dt, SafetySignals(t, out.force, out.force_reference, position, lat["velocity"], lat["pa"],
+                                            lat["pb"], lat["saturated"], out.stiffness, out.in_contact,
+                                            force_noise=out.force_noise))
         self.core.set_action(action, t, self.part("safety").unload_rate)
         if len(sup.trips) != self._n_trips or k == 0:
             self.publish_status(ns)
@@ -159,7 +160,7 @@ class ImpedanceControllerNode(RigNode):
         if part == "outer":
             self.core.set_params(obj)
         elif part == "estimator":
-            self.core.estimator.set_params(obj)
+            self.core.set_estimator_params(obj)
         elif part == "spectrum":
             self.core.spectrum = build_spectrum(obj)
             self.supervisor.cycle_counter = self.core.spectrum.cycles

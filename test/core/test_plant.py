@@ -7,6 +7,7 @@ import pytest
 
 from hydraulic_loading.core.params import PlantParams
 from hydraulic_loading.core.plant import BenchPlant, PlantInputError
+from hydraulic_loading.core.sensors import SensorParams
 
 QUIET = PlantParams(disturbance_amplitude=0.0)
 
@@ -127,6 +128,6 @@ def test_stiffness_schedule():
 def test_noise_is_seeded_and_off_by_default():
     clean = BenchPlant(PlantParams()).measure()
     assert clean.position == 0.0 and clean.force == 0.0
-    noisy = replace(PlantParams(), position_noise_std=1e-6, force_noise_std=0.1, seed=3)
-    a = [BenchPlant(noisy).measure().position for _ in range(2)]
+    noisy = SensorParams(position_noise_std=1e-6, force_noise_std=0.1)
+    a = [BenchPlant(replace(PlantParams(), seed=3), noisy).measure().position for _ in range(2)]
     assert a[0] == a[1] != 0.0
