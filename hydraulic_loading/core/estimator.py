@@ -103,7 +103,7 @@ class RLSEstimator:
         self.resets = 0
         self.confident = False
         self._innovation = 0.0
-        self._since_reset = math.inf
+        self._since_reset = 0.0  # first contact counts as a reset: its identification is not a change
         self._last_post = 0.0
 
     def _prior(self) -> tuple[float, float, float, float]:

@@ -176,6 +176,17 @@ class BenchPlant:
         x, f1, pa, pb = self.sensors.measure(dt, self.position, f1, pa, pb)
         return SensorSample(self.time, x, f1, pa, pb)
 
+    def peek(self) -> SensorSample:
+        """What ``measure`` would read now, without advancing the sensors' noise and filters (a check)."""
+        import copy
+
+        saved = self.sensors, self._measured_at
+        self.sensors = copy.deepcopy(saved[0])
+        try:
+            return self.measure()
+        finally:
+            self.sensors, self._measured_at = saved
+
     def truth(self) -> GroundTruth:
         """The true state now."""
         k_m, x_e = self.environment(self.time)

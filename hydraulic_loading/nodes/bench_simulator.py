@@ -8,6 +8,7 @@ previous one is held and counted as a deadline miss), misses and latency go to /
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from dataclasses import dataclass
@@ -116,7 +117,9 @@ class BenchSimulator(RigNode):
             self._graph_ok_at = now
         if now - self._graph_ok_at < (0.3 if p.wait_for_graph else 0.0):
             return  # let endpoint matching settle
-        y = self.faults.apply(0.0, self.plant.measure()) if self.part("fault").kind != "none" else self.plant.measure()
+        y = self.plant.peek()  # the check must not advance the sensors' noise: sample 0 is published below
+        if self.part("fault").kind != "none":
+            y = copy.deepcopy(self.faults).apply(0.0, y)
         vals = (y.position, y.force, y.pressure_a, y.pressure_b) if y is not None else (math.nan,)
         if not all(math.isfinite(v) for v in vals):
             self.get_logger().error(f"refusing to start: a feedback signal is invalid at t = 0 ({vals})")

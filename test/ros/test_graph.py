@@ -80,3 +80,16 @@ def test_live_tuning_takes_effect_without_a_bump():
     du_ref = np.max(np.abs(np.diff(ref.series["valve_voltage"][k - 1:k + 500])))
     assert du_after <= du_ref + 0.05
     assert run.series["force"][-1] == pytest.approx(1000.0, abs=1.0)  # the run went on to its end
+
+
+def test_realistic_sensors_graph_equals_offline():
+    """With the realistic sensor profile (seeded noise, ADC, bandwidth) the graph still equals the offline
+    runner: the simulator's start-up check peeks at the sensors without advancing their noise."""
+    from hydraulic_loading.scenarios import sensor_profile
+
+    over = {**sensor_profile("realistic"), "duration": 0.3, "plant.seed": 3}
+    config, path = load_scenario("constant_force", over)
+    ref = simulate(config)
+    a = run_on_graph(config, path, over, "lockstep", True, None)
+    assert np.max(np.abs(a.series["force"] - ref.series["force"])) <= 1e-6
+    assert np.max(np.abs(a.series["valve_voltage"] - ref.series["valve_voltage"])) <= 1e-6

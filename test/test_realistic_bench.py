@@ -1,0 +1,64 @@
+"""The loop on the realistic bench (issue 10): every law holds, the tare removes an offset, noise costs
+accuracy monotonically, and nothing false is detected. Metrics are on the true force."""
+
+from concurrent.futures import ProcessPoolExecutor
+
+import pytest
+
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.scenarios import load_scenario, sensor_profile
+
+
+def _run(case: str, profile: str, **over):
+    config, _ = load_scenario(case, {**sensor_profile(profile), **over})
+    return simulate(config)
+
+
+def _summary(job):
+    case, profile, over = job
+    r = _run(case, profile, **over)
+    return r.metrics, r.extra["trips"]
+
+
+def test_default_law_on_r1_constant_force():
+    """10 s of 1000 N with R1 sensors: no trip (the health monitor included), no false contact, and the
+    true force within 0.1 % overshoot and 0.1 N of the reference (R1 noise is 1 N)."""
+    r = _run("constant_force", "realistic", **{"plant.seed": 11})
+    m = r.metrics
+    assert r.extra["trips"] == []
+    assert m["detections"]["false_contact_samples"] == 0 and m["detections"]["estimator_resets"] == 0
+    assert m["headline"]["overshoot_pct"] <= 0.1 and m["headline"]["settling_time_s"] <= 0.2
+    assert m["headline"]["steady_state_error_n"] <= 0.1
+    assert m["headline_measured"]["steady_state_error_n"] > m["headline"]["steady_state_error_n"]  # noise
+    assert m["detections"]["force_noise_n"] == pytest.approx(1.0, rel=0.2)  # the tare measured sigma_F
+
+
+@pytest.mark.parametrize("offset", [-20.0, 20.0])
+def test_tare_removes_a_load_cell_offset(offset):
+    base = _run("constant_force", "realistic", **{"plant.seed": 4, "duration": 2.0})
+    shifted = _run("constant_force", "realistic", **{"plant.seed": 4, "duration": 2.0, "sensors.force_offset": offset})
+    assert shifted.extra["trips"] == []
+    assert shifted.metrics["detections"]["force_offset_n"] == pytest.approx(offset, abs=0.3)
+    for key in ("overshoot_pct", "steady_state_error_n", "settling_time_s"):
+        a, b = base.metrics["headline"][key], shifted.metrics["headline"][key]
+        assert b == pytest.approx(a, abs=0.05 if key != "overshoot_pct" else 0.02), key
+
+
+def test_more_noise_costs_accuracy_and_detects_nothing_false():
+    jobs = [("sine", p, {"plant.seed": 2, "duration": 6.0}) for p in ("ideal", "r0.5", "realistic", "r2")]
+    with ProcessPoolExecutor(2) as pool:
+        results = list(pool.map(_summary, jobs))
+    errors = [m["headline"]["std_error_n"] for m, _ in results]
+    assert errors == sorted(errors), errors  # monotonic in the sensor noise
+    for m, trips in results:
+        assert trips == [] and m["detections"]["false_contact_samples"] == 0
+        assert m["headline"]["max_error_n"] <= 1.0  # the true force tracks the sine within 1 N at R2
+
+
+@pytest.mark.parametrize("law", ["fixed", "variable"])
+def test_paper_laws_with_their_documented_fixes_on_r1(law):
+    """The paper's laws (protected, noise-aware switch) at R1: no trip, and steady state within noise."""
+    r = _run("constant_force", "realistic", **{"plant.seed": 5, "outer.damping_mode": law, "duration": 3.0})
+    assert r.extra["trips"] == []
+    assert r.metrics["contact"]["peak_contact_overshoot_n"] <= 20.0  # 2 % of 1000 N
+    assert r.metrics["detections"]["false_contact_samples"] == 0
