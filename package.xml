@@ -21,8 +21,10 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- the mcap Python library has no rosdep key in rosdistro (checked 2026-08): pip install mcap, see README -->
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from collections.abc import Callable
@@ -19,6 +18,7 @@ from .core.outer import OuterInputError
 from .core.params import ParameterError
 from .core.plant import PlantInputError
 from .graph_run import run_on_graph
+from .jsonio import dumps
 from .launch import GraphError
 from .scenarios import ScenarioError, load_scenario
 
@@ -60,11 +60,23 @@ def _parse_value(text: str) -> Any:
 
 
 def _prepare_out(path: str | None) -> Path | None:
+    """A new or empty, writable output directory (created); a CliError saying what is wrong otherwise."""
     if path is None:
         return None
     out = Path(path)
+    for parent in (out, *out.parents):
+        if parent.exists() and not parent.is_dir():
+            what = "is a file" if parent == out else f"is under '{parent}', which is a file"
+            raise CliError(f"--out '{out}' {what}; give a directory path")
     if out.exists() and any(out.iterdir()):
         raise CliError(f"output directory '{out}' is not empty; choose a new one or remove it")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write_test"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise CliError(f"--out '{out}' is not writable ({exc.strerror}); choose another directory") from None
     return out
 
 
@@ -84,7 +96,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
         summary["bag"] = str(write_run(result, out))
     if args.json:
-        print(json.dumps(summary, default=_json_default))
+        print(dumps(summary))
     else:
         print(run_table(summary))
         if out is not None:
@@ -150,8 +162,8 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
         report = write_paper_report(results, comparison, laws, out, write_bags=not getattr(args, "ros", False))
     if args.json:
-        print(json.dumps({"laws": laws, "cases": comparison, "claims": claim_verdicts(comparison),
-                          "report": str(report) if report else None}, default=_json_default))
+        print(dumps({"laws": laws, "cases": comparison, "claims": claim_verdicts(comparison),
+                     "report": str(report) if report else None}))
     else:
         print(paper_table(comparison, laws))
         if report is not None:
@@ -199,9 +211,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         bar.close()
     summary = result.summary()
     if out is not None:
-        (out / "metrics.json").write_text(json.dumps(summary, indent=1, default=_json_default))
+        (out / "metrics.json").write_text(dumps(summary, indent=1))
     if args.json:
-        print(json.dumps(summary, default=_json_default))
+        print(dumps(summary))
     else:
         print(run_table(summary))
         if summary.get("bag"):
@@ -229,7 +241,7 @@ def cmd_param(args: argparse.Namespace) -> int:
             if not args.name:
                 raise CliError("param get needs NAME")
             value = client.get([args.name])[args.name]
-            print(json.dumps(value) if args.json else value)
+            print(dumps(value) if args.json else value)
         elif args.action == "describe":
             if not args.name:
                 raise CliError("param describe needs NAME")
@@ -265,8 +277,10 @@ def cmd_analyze(args: argparse.Namespace) -> int:
     s = result["summary"]
     s["report"] = str(report)
     if args.json:
-        print(json.dumps(s, default=_json_default))
+        print(dumps(s))
         return 0
+    for w in s.get("warnings", []):
+        print(f"warning: {w}", file=sys.stderr)
     s.setdefault("wall_time_s", s["analyze_time_s"])
     s.setdefault("real_time_factor", None)
     print(run_table(s))
@@ -286,7 +300,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else _report_dir(paths[0], "compare")
     report = write_comparison(cmp, out)
     if args.json:
-        print(json.dumps({**{k: v for k, v in cmp.items() if k != "_results"}, "report": str(report)}, default=_json_default))
+        print(dumps({**{k: v for k, v in cmp.items() if k != "_results"}, "report": str(report)}))
     else:
         print(compare_markdown(cmp))
         print(f"\nreport: {report}")
@@ -300,7 +314,7 @@ def cmd_bag_recover(args: argparse.Namespace) -> int:
     info = {"bag": str(res.bag), "messages": res.messages, "truncated": res.truncated,
             "last_time_s": res.end_time_ns * 1e-9, "counts": res.counts}
     if args.json:
-        print(json.dumps(info))
+        print(dumps(info))
     else:
         state = "truncated journal (the recorder was killed)" if res.truncated else "complete journal"
         print(f"recovered {res.messages} messages up to t = {info['last_time_s']:.4f} s from a {state}: {res.bag}")
@@ -350,9 +364,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
     paper_args = argparse.Namespace(json=False, out=str(out / "paper"), set=None, ros=False)
     cmd_paper(paper_args)
     bags = []
+    from .scenarios import sensor_profile
+
     for i, law in enumerate(DAMPING_CHOICES, start=2):
-        print(f"== {i}/4 constant_force ({args.duration:g} s) on the four-node graph, {law} damping, recorded ==")
-        over = {**paper_law_overrides(law), "duration": args.duration}
+        print(f"== {i}/4 constant_force ({args.duration:g} s) on the four-node graph, {law} damping, realistic "
+              "sensors (R1), default protections, recorded ==")
+        over = {**sensor_profile("realistic"), "outer.damping_mode": law, "duration": args.duration}
         config, path = load_scenario("constant_force", over)
         run_dir = out / f"graph_{law}"
         run_dir.mkdir(parents=True)
@@ -373,16 +390,6 @@ def cmd_demo(args: argparse.Namespace) -> int:
           f"{out / 'graph_fixed' / 'report' / 'report.md'}, {out / 'graph_variable' / 'report' / 'report.md'}, "
           f"{out / 'graph_scheduled' / 'report' / 'report.md'}\n  fixed vs variable vs scheduled: {cmp_report}")
     return 0
-
-
-def _json_default(o: Any) -> Any:
-    import numpy as np
-
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -485,6 +492,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("hydraulic-loading: interrupted", file=sys.stderr)
         return 130
+    except OSError as exc:  # a full disk, a path that went away: one line, not a traceback
+        where = f" '{exc.filename}'" if exc.filename else ""
+        print(f"hydraulic-loading: error: cannot write{where}: {exc.strerror or exc}; free space or choose "
+              "another --out", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

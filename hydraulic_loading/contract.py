@@ -181,3 +181,15 @@ class SeriesAssembler:
     def missing(self) -> int:
         """Samples seen partially but never completed."""
         return len(self._parts)
+
+
+def trip_of(values: dict[str, str]) -> dict[str, Any]:
+    """A safety trip from the KeyValues of its /diagnostics status, with the fields ``simulate`` reports."""
+    def num(key: str) -> float:
+        try:
+            return float(values.get(key, "nan"))
+        except ValueError:
+            return float("nan")
+
+    return {"time": num("time"), "source": values.get("source"), "value": num("value"), "bound": num("bound"),
+            "action": values.get("action"), "cycles": num("cycles"), "message": values.get("message")}

@@ -10,6 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from .contract import trip_of
 from .launch import GraphError, reserved_domain, ros_env, start_graph, supervise
 from .offline import RunResult, run_metrics, to_series
 
@@ -87,7 +88,12 @@ def run_on_graph(
             contents = open_bag(bag)
             series, loss = bag_series(contents, config.run.control_period)
             diagnostics = _last_diagnostics(contents)
+            trips = [trip_of({kv.key: kv.value for kv in st.values}) for msg in contents.decoded("/diagnostics")
+                     for st in msg.status if st.name.startswith("safety: ")]
+            status = contents.decoded("/rig/safety_status")
+            safety = {kv.key: kv.value for kv in status[-1].values} if status else {}
         else:
+            trips, safety = collector.trips, {}
             rows = collector.assembler.complete_rows()
             series = to_series(rows) if rows else None
             loss = {"samples_complete": len(rows), "samples_seen": n_steps, "samples_lost": n_steps - len(rows)}
@@ -107,6 +113,10 @@ def run_on_graph(
         "bag": str(bag) if record and bag is not None else None,
         "samples_lost": loss["samples_lost"],
         "ended_early_at_s": float(series["time"][-1]) if ended_early else None,
+        # the keys `simulate --json` has (from the recorded /diagnostics and the latched /rig/safety_status)
+        "trips": trips,
+        "safety_action": safety.get("action", trips[-1]["action"] if trips else "none"),
+        "invalid_samples": int(safety["invalid_samples"]) if "invalid_samples" in safety else None,
     }
     return result
 

@@ -23,6 +23,7 @@ from typing import Any
 
 NODES = ("impedance_controller", "rbf_observer", "position_controller", "bench_simulator")
 DOMAIN_RANGE = range(40, 100)
+MAX_DOMAIN_ID = 232  # Fast DDS: the port of a higher ID overflows (ROS 2 docs, "The ROS_DOMAIN_ID")
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -33,6 +34,9 @@ class GraphError(RuntimeError):
 @contextlib.contextmanager
 def reserved_domain(preferred: int | None = None) -> Iterator[int]:
     """An exclusive ROS_DOMAIN_ID for this run (a lock file per ID), released at exit."""
+    if preferred is not None and not 0 <= preferred <= MAX_DOMAIN_ID:
+        raise GraphError(f"ROS_DOMAIN_ID {preferred} is outside 0-{MAX_DOMAIN_ID} (the range Fast DDS accepts; "
+                         "0-101 is safe on every OS)")
     ids = [preferred] if preferred is not None else list(DOMAIN_RANGE)
     start = os.getpid() % len(ids)
     for i in range(len(ids)):
@@ -49,6 +53,9 @@ def reserved_domain(preferred: int | None = None) -> Iterator[int]:
             fcntl.flock(fh, fcntl.LOCK_UN)
             fh.close()
         return
+    if preferred is not None:
+        raise GraphError(f"ROS_DOMAIN_ID {preferred} is busy: another run of this package holds it; choose another "
+                         "--domain-id or leave it out (a free one in 40-99 is picked)")
     raise GraphError("no free ROS_DOMAIN_ID in 40-99: too many concurrent runs")
 
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-import math
 import time
 from pathlib import Path
 from typing import Any
@@ -12,6 +10,7 @@ from ..bags.finalize import BagError
 from ..bags.reader import bag_series, open_bag
 from ..contract import SERIES_TOPICS
 from ..core.params import ParameterError, RigConfig
+from ..jsonio import dumps
 from ..offline import run_metrics
 from ..tables import UNITS, fmt, grid
 
@@ -39,8 +38,20 @@ def analyze_bag(path: Path) -> dict[str, Any]:
     # only what the analysis reads (skipping /clock and /rosout saves ~10 % of the reading)
     wanted = {*SERIES_TOPICS, "/rig/run_manifest", "/diagnostics", "/parameter_events"}
     contents = open_bag(Path(path), topics=wanted)
-    config = config_from_manifest(contents.manifest)
+    warnings: list[str] = []
+    if contents.manifest:
+        config = config_from_manifest(contents.manifest)
+    else:  # e.g. `ros2 bag record` of the contract topics on a real rig: analyse what is there
+        config = RigConfig().with_values({"control_period": inferred_period(contents)})
+        warnings.append("the bag has no run manifest (/rig/run_manifest): default parameters are assumed and the "
+                        f"control period {config.run.control_period * 1e3:.4g} ms is inferred from the stamps; "
+                        "the headline event and the load events come from the default scenario")
     series, loss = bag_series(contents, config.run.control_period)
+    if not contents.raw.get("/rig/ground_truth"):
+        warnings.append("no /rig/ground_truth (a real rig): every metric is on the load-cell reading")
+    if loss["gaps_s"]:
+        warnings.append(f"{len(loss['gaps_s'])} gap(s) in the recording (first at {loss['gaps_s'][0][0]:.4f} s); "
+                        f"the metrics cover {loss['analysed_s'][0]:.4f}-{loss['analysed_s'][1]:.4f} s")
     if series["time"].size < 2:
         raise BagError(f"bag '{path}' holds fewer than two complete samples")
     metrics = run_metrics(config, series)
@@ -57,9 +68,24 @@ def analyze_bag(path: Path) -> dict[str, Any]:
         "parameter_changes": parameter_changes(contents),
         "safety_trips": safety_trips(contents),
         **metrics,
+        "warnings": warnings,
         "analyze_time_s": time.perf_counter() - t0,
     }
     return {"summary": summary, "series": series, "config": config}
+
+
+def inferred_period(contents: Any) -> float:
+    """The control period from the median spacing of /rig/joint_states stamps (a bag without manifest)."""
+    import numpy as np
+
+    from ..bags.reader import _columns
+
+    if not contents.raw.get("/rig/joint_states"):
+        raise BagError(f"bag '{contents.path}' has neither a run manifest nor /rig/joint_states: nothing to analyse")
+    ns, _ = _columns(contents, "/rig/joint_states")
+    if ns.size < 2:
+        raise BagError(f"bag '{contents.path}' holds fewer than two samples")
+    return float(np.median(np.diff(np.sort(ns)))) * 1e-9
 
 
 def safety_trips(contents: Any) -> list[dict[str, Any]]:
@@ -141,15 +167,7 @@ def write_report(result: dict[str, Any], out: Path) -> Path:
 
     s = result["summary"]
     plots = plot_run(result["series"], out, f"{s['scenario']} / {s['damping']}:")
-    (out / "metrics.json").write_text(json.dumps(s, indent=1, default=_default))
+    (out / "metrics.json").write_text(dumps(s, indent=1))
     report = out / "report.md"
     report.write_text(report_markdown(s, plots))
     return report
-
-
-def _default(o: Any) -> Any:
-    if isinstance(o, float) and not math.isfinite(o):
-        return str(o)
-    if hasattr(o, "item"):
-        return o.item()
-    return str(o)

@@ -65,9 +65,13 @@ def write_bag(bag: Path, schemas: dict[int, Any], channels: dict[int, Any], mess
     conns = {}
     counts: dict[str, int] = {}
     try:
+        used = {m.channel_id for m in messages}
         for cid, ch in channels.items():
+            if cid not in used:
+                continue  # no empty connection: MCAP doctor flags a channel without messages
             msgtype = schemas[ch.schema_id].name
-            conns[cid] = w.add_connection(ch.topic, msgtype, typestore=TYPESTORE)
+            conns[cid] = w.add_connection(ch.topic, msgtype, typestore=TYPESTORE,
+                                          offered_qos_profiles=qos_profiles(ch.metadata.get("offered_qos_profiles", "")))
             counts[ch.topic] = 0
         for m in sorted(messages, key=lambda r: (r.log_time, r.sequence)):
             if m.channel_id in conns:
@@ -75,7 +79,47 @@ def write_bag(bag: Path, schemas: dict[int, Any], channels: dict[int, Any], mess
                 counts[channels[m.channel_id].topic] += 1
     finally:
         w.close()
+    mark_distro(bag)
     return counts
+
+
+def mark_distro(bag: Path) -> None:
+    """metadata.yaml says ``ros_distro: jazzy`` (rosbags writes its own name there)."""
+    meta = bag / "metadata.yaml"
+    meta.write_text(meta.read_text().replace("ros_distro: rosbags", "ros_distro: jazzy"))
+
+
+def topic_qos(name: str) -> tuple[Any, ...]:
+    """The offered QoS of a contract topic (``msg_defs/contract.yaml``), for a bag's connection."""
+    from ..contract import load_contract, topic
+
+    try:
+        spec = load_contract()["qos"][topic(name).qos]
+    except KeyError:
+        return ()
+    return qos_profiles(json.dumps(spec))
+
+
+def qos_profiles(text: str) -> tuple[Any, ...]:
+    """rosbag2's offered QoS of a topic from the contract's profile (JSON in the journal's channel metadata):
+    a latched topic replays as transient-local. Empty when unknown (rosbag2 then uses its defaults)."""
+    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+
+    if not text:
+        return ()
+    try:
+        spec = json.loads(text)
+    except ValueError:
+        return ()
+    never = QosTime(sec=2147483647, nsec=4294967295)  # rosbag2's "infinite" duration
+    return (Qos(
+        history=QosHistory.KEEP_ALL if spec.get("history") == "keep_all" else QosHistory.KEEP_LAST,
+        depth=int(spec.get("depth", 10)),
+        reliability=QosReliability.BEST_EFFORT if spec.get("reliability") == "best_effort" else QosReliability.RELIABLE,
+        durability=QosDurability.TRANSIENT_LOCAL if spec.get("durability") == "transient_local"
+        else QosDurability.VOLATILE,
+        deadline=never, lifespan=never, liveliness=QosLiveliness.AUTOMATIC, liveliness_lease_duration=never,
+        avoid_ros_namespace_conventions=False),)
 
 
 def manifest_of(schemas: dict[int, Any], channels: dict[int, Any], messages: list[Any]) -> dict[str, str]:

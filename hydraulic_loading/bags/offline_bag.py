@@ -11,6 +11,8 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
 from ..contract import NAMED_VALUES, SERIES_TOPICS, topic
+from ..jsonio import dumps
+from .finalize import mark_distro, topic_qos
 from .layout import TYPESTORE, FixedLayout
 from .manifest import build_manifest, jsonable
 
@@ -62,7 +64,8 @@ def write_bag(result: Any, bag: Path) -> Path:
         man = w.add_connection("/rig/run_manifest", "std_msgs/msg/String", typestore=TYPESTORE)
         msg = TYPESTORE.types["std_msgs/msg/String"](data=json.dumps(manifest, default=str))
         w.write(man, int(ns[0]) if ns.size else 0, TYPESTORE.serialize_cdr(msg, "std_msgs/msg/String"))
-        clock = w.add_connection("/clock", "rosgraph_msgs/msg/Clock", typestore=TYPESTORE)
+        clock = w.add_connection("/clock", "rosgraph_msgs/msg/Clock", typestore=TYPESTORE,
+                                 offered_qos_profiles=topic_qos("/clock"))
         clock_raw = FixedLayout.probe("rosgraph_msgs/msg/Clock", 0).encode(sec, nsec, np.zeros((len(ns), 0)))
         values = _topic_values(s)
         per_topic = []
@@ -70,9 +73,11 @@ def write_bag(result: Any, bag: Path) -> Path:
             msgtype = topic(name).type
             names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
             layout = FixedLayout.probe(msgtype, values[name].shape[1], names)
-            per_topic.append((w.add_connection(name, msgtype, typestore=TYPESTORE), layout.encode(sec, nsec, values[name])))
-        diag = w.add_connection("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", typestore=TYPESTORE)
+            conn = w.add_connection(name, msgtype, typestore=TYPESTORE, offered_qos_profiles=topic_qos(name))
+            per_topic.append((conn, layout.encode(sec, nsec, values[name])))
         trips = {int(round(tr["time"] / period)): tr for tr in result.extra.get("trips", [])}
+        diag = w.add_connection("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", typestore=TYPESTORE,
+                                offered_qos_profiles=topic_qos("/diagnostics")) if trips else None  # none empty
         write = w.write
         for i, t in enumerate(ns.tolist()):
             write(clock, t, clock_raw[i])
@@ -82,6 +87,7 @@ def write_bag(result: Any, bag: Path) -> Path:
                 write(diag, t, _trip_message(trips[i], t))
     finally:
         w.close()
+    mark_distro(bag)
     return bag
 
 
@@ -89,7 +95,7 @@ def write_run(result: Any, out: Path) -> Path:
     """``out``/bag (rosbag2, MCAP) and ``out``/metrics.json; returns the bag path."""
     out.mkdir(parents=True, exist_ok=True)
     bag = write_bag(result, out / BAG_NAME)
-    (out / "metrics.json").write_text(json.dumps(result.summary(), indent=1, default=str))
+    (out / "metrics.json").write_text(dumps(result.summary(), indent=1))
     return bag
 
 

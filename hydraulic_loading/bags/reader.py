@@ -41,6 +41,9 @@ def open_bag(path: Path, topics: set[str] | None = None) -> BagContents:
     out = BagContents(path)
     try:
         with AnyReader([path], default_typestore=TYPESTORE) as reader:
+            if not reader.is2:
+                raise BagError(f"'{path}' is a ROS 1 bag; this tool reads ROS 2 bags (rosbag2 or MCAP): convert it "
+                               f"back with `rosbags-convert --src {path} --dst {path.with_suffix('')}_ros2`")
             conns = [c for c in reader.connections if topics is None or c.topic in topics]
             for c in conns:
                 out.types[c.topic] = c.msgtype
@@ -87,15 +90,17 @@ def _columns(bag: BagContents, topic_name: str) -> tuple[np.ndarray, np.ndarray]
 
 def bag_series(bag: BagContents, period: float) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """SERIES_FIELDS arrays of the samples complete on every series topic, and what was lost."""
-    missing = [t for t in SERIES_TOPICS if not bag.raw.get(t)]
+    optional = {"/rig/ground_truth"}  # a real rig has no ground truth: metrics then use the load cell
+    missing = [t for t in SERIES_TOPICS if not bag.raw.get(t) and t not in optional]
     if missing:
         raise BagError(f"bag '{bag.path}' lacks the contract topics {', '.join(missing)}; was it recorded from the rig graph?")
     for t in SERIES_TOPICS:
-        if bag.types[t] != topic(t).type:
+        if t in bag.types and bag.types[t] != topic(t).type:
             raise BagError(f"bag '{bag.path}': {t} has type {bag.types[t]}, the contract says {topic(t).type}")
     cols = {}
     index_sets = []
-    for t in SERIES_TOPICS:
+    present_topics = [t for t in SERIES_TOPICS if bag.raw.get(t)]
+    for t in present_topics:
         ns, vals = _columns(bag, t)
         k = np.rint(ns / (period * 1e9)).astype(np.int64)
         _, first = np.unique(k, return_index=True)  # a resent sample appears twice: keep the first
@@ -105,14 +110,19 @@ def bag_series(bag: BagContents, period: float) -> tuple[dict[str, np.ndarray], 
     for ks in index_sets[1:]:
         common = np.intersect1d(common, ks)
     n_expected = max(int(max(ks.max() for ks in index_sets)) + 1, 0)
-    # keep the gap-free run from sample 0
-    if common.size and common[0] == 0:
-        gaps = np.flatnonzero(np.diff(common) != 1)
-        common = common[: gaps[0] + 1] if gaps.size else common
-    else:
-        common = common[:0]
+    # samples missing on some topic: report them as gaps, analyse the longest gap-free stretch
+    present = np.zeros(n_expected, dtype=bool)
+    present[common] = True
+    edges = np.flatnonzero(np.diff(np.concatenate(([1], present.astype(np.int8), [1]))))  # starts/ends of gaps
+    gaps = [[float(a * period), float(b * period)] for a, b in zip(edges[::2], edges[1::2], strict=True)]
+    if common.size:
+        breaks = np.flatnonzero(np.diff(common) != 1)
+        runs = np.split(common, breaks + 1)
+        common = max(runs, key=len)
 
     def pick(t: str, j: int) -> np.ndarray:
+        if t not in cols:
+            return np.full(common.size, np.nan)
         k, vals = cols[t]
         return vals[np.searchsorted(k, common), j]
 
@@ -137,5 +147,6 @@ def bag_series(bag: BagContents, period: float) -> tuple[dict[str, np.ndarray], 
     }
     assert set(series) == set(SERIES_FIELDS)
     loss = {"samples_complete": int(common.size), "samples_seen": n_expected,
-            "samples_lost": int(n_expected - common.size)}
+            "samples_lost": int(n_expected - common.size), "gaps_s": gaps,
+            "analysed_s": [float(common[0] * period), float((common[-1] + 1) * period)] if common.size else None}
     return {f: np.asarray(series[f], dtype=float) for f in SERIES_FIELDS}, loss

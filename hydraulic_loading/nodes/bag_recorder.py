@@ -37,13 +37,18 @@ from ..core.params import param
 from ..ros.messages import NamedValuesPublisher, message_class
 from ..ros.params import NodeParameters
 from ..ros.qos import profile
-from ..ros.spin import init
+from ..ros.spin import STOP, init
 
 RIG_NODES = ("bench_simulator", "impedance_controller", "rbf_observer", "position_controller")
 EXTRA_TOPICS = {
     "/parameter_events": "rcl_interfaces/msg/ParameterEvent",
     "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
     "/rosout": "rcl_interfaces/msg/Log",
+}
+# what rcl offers on these (Jazzy): /rosout is transient-local with depth 1000, /parameter_events reliable
+EXTRA_QOS = {
+    "/parameter_events": {"reliability": "reliable", "durability": "volatile", "history": "keep_last", "depth": 1000},
+    "/rosout": {"reliability": "reliable", "durability": "transient_local", "history": "keep_last", "depth": 1000},
 }
 _STAMP = struct.Struct("<iI")
 
@@ -67,19 +72,23 @@ class BagRecorder(Node):
             raise ValueError(f"bag_path '{self.bag}' exists already: choose a new path")
         self.bag.mkdir(parents=True)
         qos_text = {t.name: json.dumps(profile_spec(t.qos)) for t in topics()}
+        qos_text.update({name: json.dumps(spec) for name, spec in EXTRA_QOS.items()})
         self.journal = JournalWriter(self.bag / JOURNAL_NAME, qos_text)
         self.counts: dict[str, int] = {}
         self._last_clock = 0
         self._last_sample = -1
         self._since_status = 0
         self.subs = []
+        contract = {t.name for t in topics()}
         for t in topics():
             if t.publisher == "bag_recorder":
                 continue
-            self._subscribe(t.name, t.type, profile(t.qos))
+            self._subscribe(t.name, t.type, profile(t.qos), stamped=has_stamp(t.type))
         for name, msgtype in EXTRA_TOPICS.items():
+            if name in contract:
+                continue  # each topic is recorded once (/diagnostics is a contract topic)
             qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-            self._subscribe(name, msgtype, qos)
+            self._subscribe(name, msgtype, qos, stamped=False)
         self.p_status = NamedValuesPublisher(
             self.create_publisher(JointState, "recorder_status", profile("control")), RECORDER_NAMES
         )
@@ -91,24 +100,29 @@ class BagRecorder(Node):
         self._answers: dict[str, dict[str, Any]] = {}
         self._pending: dict[str, Any] = {}
         self.create_timer(0.2, self.collect_manifest, clock=steady)
+        self._expected = {t.name for t in topics() if t.publisher in RIG_NODES and not t.optional}
+        self.create_timer(0.1, self.announce_ready, clock=steady)
         self.get_logger().info(f"recording into {self.bag}")
 
-    def _subscribe(self, name: str, msgtype: str, qos: QoSProfile) -> None:
+    def _subscribe(self, name: str, msgtype: str, qos: QoSProfile, stamped: bool) -> None:
         cls = message_class(msgtype)
         self.counts[name] = 0
-        self.journal.channel(name, msgtype)
-        self.subs.append(self.create_subscription(cls, name, self._callback(name, msgtype), qos, raw=True))
+        self.subs.append(self.create_subscription(cls, name, self._callback(name, msgtype, stamped), qos, raw=True))
 
-    def _callback(self, name: str, msgtype: str) -> Any:
+    def _callback(self, name: str, msgtype: str, stamped: bool) -> Any:
+        """Log time on the run's clock: the message's own sim-time stamp where its type starts with a Header
+        or a Time and a rig node stamps it (the contract topics); else the newest /clock at reception
+        (/rosout, /parameter_events: rcl stamps those with wall time). The message itself is unchanged."""
         add, is_clock, is_valve = self.journal.add, name == "/clock", name == "/rig/valve_command"
         period_ns = [0]
 
         def cb(raw: bytes) -> None:
-            sec, nsec = _STAMP.unpack_from(raw, 4)  # every recorded type starts with a Time (after the CDR header)
-            t = sec * 1_000_000_000 + nsec
-            if is_clock:
-                self._last_clock = t
-            if name in EXTRA_TOPICS and not t:
+            if stamped:
+                sec, nsec = _STAMP.unpack_from(raw, 4)  # the first field is a Time (after the CDR header)
+                t = sec * 1_000_000_000 + nsec
+                if is_clock:
+                    self._last_clock = t
+            else:
                 t = self._last_clock
             add(name, msgtype, t, raw)
             self.counts[name] += 1
@@ -122,6 +136,16 @@ class BagRecorder(Node):
                     self.p_status.publish((float(self._last_sample),), t)
 
         return cb
+
+    def announce_ready(self) -> None:
+        """Until /clock's first message arrives: once every recorded rig topic has a matched publisher, say so
+        (recorder_status with last_sample -1); the simulator publishes sample 0 only after that, so nothing
+        is lost at the start, /clock included."""
+        if self._last_sample >= 0 or self.counts.get("/clock", 0) > 0:
+            return
+        by_topic = {sub.topic_name: sub for sub in self.subs}
+        if all(by_topic[name].get_publisher_count() > 0 for name in self._expected if name in by_topic):
+            self.p_status.publish((-1.0,), 0)
 
     def period(self) -> float:
         sim = self._answers.get("bench_simulator", {})
@@ -175,6 +199,15 @@ class BagRecorder(Node):
         return result.bag
 
 
+def has_stamp(msgtype: str) -> bool:
+    """Whether a type's first field is a std_msgs/Header or a builtin_interfaces/Time (from its definition):
+    then its stamp sits at a fixed offset, right after the 4-byte CDR encapsulation header."""
+    from ..bags.layout import TYPESTORE
+
+    first = TYPESTORE.fielddefs[msgtype][1][0][1]
+    return first[0].name == "NAME" and first[1] in ("std_msgs/msg/Header", "builtin_interfaces/msg/Time")
+
+
 def profile_spec(name: str) -> dict[str, Any]:
     from ..contract import load_contract
 
@@ -218,8 +251,8 @@ def spin_and_keep(nodes: list[Any]) -> int:
         ex.add_node(n)
     never = Future()
     try:
-        while rclpy.ok():
-            ex.spin_until_future_complete(never, timeout_sec=0.5)
+        while rclpy.ok() and not STOP.is_set():
+            ex.spin_until_future_complete(never, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -78,6 +78,7 @@ class BenchSimulator(RigNode):
         self.create_subscription(DiagnosticStatus, "safety_status", self.on_safety, for_topic("/rig/safety_status"))
         self.safety_action = "none"
         self.recorded = -1
+        self.recorder_ready = False  # a recorder confirmed every recorded topic is matched (recorder_status)
         self._paused = False
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._start_t0 = time.monotonic()
@@ -95,7 +96,11 @@ class BenchSimulator(RigNode):
     def graph_ready(self) -> bool:
         ns = self.get_namespace().rstrip("/")
         for t in topics():
-            if t.name == "/clock" or t.name == "/diagnostics" or t.optional:
+            if t.name == "/diagnostics" or t.optional:
+                continue
+            if t.name == "/clock":  # matched readers of our own /clock writer: the sim-time nodes and recorders
+                if self.p_clock.get_subscription_count() < self.part("node").extra_subscribers:
+                    return False
                 continue
             full = ns + "/" + self.relative(t.name) if t.name.startswith("/rig/") else t.name
             need = len(t.subscribers) + (self.part("node").extra_subscribers if t.name in SERIES_TOPICS else 0)
@@ -108,7 +113,8 @@ class BenchSimulator(RigNode):
             return
         p = self.part("node")
         now = time.monotonic()
-        if p.wait_for_graph and not self.graph_ready():
+        waiting_recorder = p.recorder_window > 0 and not self.recorder_ready  # recording: loss-free from sample 0
+        if p.wait_for_graph and (not self.graph_ready() or waiting_recorder):
             if now - self._start_t0 > p.graph_timeout:
                 self.get_logger().error("the graph did not come up: a node of the contract is missing; stopping")
                 self.finish_process(4)
@@ -204,6 +210,7 @@ class BenchSimulator(RigNode):
                 voltage = 0.0
 
     def on_recorder(self, msg: JointState) -> None:
+        self.recorder_ready = True  # its first status (last_sample -1) says: every recorded topic is matched
         self.recorded = max(self.recorded, int(named_values(msg, RECORDER_NAMES)[0]))
         if self._paused and self.k - self.recorded <= self.part("node").recorder_window // 2:
             self._paused = False

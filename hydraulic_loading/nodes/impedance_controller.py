@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict
 from typing import Any
 
@@ -16,6 +15,7 @@ from ..core.outer import ImpedanceController
 from ..core.params import EstimatorParams, OuterParams, SpectrumParams
 from ..core.safety import SafetyParams, SafetySignals, SafetySupervisor
 from ..core.spectra import build_spectrum
+from ..jsonio import dumps
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, stamp
 from ..ros.node import RigNode
 from ..ros.qos import for_topic
@@ -127,7 +127,7 @@ class ImpedanceControllerNode(RigNode):
         values = [KeyValue(key="action", value=sup.action), KeyValue(key="trips", value=str(len(sup.trips))),
                   KeyValue(key="invalid_samples", value=str(sup.invalid_samples))]
         for i, tr in enumerate(sup.trips):
-            values.append(KeyValue(key=f"trip{i}", value=json.dumps(asdict(tr), default=str)))
+            values.append(KeyValue(key=f"trip{i}", value=dumps(asdict(tr))))
         last = sup.trips[-1].message if sup.trips else "no trip"
         status = DiagnosticStatus(level=level, name="impedance_controller: safety", hardware_id="rig",
                                   message=f"{sup.action}: {last}", values=values)

@@ -7,7 +7,7 @@ from typing import Any
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 
-from ..contract import SERIES_TOPICS, SeriesAssembler, topic
+from ..contract import SERIES_TOPICS, SeriesAssembler, topic, trip_of
 from .messages import message_class
 from .qos import for_topic
 
@@ -17,6 +17,7 @@ class Collector(Node):
         super().__init__("run_collector", namespace=namespace)
         self.assembler = SeriesAssembler(period)
         self.diagnostics: dict[str, str] = {}
+        self.trips: list[dict[str, Any]] = []
         self.subs = []
         for name in SERIES_TOPICS:
             cls = message_class(topic(name).type)
@@ -32,4 +33,6 @@ class Collector(Node):
         for st in msg.status:
             if st.hardware_id == "bench_simulator":
                 self.diagnostics = {kv.key: kv.value for kv in st.values}
+            elif st.name.startswith("safety: "):
+                self.trips.append(trip_of({kv.key: kv.value for kv in st.values}))
 

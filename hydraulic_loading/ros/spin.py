@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 from typing import Any
 
 import rclpy
@@ -33,8 +34,8 @@ def spin(nodes: list[Any], finished: Future | None = None) -> int:
     finished = finished or Future()
     code = 0
     try:
-        while rclpy.ok() and not finished.done():
-            ex.spin_until_future_complete(finished, timeout_sec=0.5)
+        while rclpy.ok() and not finished.done() and not STOP.is_set():
+            ex.spin_until_future_complete(finished, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as exc:  # a node's callback raised: log it, exit non-zero
@@ -53,10 +54,26 @@ def spin(nodes: list[Any], finished: Future | None = None) -> int:
     return code
 
 
+STOP = threading.Event()  # set by SIGINT / SIGTERM: the spin loop ends at the next 0.1 s
+
+
+def _on_signal(signum: int, frame: Any) -> None:
+    STOP.set()
+
+
 def init(args: list[str] | None) -> list[str]:
-    """rclpy.init with ``args`` (None: sys.argv); returns the non-ROS arguments."""
+    """rclpy.init with ``args`` (None: sys.argv); returns the non-ROS arguments.
+
+    SIGINT / SIGTERM do not shut the context down under a running callback (rclpy's own handler does,
+    and a timer that publishes then logs "[FATAL] publisher's context is invalid"): they set ``STOP``;
+    the spin loop ends, the nodes (and their timers) are destroyed, and only then is the context shut down."""
+    import signal
+
+    from rclpy.signals import SignalHandlerOptions
     from rclpy.utilities import remove_ros_args
 
     argv = sys.argv if args is None else args
-    rclpy.init(args=argv)
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _on_signal)
     return remove_ros_args(argv)

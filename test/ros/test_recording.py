@@ -169,3 +169,81 @@ def test_offline_and_graph_bags_give_the_same_metrics(recorded, tmp_path):
             assert other is None, key
         else:
             assert other == pytest.approx(value, abs=1e-6, rel=1e-6), key
+
+
+def _log_times(bag: Path) -> dict[str, list[int]]:
+    from mcap.reader import make_reader
+
+    out: dict[str, list[int]] = {}
+    with open(next(bag.glob("*.mcap")), "rb") as fh:
+        reader = make_reader(fh)
+        for _, channel, message in reader.iter_messages():
+            out.setdefault(channel.topic, []).append(message.log_time)
+    return out
+
+
+def test_one_timeline_per_bag(recorded):
+    """Every message is logged on the run's sim clock (no wall-time /rosout), stamps from the message header
+    where the type has one, else the newest /clock: all inside [0, duration]."""
+    _, bag, _ = recorded
+    times = _log_times(bag)
+    end = int(OVER["duration"] * 1e9)
+    for name, ts in times.items():
+        assert 0 <= min(ts) and max(ts) <= end, (name, min(ts), max(ts))
+    assert "/rosout" in times  # the nodes log at start: wall-stamped messages, on the sim timeline here
+    period = int(2e-4 * 1e9)
+    assert all(t % period == 0 for t in times["/rig/safety_status"])  # a sample time, not bytes of the message
+
+
+def test_each_topic_once_and_metadata_for_jazzy(recorded):
+    import yaml
+
+    _, bag, _ = recorded
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["ros_distro"] == "jazzy"
+    topics = [t["topic_metadata"]["name"] for t in meta["topics_with_message_count"]]
+    assert len(topics) == len(set(topics))  # /diagnostics once
+    assert all(t["message_count"] > 0 for t in meta["topics_with_message_count"])  # no empty connection
+    qos = {t["topic_metadata"]["name"]: t["topic_metadata"]["offered_qos_profiles"]
+           for t in meta["topics_with_message_count"]}
+    durability = qos["/rig/safety_status"][0]["durability"]
+    assert durability in (1, "transient_local")  # the latched topic replays latched
+    raws = open_bag(bag).raw["/diagnostics"]
+    assert len(raws) == len(set(raws))  # no message twice
+
+
+def test_recording_is_loss_free_from_sample_0_under_load(tmp_path):
+    """Two recorded runs at once with a CPU hog beside them, ten times: every topic, /clock included, has
+    every sample from 0 (published == recorded)."""
+    hog = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        for rep in range(10):
+            procs = []
+            for j in range(2):
+                out = tmp_path / f"r{rep}_{j}"
+                procs.append((out, subprocess.Popen(
+                    [sys.executable, "-m", "hydraulic_loading", "run", "constant_force", "--duration", "0.1",
+                     "--out", str(out), "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)))
+            for out, p in procs:
+                _, stderr = p.communicate(timeout=240)
+                assert p.returncode == 0, stderr[-2000:]
+                contents = open_bag(out / "bag")
+                diag = {}
+                for msg in contents.decoded("/diagnostics"):
+                    for st in msg.status:
+                        if st.hardware_id == "bench_simulator":
+                            diag = {kv.key: kv.value for kv in st.values}
+                resends = int(diag["resends"])
+                n = 500
+                for t in SERIES_TOPICS:
+                    stamps = sorted({TYPESTORE_STAMP(m) for m in contents.decoded(t)})
+                    assert len(stamps) == n and stamps[0] == 0, (rep, t, len(stamps), stamps[:3])
+                clock = contents.decoded("/clock")
+                assert len(clock) == n + resends and clock[0].clock.sec == 0 and clock[0].clock.nanosec == 0, rep
+    finally:
+        hog.kill()
+        hog.wait()
+
+
+def TYPESTORE_STAMP(msg) -> int:
+    return msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec

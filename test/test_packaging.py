@@ -1,0 +1,36 @@
+"""Packaging a Jazzy user relies on: rosdep keys that resolve, and a launch file that names what is installed."""
+
+import ast
+import re
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# keys of rosdistro's rosdep/python.yaml used here (checked against ros/rosdistro, 2026-08-22); every other
+# dependency is a ROS package of the distribution (common_interfaces, rclpy, launch)
+ROSDEP_PYTHON_KEYS = {"python3-numpy", "python3-yaml", "python3-matplotlib", "python3-rosbags-pip", "python3-pytest"}
+ROS_PACKAGES = {"rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic_msgs", "std_srvs", "rcl_interfaces",
+                "builtin_interfaces", "rosgraph_msgs", "launch", "launch_ros"}
+
+
+def test_every_package_xml_key_resolves():
+    root = ET.parse(ROOT / "package.xml").getroot()
+    keys = {e.text.strip() for e in root if e.tag.endswith("depend")}
+    assert keys <= ROSDEP_PYTHON_KEYS | ROS_PACKAGES, keys - ROSDEP_PYTHON_KEYS - ROS_PACKAGES
+
+
+def test_launch_file_names_installed_executables_and_files():
+    text = (ROOT / "launch" / "rig.launch.py").read_text()
+    tree = ast.parse(text)  # it parses (launch itself is not on PyPI: it cannot run here)
+    setup = (ROOT / "setup.py").read_text()
+    scripts = set(re.findall(r'"(\w+) = hydraulic_loading', setup))
+    named = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)}
+    for exe in ("bench_simulator", "impedance_controller", "rbf_observer", "position_controller", "bag_recorder"):
+        assert exe in named and exe in scripts, exe
+    assert "launch/*.launch.py" in setup  # installed to share/hydraulic_loading/launch
+    for default in ("constant_force", "ideal"):
+        assert default in named
+    assert (ROOT / "config" / "scenarios" / "constant_force.yaml").is_file()
+    assert (ROOT / "config" / "sensors" / "ideal.yaml").is_file()
+    assert 'config/sensors/*.yaml' in setup
