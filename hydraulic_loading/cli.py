@@ -30,33 +30,41 @@ class CliError(Exception):
     """A user error: printed as one line, exit code 2."""
 
 
-def _overrides(args: argparse.Namespace) -> dict[str, Any]:
+def _overrides(args: argparse.Namespace, sources: dict[str, str] | None = None) -> dict[str, Any]:
+    """The command line's parameter overrides; ``sources`` gets where each came from (for errors)."""
+    from .paramtypes import ValueTypeError, value_of
+
     out: dict[str, Any] = {}
+    src = sources if sources is not None else {}
     if getattr(args, "sensors", None):
         from .scenarios import sensor_profile
 
-        out.update(sensor_profile(args.sensors))
-    if getattr(args, "damping", None):
-        out["outer.damping_mode"] = args.damping
-    if getattr(args, "duration", None) is not None:
-        out["duration"] = args.duration
-    if getattr(args, "control_period", None) is not None:
-        out["control_period"] = args.control_period
+        profile = sensor_profile(args.sensors)
+        out.update(profile)
+        src.update(dict.fromkeys(profile, f"--sensors {args.sensors}"))
+    for flag, name in (("damping", "outer.damping_mode"), ("duration", "duration"),
+                       ("control_period", "control_period")):
+        if getattr(args, flag, None) is not None:
+            out[name] = args.__dict__[flag]
+            src[name] = f"--{flag.replace('_', '-')}"
     for item in getattr(args, "set", None) or []:
         name, sep, value = item.partition("=")
         if not sep:
             raise CliError(f"--set expects NAME=VALUE, got '{item}'")
-        out[name] = _parse_value(value)
+        try:
+            out[name] = value_of(value, f"--set {name}")
+        except ValueTypeError as exc:
+            raise CliError(str(exc)) from None
+        src[name] = f"--set {name}"
     return out
 
 
-def _parse_value(text: str) -> Any:
-    import yaml
-
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError:
-        return text
+def _load(scenario: str, args: argparse.Namespace, extra: dict[str, Any] | None = None) -> tuple[Any, Any, dict]:
+    """The scenario with the command line's overrides (and ``extra`` under them); errors name their source."""
+    sources: dict[str, str] = {}
+    overrides = {**(extra or {}), **_overrides(args, sources)}
+    config, path = load_scenario(scenario, overrides, sources)
+    return config, path, overrides
 
 
 def _prepare_out(path: str | None) -> Path | None:
@@ -85,7 +93,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from .progress import Progress
     from .tables import run_table
 
-    config, _ = load_scenario(args.scenario, _overrides(args))
+    config, _, _ = _load(args.scenario, args)
     out = _prepare_out(args.out)
     bar = Progress(f"simulate {config.run.scenario}", enabled=None if not args.json else False)
     result = simulate(config, progress=bar.update)
@@ -101,6 +109,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(run_table(summary))
         if out is not None:
             print(f"\nwrote {out}")
+    return _diverged(summary)
+
+
+def _diverged(summary: dict[str, Any]) -> int:
+    """Exit code 4 when the supervisor stopped the run because an estimate diverged (the run is not ok)."""
+    if any(t.get("source") == "estimate diverged" for t in summary.get("trips") or []):
+        print("hydraulic-loading: the run was stopped: a state estimate diverged (see trips)", file=sys.stderr)
+        return 4
     return 0
 
 
@@ -193,8 +209,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .progress import Progress
     from .tables import run_table
 
-    overrides = _overrides(args)
-    config, path = load_scenario(args.scenario, overrides)
+    config, path, overrides = _load(args.scenario, args)
     out = _prepare_out(args.out)
     bar = Progress(f"run {config.run.scenario}", enabled=None if not args.json else False)
     try:
@@ -223,43 +238,81 @@ def cmd_run(args: argparse.Namespace) -> int:
                   "that left; see /diagnostics in the bag or the node logs)")
         print(f"graph: {'composed' if args.composed else 'separate processes'}, pacing {args.pacing}, "
               f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses")
-    return 0
+    return _diverged(summary)
 
 
 def cmd_param(args: argparse.Namespace) -> int:
-    from .ros.param_tool import ParamClient, ParamToolError, parse_value
+    """What ``ros2 param list|get|describe|set|dump|load`` print, through the same services."""
+    from .ros.param_tool import ParamClient, ParamToolError
 
-    try:
-        client = ParamClient(args.node, timeout=args.timeout)
-    except ParamToolError as exc:
-        raise CliError(str(exc)) from None
-    try:
-        if args.action == "list":
-            for name in client.list():
-                print(name)
-        elif args.action == "get":
-            if not args.name:
-                raise CliError("param get needs NAME")
-            value = client.get([args.name])[args.name]
-            print(dumps(value) if args.json else value)
-        elif args.action == "describe":
-            if not args.name:
-                raise CliError("param describe needs NAME")
-            d = client.describe([args.name])[0]
-            rng = [(r.from_value, r.to_value) for r in (*d.floating_point_range, *d.integer_range)]
-            print(f"{d.name}: {d.description}" + (f" range {rng[0][0]:g} .. {rng[0][1]:g}" if rng else ""))
-        else:
-            if not args.name or args.value is None:
-                raise CliError("param set needs NAME and VALUE")
-            ok, reason = client.set(args.name, parse_value(args.value))
-            if not ok:
-                raise CliError(f"rejected: {reason}")
-            print(f"set {args.name} on {client.target}")
-    except ParamToolError as exc:
-        raise CliError(str(exc)) from None
-    finally:
-        client.close()
+    nodes = [args.node] if args.node else ["bench_simulator", "impedance_controller", "position_controller",
+                                           "rbf_observer"]
+    if args.action != "list" and not args.node:
+        raise CliError(f"param {args.action} needs NODE")
+    need = {"get": "NAME", "describe": "NAME", "set": "NAME and VALUE", "load": "FILE"}.get(args.action)
+    if need and (not args.name or (args.action == "set" and args.value is None)):
+        raise CliError(f"param {args.action} needs NODE {need}")
+    for node in nodes:
+        try:
+            client = ParamClient(node, timeout=args.timeout)
+        except ParamToolError as exc:
+            raise CliError(str(exc)) from None
+        try:
+            _param_action(args, client, len(nodes) > 1)
+        except ParamToolError as exc:
+            raise CliError(str(exc)) from None
+        finally:
+            client.close()
     return 0
+
+
+def _param_action(args: argparse.Namespace, client: Any, grouped: bool) -> None:
+    from .paramsfile import params_yaml
+    from .ros.param_tool import ParamToolError, format_describe, format_get, parse_value
+
+    if args.action == "list":
+        if grouped:
+            print(f"{client.target}:")
+        for name in client.list():
+            print(f"  {name}")
+    elif args.action == "get":
+        values = client.get_messages([args.name])
+        if not values or values[0].type == 0:
+            raise CliError(f"{client.target} has no parameter '{args.name}' (list them: param list "
+                           f"{client.target.rsplit('/', 1)[-1]})")
+        print(dumps(client.get([args.name])[args.name]) if args.json else format_get(values[0]))
+    elif args.action == "describe":
+        try:
+            d = client.describe([args.name])
+        except ParamToolError:
+            d = []
+        if not d or d[0].type == 0:
+            raise CliError(f"{client.target} has no parameter '{args.name}'")
+        print(format_describe(d[0]))
+    elif args.action == "dump":
+        text = params_yaml(client.target, client.get(client.list()))
+        if args.name:
+            Path(args.name).write_text(text)
+            print(f"wrote {args.name}", file=sys.stderr)
+        else:
+            print(text, end="")
+    elif args.action == "load":
+        from .scenarios import parameters_of
+
+        values = parameters_of(Path(args.name))
+        read_only = {d.name for d in client.describe(list(values)) if d.read_only}
+        for name in sorted(read_only):
+            print(f"Skipped parameter {name} (read-only: set at start only)")
+        results = client.set_many({k: v for k, v in values.items() if k not in read_only})
+        for name, ok, reason in results:
+            print(f"Set parameter {name} successful" if ok else f"Set parameter {name} failed: {reason}")
+        if not all(ok for _, ok, _ in results):
+            raise CliError(f"{sum(not ok for _, ok, _ in results)} of {len(results)} parameters were refused")
+    else:
+        ok, reason = client.set(args.name, parse_value(args.value))
+        if not ok:
+            raise CliError(f"Setting parameter failed: {reason}")
+        print("Set parameter successful")
 
 
 def _report_dir(bag: Path, suffix: str) -> Path:
@@ -318,6 +371,19 @@ def cmd_bag_recover(args: argparse.Namespace) -> int:
     else:
         state = "truncated journal (the recorder was killed)" if res.truncated else "complete journal"
         print(f"recovered {res.messages} messages up to t = {info['last_time_s']:.4f} s from a {state}: {res.bag}")
+    return 0
+
+
+def cmd_bag_params(args: argparse.Namespace) -> int:
+    from .bags.replay import params_file_of
+
+    text, n_changes = params_file_of(Path(args.bag))
+    if args.out:
+        Path(args.out).write_text(text)
+        note = f" ({n_changes} live change(s) listed in its header, not replayed)" if n_changes else ""
+        print(f"wrote {args.out}{note}; re-simulate: hydraulic-loading simulate {args.out}", file=sys.stderr)
+    else:
+        print(text, end="")
     return 0
 
 
@@ -428,11 +494,13 @@ def build_parser() -> argparse.ArgumentParser:
     run_options(p)
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("param", help="list / get / describe / set a node's parameters (what `ros2 param` does)")
-    p.add_argument("action", choices=("list", "get", "describe", "set"))
-    p.add_argument("node", help="node name, e.g. position_controller (namespace /rig) or /rig/position_controller")
-    p.add_argument("name", nargs="?")
-    p.add_argument("value", nargs="?")
+    p = sub.add_parser("param", help="list / get / describe / set / dump / load a node's parameters (`ros2 param`)")
+    p.add_argument("action", choices=("list", "get", "describe", "set", "dump", "load"))
+    p.add_argument("node", nargs="?", help="node name, e.g. position_controller (namespace /rig) or "
+                   "/rig/position_controller (list: every rig node when left out)")
+    p.add_argument("name", nargs="?", help="get / describe / set: the parameter; dump: a file to write (default: "
+                   "stdout); load: the params file")
+    p.add_argument("value", nargs="?", help="set: the value, typed as rcl does (3.0 double, 3 integer)")
     p.add_argument("--timeout", type=float, default=10.0)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_param)
@@ -469,6 +537,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", help="write the recovered bag here (default: PATH)")
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=cmd_bag_recover)
+    r = bag_sub.add_parser("params", help="the run's parameters as a params file (simulate FILE re-runs it)")
+    r.add_argument("bag")
+    r.add_argument("-o", "--out", help="write the params file here (default: stdout)")
+    r.set_defaults(func=cmd_bag_params)
     return parser
 
 
@@ -492,6 +564,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("hydraulic-loading: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
+        return 0
     except OSError as exc:  # a full disk, a path that went away: one line, not a traceback
         where = f" '{exc.filename}'" if exc.filename else ""
         print(f"hydraulic-loading: error: cannot write{where}: {exc.strerror or exc}; free space or choose "

@@ -7,8 +7,6 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from .core.params import ParameterError, RigConfig
 
 PACKAGE = "hydraulic_loading"
@@ -63,33 +61,43 @@ def flatten(tree: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 
 
 def parameters_of(path: Path) -> dict[str, Any]:
-    """The flat parameter dict of a ROS parameter file (``/**`` or any node key)."""
+    """The flat parameter dict of a ROS parameter file (``/**`` or any node key), typed as rcl types it."""
+    return {k: v for k, (v, _) in _lines_of(path).items()}
+
+
+def _lines_of(path: Path) -> dict[str, tuple[Any, int]]:
+    from .paramtypes import ValueTypeError, params_file
+
     try:
-        doc = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ScenarioError(f"{path}: malformed YAML: {exc}".splitlines()[0]) from None
-    if not isinstance(doc, dict) or not doc:
-        raise ScenarioError(f"{path}: expected a map with '/**: ros__parameters:'")
-    flat: dict[str, Any] = {}
-    for node_key, body in doc.items():
-        if not isinstance(body, dict) or "ros__parameters" not in body or not isinstance(body["ros__parameters"], dict):
-            raise ScenarioError(f"{path}: key '{node_key}' needs a 'ros__parameters:' map")
-        flat.update(flatten(body["ros__parameters"]))
-    return flat
+        return params_file(path)
+    except ValueTypeError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 RUN_ONLY = {"use_sim_time"}
 
 
-def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None) -> tuple[RigConfig, Path]:
-    """Load and validate a scenario; returns the config and the file it came from."""
+def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None,
+                  sources: dict[str, str] | None = None) -> tuple[RigConfig, Path]:
+    """Load and validate a scenario with ``overrides`` on top; returns the config and the file it came from.
+
+    An error names where the bad value came from: the scenario file and line, or ``sources[name]`` for an
+    override (e.g. ``--set outer.damping_range``, a sensor profile file), default ``override NAME``."""
     path = resolve(name_or_path)
-    flat = {k: v for k, v in parameters_of(path).items() if k not in RUN_ONLY}
-    flat.update(overrides or {})
+    lines = {k: v for k, v in _lines_of(path).items() if k not in RUN_ONLY}
     try:
-        return RigConfig().with_values(flat), path
+        base = RigConfig().with_values({k: v for k, (v, _) in lines.items()})
     except ParameterError as exc:
-        raise ScenarioError(f"{path}: {exc}") from None
+        line = lines.get(exc.name, (None, None))[1]
+        raise ScenarioError(f"{path}{f':{line}' if line else ''}: {exc}") from None
+    try:
+        return base.with_values(dict(overrides or {})), path
+    except ParameterError as exc:
+        where = (sources or {}).get(exc.name) or (f"override {exc.name}" if exc.name in (overrides or {}) else None)
+        if where and exc.name not in where:
+            where = f"{where} ({exc.name})"
+        raise ScenarioError(f"{where}: {exc.reason}" if where else f"{path} with the overrides: {exc}") from None
+
 
 
 def sensor_profiles() -> list[str]:
@@ -114,3 +122,8 @@ def sensor_profile(name_or_path: str) -> dict[str, Any]:
                                 "or give a path")
         p = found[0]
     return {k: v for k, v in parameters_of(p).items() if k not in RUN_ONLY}
+
+
+def profile_sources(name_or_path: str, values: dict[str, Any]) -> dict[str, str]:
+    """Where each value of a sensor profile came from (for error messages)."""
+    return dict.fromkeys(values, f"sensor profile '{name_or_path}'")

@@ -81,7 +81,7 @@ def inferred_period(contents: Any) -> float:
     from ..bags.reader import _columns
 
     if not contents.raw.get("/rig/joint_states"):
-        raise BagError(f"bag '{contents.path}' has neither a run manifest nor /rig/joint_states: nothing to analyse")
+        raise BagError(f"bag '{contents.path}' has no run manifest and no /rig/joint_states: nothing to analyse")
     ns, _ = _columns(contents, "/rig/joint_states")
     if ns.size < 2:
         raise BagError(f"bag '{contents.path}' holds fewer than two samples")

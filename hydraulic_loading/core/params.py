@@ -357,9 +357,11 @@ def _check_value(name: str, f: Any, value: Any) -> Any:
             else:
                 raise ParameterError(name, f"expected an integer, got {value!r}")
     else:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        if isinstance(value, int) and not isinstance(value, bool):
+            # as rclpy: an INTEGER is not a DOUBLE (declare_parameter raises InvalidParameterTypeException)
+            raise ParameterError(name, f"expected a floating-point number, got the integer {value}; write {value}.0")
+        if isinstance(value, bool) or not isinstance(value, float):
             raise ParameterError(name, f"expected a number, got {value!r}")
-        value = float(value)
         if math.isnan(value):
             raise ParameterError(name, "is NaN")
     low, high = meta.get("low"), meta.get("high")

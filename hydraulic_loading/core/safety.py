@@ -18,6 +18,7 @@ from typing import Any
 
 from .schema import param
 
+DIVERGED_VELOCITY = 100.0  # m/s: no estimate of this rig's piston velocity is ever near it (valve top speed 1.15)
 NOISE_SIGMAS = 5.0  # a force limit closer than this many sigma_F to its reference would trip on noise
 ACTIONS = ("none", "indicate", "hold", "unload", "stop")
 SEVERITY = {a: i for i, a in enumerate(ACTIONS)}
@@ -217,6 +218,10 @@ class SafetySupervisor:
 
     def step(self, dt: float, s: SafetySignals) -> str:
         p, t = self.params, s.time
+        if not (abs(s.velocity) <= DIVERGED_VELOCITY and math.isfinite(s.stiffness_estimate)):
+            # an estimate ran away (an unstable setting, a numerical failure): whatever else trips, stop
+            self.trip(t, "estimate diverged", s.velocity, DIVERGED_VELOCITY, "stop", self.cycles_at(t),
+                      f"state estimate diverged (velocity {s.velocity:.3g} m/s, K_m_hat {s.stiffness_estimate:.3g} N/m)")
         if s.in_contact and self._first_contact is None:
             self._first_contact = t
         c = s.cycles

@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
+from rcl_interfaces.msg import ParameterEvent
 from rclpy.node import Node
+from rclpy.parameter import parameter_value_to_python
 from rclpy.task import Future
 
 from ..contract import sample_stamp_ns
-from ..core.params import ParameterError, RunParams, param
+from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param
 from ..core.ramp import ParameterRamp
 from .params import NodeParameters
 from .qos import for_topic
@@ -30,6 +32,7 @@ class NodeParams:
 
 
 STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",)}
+RIG_NAMES = frozenset(RigConfig().flat())  # every parameter of the rig (all parts), as the nodes name them
 
 
 class RigNode(Node):
@@ -39,7 +42,14 @@ class RigNode(Node):
         super().__init__(name, namespace=NAMESPACE)
         self._started = False
         all_parts = {"run": ("", RunParams()), **parts, "node": ("", node_params or NodeParams())}
+        own = {prefix + f.name for prefix, obj in all_parts.values() for f in fields(obj)}
+        # the rest of the rig's configuration: what this node was started with (the same params file and -p
+        # overrides as every node of the rig), then kept up to date from the peers' /parameter_events
+        self._own = own
+        self._peers: dict[str, Any] = {n: p.value for n, p in self._parameter_overrides.items()
+                                       if n in RIG_NAMES and n not in own}
         self.params = NodeParameters(self, all_parts, self._cross_check)
+        self.create_subscription(ParameterEvent, "/parameter_events", self._on_peer_event, 1000)
         self._applied: dict[str, Any] = dict(self.params.values)
         self._ramps: dict[str, ParameterRamp] = {}
         self.exit_code = 0
@@ -48,12 +58,31 @@ class RigNode(Node):
 
     # -- parameters -------------------------------------------------------------------------
     def _cross_check(self, values: dict[str, Any]) -> None:
-        if not self._started:
+        """Startup-only names, then the checks that span the rig (the control period against the observer
+        bandwidth and k_1 k_2, the damping floor, ...) on this node's values with the peers' newest ones."""
+        if self._started:
+            for part, names in STARTUP_ONLY.items():
+                for n in names:
+                    if part in values and getattr(values[part], n) != getattr(self.params.values[part], n):
+                        raise ParameterError(n, "can only be set at start (restart the node with the new value)")
+        flat = dict(self._peers)
+        for part, obj in values.items():
+            if part in PART_TYPES or part == "run":
+                prefix = "" if part == "run" else part + "."
+                flat.update({prefix + f.name: getattr(obj, f.name) for f in fields(obj)})
+        try:
+            RigConfig().with_values(flat)
+        except ParameterError as exc:
+            owner = "" if exc.name in flat and exc.name not in self._peers else " (a value another node holds)"
+            raise ParameterError(exc.name, f"{exc.reason}{owner}") from None
+
+    def _on_peer_event(self, event: ParameterEvent) -> None:
+        """A peer's accepted change: remember it for the checks that span the rig."""
+        if event.node == self.get_fully_qualified_name() or not event.node.startswith("/" + NAMESPACE + "/"):
             return
-        for part, names in STARTUP_ONLY.items():
-            for n in names:
-                if part in values and getattr(values[part], n) != getattr(self.params.values[part], n):
-                    raise ParameterError(n, "can only be set at start (restart the node with the new value)")
+        for p in (*event.new_parameters, *event.changed_parameters):
+            if p.name in RIG_NAMES and p.name not in self._own:
+                self._peers[p.name] = parameter_value_to_python(p.value)
 
     def part(self, name: str) -> Any:
         return self.params.values[name]

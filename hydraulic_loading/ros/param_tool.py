@@ -24,13 +24,11 @@ def full_name(node: str) -> str:
 
 
 def parse_value(text: str) -> Any:
-    """A command-line value with ROS typing: 3 -> int, 3.0 -> float, true -> bool, [1.0, 2.0] -> list."""
-    import yaml
+    """A command-line value typed as rcl types it (``ros2 param set`` does the same): 3 -> INTEGER, 3.0 and
+    1.0e9 and 2e3 -> DOUBLE, true -> BOOL, [1.0, 2.0] -> DOUBLE_ARRAY, anything else a STRING."""
+    from ..paramtypes import value_of
 
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError:
-        return text
+    return value_of(text, "value")
 
 
 class ParamClient:
@@ -61,6 +59,14 @@ class ParamClient:
         res = self._wait(self.client.get_parameters(names))
         return {n: Parameter.from_parameter_msg(_pmsg(n, v)).value for n, v in zip(names, res.values, strict=True)}
 
+    def get_messages(self, names: list[str]) -> list[Any]:
+        """The raw ParameterValue messages (type and value), as ``ros2 param get`` prints them."""
+        return list(self._wait(self.client.get_parameters(names)).values)
+
+    def set_many(self, values: dict[str, Any]) -> list[tuple[str, bool, str]]:
+        res = self._wait(self.client.set_parameters([Parameter(n, value=v) for n, v in values.items()]))
+        return [(n, bool(r.successful), str(r.reason)) for n, r in zip(values, res.results, strict=True)]
+
     def describe(self, names: list[str]) -> list[Any]:
         return list(self._wait(self.client.describe_parameters(names)).descriptors)
 
@@ -79,3 +85,38 @@ def _pmsg(name: str, value: Any) -> Any:
     from rcl_interfaces.msg import Parameter as ParameterMsg
 
     return ParameterMsg(name=name, value=value)
+
+
+TYPE_NAMES = {1: "boolean", 2: "integer", 3: "double", 4: "string", 5: "byte array", 6: "boolean array",
+              7: "integer array", 8: "double array", 9: "string array"}
+GET_LABELS = {0: "Parameter not set.", 1: "Boolean value is:", 2: "Integer value is:", 3: "Double value is:",
+              4: "String value is:", 5: "Byte values are:", 6: "Boolean values are:", 7: "Integer values are:",
+              8: "Double values are:", 9: "String values are:"}
+FIELDS = {1: "bool_value", 2: "integer_value", 3: "double_value", 4: "string_value", 5: "byte_array_value",
+          6: "bool_array_value", 7: "integer_array_value", 8: "double_array_value", 9: "string_array_value"}
+
+
+def format_get(value: Any) -> str:
+    """``ros2 param get``'s line for one ParameterValue."""
+    if value.type not in FIELDS:
+        return GET_LABELS.get(value.type, f"Unknown parameter type '{value.type}'")
+    v = getattr(value, FIELDS[value.type])
+    return f"{GET_LABELS[value.type]} {list(v) if value.type >= 5 else v}"
+
+
+def format_describe(d: Any) -> str:
+    """``ros2 param describe``'s block for one ParameterDescriptor."""
+    lines = [f"Parameter name: {d.name}", f"  Type: {TYPE_NAMES.get(d.type, 'not set')}"]
+    if d.description:
+        lines.append(f"  Description: {d.description}")
+    lines.append("  Constraints:")
+    if d.read_only:
+        lines.append("    Read only: true")
+    ranges = [*d.floating_point_range, *d.integer_range]
+    if ranges:
+        lines += [f"    Min value: {ranges[0].from_value}", f"    Max value: {ranges[0].to_value}"]
+        if ranges[0].step:
+            lines.append(f"    Step: {ranges[0].step}")
+    if d.additional_constraints:
+        lines.append(f"    Additional constraints: {d.additional_constraints}")
+    return "\n".join(lines)
