@@ -19,7 +19,9 @@ from typing import Any
 from .schema import param
 
 DIVERGED_VELOCITY = 100.0  # m/s: no estimate of this rig's piston velocity is ever near it (valve top speed 1.15)
-NOISE_SIGMAS = 5.0  # a force limit closer than this many sigma_F to its reference would trip on noise
+# a force limit is a one-sided test on the load cell: it trips above bound + 5 sigma_F, so a true force at the
+# bound trips with probability Q(5) = 2.9e-7 per sample (no false alarm in 10^6 samples)
+NOISE_SIGMAS = 5.0
 ACTIONS = ("none", "indicate", "hold", "unload", "stop")
 SEVERITY = {a: i for i, a in enumerate(ACTIONS)}
 ACTION_CHOICES = ACTIONS[1:]
@@ -121,7 +123,7 @@ class SafetySignals:
     stiffness_estimate: float
     in_contact: bool
     cycles: float = 0.0
-    force_noise: float = 0.0  # sigma_F measured by the tare, N: force thresholds are at least 5 sigma_F
+    force_noise: float = 0.0  # sigma_F measured by the tare, N: force limits are tested 5 sigma_F beyond the bound
 
 
 @dataclass
@@ -253,7 +255,7 @@ class SafetySupervisor:
                 self.trip(t, "force error", err, p.force_error_limit, p.force_error_action, self._c(t, c),
                           f"|F_r - F_1| = {err:.1f} N")
         if (self._first_contact is not None and t - self._first_contact <= 0.5 and ref > 0
-                and s.force - ref > max(p.contact_overshoot_pct / 100.0 * ref, NOISE_SIGMAS * s.force_noise)):
+                and s.force - ref > p.contact_overshoot_pct / 100.0 * ref + NOISE_SIGMAS * s.force_noise):
             self.trip(t, "approach overshoot", s.force - ref, p.contact_overshoot_pct / 100.0 * ref,
                       p.contact_overshoot_action, self._c(t, c), f"contact force {s.force - ref:.2f} N above the reference")
         self._health(dt, s, c)

@@ -247,3 +247,21 @@ def test_recording_is_loss_free_from_sample_0_under_load(tmp_path):
 
 def TYPESTORE_STAMP(msg) -> int:
     return msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+
+
+def test_bag_params_reproduces_the_run(recorded, tmp_path):
+    """`bag params` of a lockstep graph bag without live changes -> `simulate FILE` gives its force series."""
+    import numpy as np
+
+    from hydraulic_loading.offline import simulate
+
+    _, bag, _ = recorded
+    params = tmp_path / "run.yaml"
+    p = subprocess.run([sys.executable, "-m", "hydraulic_loading", "bag", "params", str(bag), "-o", str(params)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert "no live parameter change" in params.read_text()
+    config, _ = load_scenario(str(params))
+    series, _ = bag_series(open_bag(bag), config.run.control_period)
+    again = simulate(config).series
+    assert np.max(np.abs(again["force"] - series["force"])) <= 1e-6
