@@ -16,9 +16,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.metrics import true_force  # noqa: E402
-from hydraulic_loading.offline import simulate  # noqa: E402
-from hydraulic_loading.scenarios import load_scenario, sensor_profile  # noqa: E402
+from hydraulic_loading.core.metrics import true_force
+from hydraulic_loading.offline import simulate
+from hydraulic_loading.scenarios import load_scenario, sensor_profile
 
 
 def one(seed: int) -> tuple[float, float, float]:
