@@ -8,7 +8,7 @@ namespace: /rig
 qos:
   control:   {reliability: reliable, durability: volatile, history: keep_last, depth: 1000}
   latched:   {reliability: reliable, durability: transient_local, history: keep_last, depth: 1}
-  clock:     {reliability: reliable, durability: volatile, history: keep_last, depth: 10}
+  clock:     {reliability: reliable, durability: volatile, history: keep_last, depth: 1000}  # a lagging recorder loses none
 topics:
   - name: /clock
     type: rosgraph_msgs/msg/Clock

@@ -166,11 +166,12 @@ class ImpedanceController:
 
     def _back_off_overload(self, dt: float, force: float) -> None:
         """``hold`` under force control: hold the position command, except while the measured force is more
-        than ``contact_overshoot_pct`` above the held reference; then back the command off (away from the
+        than ``contact_overshoot_pct`` (and 5 sigma_F) above the held reference; then back the command off (away from the
         specimen only) at the unload rate, ``unload_rate / K_m_hat``, so no hold leaves the specimen
         overloaded."""
         held = self._held
-        if force <= held.force_reference * (1.0 + self.overload_fraction) or held.force_reference < 0.0:
+        bound = held.force_reference * (1.0 + self.overload_fraction) + 5.0 * self.tare.sigma  # 5 sigma_F: not on noise
+        if force <= bound or held.force_reference < 0.0:
             return
         cmd = held.position_command - dt * self.unload_rate / max(held.stiffness, 1.0)
         self._held = OuterOutput(cmd, held.reference_position, held.force_reference, held.force_reference - force,

@@ -1,12 +1,14 @@
-"""bag_recorder: every contract topic (+ /parameter_events, /diagnostics, /rosout) into a rosbag2 MCAP bag.
+"""bag_recorder: every contract topic (+ /parameter_events, /rosout) into a rosbag2 MCAP bag.
 
 Raw (serialized) subscriptions with the contract's QoS, written to an MCAP journal with the mcap
 library and flushed every 0.5 s (a SIGKILL loses at most that); on SIGINT/SIGTERM the journal is
-turned into a rosbag2 directory with metadata.yaml through rosbags. Log times are the messages'
-own (sim-time) stamps. At start it asks every rig node for its parameters (the parameter services
-`ros2 param` uses) and writes the run manifest into the bag; later changes arrive as timestamped
-/parameter_events. It publishes how far it got on /rig/recorder_status, which the simulator uses
-for flow control in lockstep, so a busy machine slows the run instead of losing messages.
+turned into a rosbag2 directory with metadata.yaml through rosbags. Log times are on the run's sim
+clock (a header stamp where the type has one, else the newest /clock). At start it asks every rig
+node for its parameters (the parameter services `ros2 param` uses) and writes the run manifest into
+the bag; later changes arrive as timestamped /parameter_events. It publishes on /rig/recorder_status
+that it is ready (every recorded topic matched: the simulator waits for it before sample 0) and then
+how far it got, which the simulator uses for flow control in lockstep, so a busy machine slows the run
+instead of losing messages.
 """
 
 from __future__ import annotations
@@ -40,9 +42,8 @@ from ..ros.qos import profile
 from ..ros.spin import STOP, init
 
 RIG_NODES = ("bench_simulator", "impedance_controller", "rbf_observer", "position_controller")
-EXTRA_TOPICS = {
+EXTRA_TOPICS = {  # recorded beside the contract's topics (which include /diagnostics: each topic once)
     "/parameter_events": "rcl_interfaces/msg/ParameterEvent",
-    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
     "/rosout": "rcl_interfaces/msg/Log",
 }
 # what rcl offers on these (Jazzy): /rosout is transient-local with depth 1000, /parameter_events reliable
@@ -79,14 +80,11 @@ class BagRecorder(Node):
         self._last_sample = -1
         self._since_status = 0
         self.subs = []
-        contract = {t.name for t in topics()}
         for t in topics():
             if t.publisher == "bag_recorder":
                 continue
             self._subscribe(t.name, t.type, profile(t.qos), stamped=has_stamp(t.type))
         for name, msgtype in EXTRA_TOPICS.items():
-            if name in contract:
-                continue  # each topic is recorded once (/diagnostics is a contract topic)
             qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
             self._subscribe(name, msgtype, qos, stamped=False)
         self.p_status = NamedValuesPublisher(

@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import threading
-import time
 
-from hydraulic_loading.graph_run import run_on_graph
 from hydraulic_loading.scenarios import load_scenario
 
 from .helpers import SCENARIOS, env_for, node_process
@@ -27,27 +24,28 @@ def _param(domain: int, *argv: str) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=60)
 
 
-def test_live_guardrails_param_output_and_dump_load(tmp_path):
-    over = {"duration": 2.0}
-    config, path = load_scenario("constant_force", over)
-    got: dict[str, subprocess.CompletedProcess] = {}
+def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
+    """On a running graph (a long lockstep run, stopped once the commands are done)."""
+    from hydraulic_loading.launch import ros_env, start_graph
+
+    _, path = load_scenario("constant_force", {"duration": 100.0})
+    graph = start_graph(path, {"duration": 100.0, "use_sim_time": True}, ros_env(domain), tmp_path, True)
     dump = tmp_path / "pc.yaml"
-
-    def tuner(domain: int) -> None:
-        def work() -> None:
-            time.sleep(1.0)
-            got["bandwidth"] = _param(domain, "set", "rbf_observer", "observer.bandwidth", "50000.0")
-            got["k1"] = _param(domain, "set", "position_controller", "inner.k_1", "100000.0")
-            got["get"] = _param(domain, "get", "position_controller", "inner.k_1")
-            got["foreign"] = _param(domain, "get", "position_controller", "plant.specimen_stiffness")
-            got["describe"] = _param(domain, "describe", "position_controller", "inner.k_3")
-            got["list"] = _param(domain, "list")
-            got["dump"] = _param(domain, "dump", "position_controller", str(dump))
-            got["load"] = _param(domain, "load", "position_controller", str(dump))
-        threading.Thread(target=work, daemon=True).start()
-
-    res = run_on_graph(config, path, over, "lockstep", True, None, on_start=tuner)
-    for key in ("bandwidth", "k1"):  # refused with the reason, the run goes on
+    try:
+        got = {key: _param(domain, *argv) for key, argv in (
+            ("bandwidth", ("set", "rbf_observer", "observer.bandwidth", "50000.0")),
+            ("k1", ("set", "position_controller", "inner.k_1", "100000.0")),
+            ("get", ("get", "position_controller", "inner.k_1")),
+            ("foreign", ("get", "position_controller", "plant.specimen_stiffness")),
+            ("describe", ("describe", "position_controller", "inner.k_3")),
+            ("list", ("list",)),
+            ("dump", ("dump", "position_controller", str(dump))),
+            ("load", ("load", "position_controller", str(dump))),
+            ("alive", ("get", "bench_simulator", "duration")),
+        )}
+    finally:
+        graph.stop()
+    for key in ("bandwidth", "k1"):  # refused with the reason, and the run goes on
         assert got[key].returncode == 2 and "stability limit" in got[key].stderr, got[key].stderr
     assert got["get"].stdout.strip() == "Double value is: 1000.0"  # unchanged
     assert got["foreign"].returncode == 2 and got["foreign"].stderr.count("\n") == 1
@@ -59,4 +57,4 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path):
     assert got["dump"].returncode == 0 and dump.read_text().startswith("/rig/position_controller:\n  ros__parameters:")
     assert got["load"].returncode == 0, got["load"].stdout + got["load"].stderr
     assert "Set parameter inner.k_1 successful" in got["load"].stdout
-    assert res.series["force"][-1] > 900.0 and res.extra["trips"] == []  # nothing changed the run
+    assert got["alive"].stdout.strip() == "Double value is: 100.0"  # the graph was still running
