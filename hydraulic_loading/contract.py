@@ -14,7 +14,7 @@ from typing import Any
 
 import yaml
 
-from .offline import SERIES_FIELDS
+from .series import SERIES_FIELDS
 
 GROUND_TRUTH_NAMES = ("position", "velocity", "acceleration", "load_pressure", "force", "stiffness", "contact_position")
 IMPEDANCE_NAMES = (

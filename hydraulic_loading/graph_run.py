@@ -11,8 +11,10 @@ from pathlib import Path
 from typing import Any
 
 from .contract import trip_of
+from .core.run_metrics import run_metrics
 from .launch import GraphError, reserved_domain, ros_env, start_graph, supervise
-from .offline import RunResult, run_metrics, to_series
+from .offline import RunResult
+from .series import to_series
 
 RECORDER_WINDOW = 2000
 

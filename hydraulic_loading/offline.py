@@ -9,42 +9,13 @@ from typing import Any
 
 import numpy as np
 
-from .core.loop import RigLoop, StepRecord
-from .core.metrics import LoadEvent, compute_metrics, load_events
+from .core.loop import RigLoop
 from .core.params import RigConfig
+from .core.run_metrics import run_events, run_metrics
 from .core.spectra import LoadSpectrum, build_spectrum
+from .series import SERIES_FIELDS, row, to_series
 
-# columns of a saved series, in order; ``row`` reads them from one StepRecord
-SERIES_FIELDS: tuple[str, ...] = (
-    "time", "force_reference", "force", "measured_position", "pressure_a", "pressure_b",
-    "position", "velocity", "acceleration", "load_pressure", "stiffness_true", "contact_position_true",
-    "raw_position_command", "reference_position", "force_error", "force_error_rate", "damping",
-    "stiffness_estimate", "contact_position_estimate", "in_contact",
-    "position_estimate", "velocity_estimate", "acceleration_estimate",
-    "position_command", "velocity_command", "valve_voltage", "valve_saturated",
-    "feedforward_velocity", "feedforward_acceleration", "feedforward_jerk",
-)
-
-
-def row(r: StepRecord) -> tuple[float, ...]:
-    """One step as a flat tuple in SERIES_FIELDS order."""
-    s, g, o, e, v = r.sample, r.truth, r.outer, r.estimate, r.valve
-    return (
-        s.time, o.force_reference, s.force, s.position, s.pressure_a, s.pressure_b,
-        g.position, g.velocity, g.acceleration, g.load_pressure, g.stiffness, g.contact_position,
-        o.position_command, o.reference_position, o.force_error, o.force_error_rate, o.damping,
-        o.stiffness, o.contact_position, float(o.in_contact),
-        e.position, e.velocity, e.acceleration,
-        v.position_command, v.velocity_command, v.voltage, float(v.saturated),
-        o.feedforward[0], o.feedforward[1], o.feedforward[2],
-    )
-
-
-def to_series(rows: list[tuple[float, ...]]) -> dict[str, np.ndarray]:
-    """Rows -> one float array per SERIES_FIELDS column."""
-    arr = np.asarray(rows, dtype=float).reshape(-1, len(SERIES_FIELDS))
-    return {name: arr[:, i].copy() for i, name in enumerate(SERIES_FIELDS)}
-
+__all__ = ["SERIES_FIELDS", "RunResult", "run_events", "run_metrics", "simulate", "to_series"]
 
 @dataclass
 class RunResult:
@@ -77,21 +48,6 @@ class RunResult:
             "headline_measured": self.metrics["headline_measured"],
             **self.extra,
         }
-
-
-def run_events(config: RigConfig, spectrum: LoadSpectrum) -> list[LoadEvent]:
-    """The load events of a run (approach, steps, stiffness changes within its duration)."""
-    dur = config.run.duration
-    stiff = [config.plant.stiffness_step_time] if config.plant.stiffness_step_time < dur else []
-    return load_events(spectrum.value, spectrum.event_times(dur), stiff)
-
-
-def run_metrics(config: RigConfig, series: dict[str, np.ndarray], spectrum: LoadSpectrum | None = None) -> dict[str, Any]:
-    """Core metrics of a series produced under ``config``."""
-    spectrum = spectrum or build_spectrum(config.spectrum)
-    run = config.run
-    sine_start = run.sine_start if run.headline_event == "sine" or config.spectrum.kind == "sine" else None
-    return compute_metrics(series, run_events(config, spectrum), sine_start, {"event": run.headline_event, "time": run.headline_time})
 
 
 def simulate(

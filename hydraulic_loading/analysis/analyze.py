@@ -10,8 +10,8 @@ from ..bags.finalize import BagError
 from ..bags.reader import bag_series, open_bag
 from ..contract import SERIES_TOPICS
 from ..core.params import ParameterError, RigConfig
+from ..core.run_metrics import run_metrics
 from ..jsonio import dumps
-from ..offline import run_metrics
 from ..tables import UNITS, fmt, grid
 
 KNOWN = set(RigConfig().flat())

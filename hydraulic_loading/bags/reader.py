@@ -11,7 +11,7 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 
 from ..contract import NAMED_VALUES, SERIES_TOPICS, topic
-from ..offline import SERIES_FIELDS
+from ..series import SERIES_FIELDS
 from .finalize import BagError
 from .layout import TYPESTORE, FixedLayout
 

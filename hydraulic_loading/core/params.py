@@ -15,6 +15,7 @@ from .faults import FaultParams
 from .safety import SafetyParams
 from .schema import ParameterError, param
 from .sensors import SensorParams
+from .stability import check_control_period, check_damping
 
 __all__ = ["FaultParams", "ParameterError", "SafetyParams", "SensorParams", "param"]
 
@@ -312,8 +313,6 @@ class RigConfig:
     def check(self) -> None:
         """Checks across parts: the control period against the stability limit of the gains, the
         impedance damping against a floor for the stiffness estimate."""
-        from .stability import check_control_period, check_damping
-
         check_control_period(self.run.control_period, self.observer, self.inner)
         check_damping(self.outer, self.estimator.initial_stiffness)
 

@@ -19,8 +19,12 @@ we accept periods up to 90 % of it.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-from .params import InnerParams, ObserverParams, OuterParams, ParameterError
+from .schema import ParameterError
+
+if TYPE_CHECKING:  # the parameter sets are only read here: no import circle with params.check()
+    from .params import InnerParams, ObserverParams, OuterParams
 
 MARGIN = 0.9
 

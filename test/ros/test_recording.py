@@ -208,8 +208,10 @@ def test_each_topic_once_and_metadata_for_jazzy(recorded):
            for t in meta["topics_with_message_count"]}
     durability = qos["/rig/safety_status"][0]["durability"]
     assert durability in (1, "transient_local")  # the latched topic replays latched
-    raws = open_bag(bag).raw["/diagnostics"]
-    assert len(raws) == len(set(raws))  # no message twice
+    contents = open_bag(bag)
+    trips = [st for msg in contents.decoded("/diagnostics") for st in msg.status if st.name.startswith("safety: ")]
+    latched = {kv.key: kv.value for kv in contents.decoded("/rig/safety_status")[-1].values}
+    assert len(trips) == int(latched["trips"]) >= 1  # each trip once (it was two to four times)
 
 
 def test_recording_is_loss_free_from_sample_0_under_load(tmp_path):
