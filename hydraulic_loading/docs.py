@@ -1,7 +1,7 @@
-"""README tables generated from the single sources (params metadata, topic contract).
+"""Documentation tables generated from the single sources (params metadata, topic contract).
 
-``python -m hydraulic_loading.docs`` rewrites the marked sections of README.md;
-test/test_docs.py fails when the README drifts from the code.
+``python -m hydraulic_loading.docs`` rewrites the marked sections of docs/nodes.md;
+test/test_docs.py fails when the documentation drifts from the code.
 """
 
 from __future__ import annotations
@@ -14,7 +14,9 @@ from pathlib import Path
 from .contract import topics
 from .core.params import PART_TYPES, RunParams, describe
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+GENERATED = ROOT / "docs" / "nodes.md"  # holds the <!-- params --> and <!-- contract --> tables
 NODE_PARTS = {
     "bench_simulator": ["plant", "sensors", "fault"],
     "rbf_observer": ["observer"],
@@ -71,8 +73,8 @@ def render(text: str) -> str:
 
 
 def main() -> int:
-    README.write_text(render(README.read_text()))
-    print(f"updated {README}")
+    GENERATED.write_text(render(GENERATED.read_text()))
+    print(f"updated {GENERATED}")
     return 0
 
 

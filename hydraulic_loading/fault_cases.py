@@ -1,6 +1,6 @@
 """The fault matrix: each injected fault and each limit, what detects it, the action, and measurements.
 
-One definition serves the tests (test/test_faults.py asserts every row) and the README table
+One definition serves the tests (test/test_faults.py asserts every row) and the docs/safety.md table
 (``python -m hydraulic_loading.fault_cases`` prints it). Offline runner, default (scheduled) law.
 """
 

@@ -2,7 +2,7 @@
 
 For each row: the expected detector trips, its action comes within the stated bound of the onset,
 the final action and whether the run ended are as specified, and the true contact force never
-exceeds the programme's highest level by more than the stated margin. The README's fault matrix is
+exceeds the programme's highest level by more than the stated margin. docs/safety.md's fault matrix is
 printed from the same definitions (`python -m hydraulic_loading.fault_cases`).
 """
 

@@ -11,7 +11,7 @@ position command x_r + e goes to the inner loop's command filter. F_E' is a firs
 difference of F_E (time constant ``error_rate_time_constant``). A change of B_d changes only e'',
 so switching damping laws or values live does not step the command.
 
-``scheduled`` (ours, beyond the paper; README "Beating the paper"): the impedance is scheduled
+``scheduled`` (ours, beyond the paper; docs/results.md "Beating the paper"): the impedance is scheduled
 from the estimated stiffness for a chosen damping ratio, m_d = K_m_hat / w_i^2,
 B_d = 2 zeta K_m_hat / w_i, and it acts on the force error the environment model does not explain,
 F1_hat(x_p) - F_1 - K_m_hat e (in contact only): whatever the estimate, the steady state has

@@ -178,7 +178,7 @@ class OuterParams:
     """Position-based impedance loop, eqs. (28)-(31), (38)-(39)."""
 
     damping_mode: str = param(
-        "scheduled", "damping law: fixed B_d or variable (eqs. 38-39) as the paper; scheduled (ours, see README)", "",
+        "scheduled", "damping law: fixed B_d or variable (eqs. 38-39) as the paper; scheduled (ours, see docs/results.md)", "",
         choices=("fixed", "variable", "scheduled"),
     )
     initial_state: str = param(
