@@ -374,6 +374,39 @@ def cmd_bag_recover(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """N offline runs over a grid and seeds on a process pool: one table, one JSON, one plot."""
+    from .progress import Progress
+    from .sweep import METRICS, SweepError, parse_axis, plot, points, sweep
+    from .tables import fmt, grid
+
+    try:
+        axes = [parse_axis(a) for a in args.grid or []]
+    except (SweepError, ValueError) as exc:
+        raise CliError(str(exc)) from None
+    base = _overrides(args)
+    runs = [{**base, **p} for p in points(axes, args.seeds)]
+    out = _prepare_out(args.out)
+    bar = Progress(f"sweep {args.scenario}", enabled=None if not args.json else False)
+    rows = sweep(args.scenario, runs, args.jobs, bar.update)
+    bar.close()
+    doc = {"scenario": args.scenario, "axes": {n: v for n, v in axes}, "seeds": args.seeds, "runs": rows}
+    if out is not None:
+        (out / "sweep.json").write_text(dumps(doc, indent=1))
+        if axes:
+            doc["plot"] = str(plot(rows, axes[0][0], out / "sweep.png"))
+    if args.json:
+        print(dumps(doc))
+        return 0
+    names = [n for n, _ in axes] + ["plant.seed"]
+    shown = [m for m in METRICS if any(r[m] is not None for r in rows)]
+    print(grid([*names, *shown, "trips"], [[fmt(r["overrides"][n]) for n in names] + [fmt(r[m]) for m in shown]
+                                            + [", ".join(r["trips"]) or "-"] for r in rows]))
+    if out is not None:
+        print(f"\nwrote {out / 'sweep.json'}" + (f" and {doc['plot']}" if axes else ""))
+    return 0
+
+
 def cmd_bag_params(args: argparse.Namespace) -> int:
     from .bags.replay import params_file_of
 
@@ -479,6 +512,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
     run_options(p)
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("sweep", help="offline runs over a parameter grid and seeds on a process pool")
+    p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
+    p.add_argument("--grid", action="append", metavar="NAME=V1,V2,...", help="a swept parameter (repeatable: "
+                   "the product of all axes is run)")
+    p.add_argument("--seeds", type=int, default=1, help="runs per grid point, plant.seed 0..N-1 (default 1)")
+    p.add_argument("--jobs", type=int, help="worker processes (default: all cores)")
+    run_options(p)
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("demo", help="the main job: run the rig on the simulated bench and show the result")
     p.add_argument("--out", help="where to write the demo's runs and reports (default: a new folder under out/)")

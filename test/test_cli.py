@@ -63,3 +63,15 @@ def test_module_entry_point_runs_quietly_without_tty():
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""
     assert json.loads(proc.stdout)["scenario"] == "stiffness_change"
+
+
+def test_sweep_runs_the_grid_times_the_seeds(tmp_path, capsys):
+    out = tmp_path / "sw"
+    assert main(["sweep", "constant_force", "--duration", "0.3", "--grid", "outer.scheduled_bandwidth=50.0,150.0",
+                 "--seeds", "2", "--jobs", "2", "--out", str(out), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert len(doc["runs"]) == 4 and (out / "sweep.png").is_file() and (out / "sweep.json").is_file()
+    assert {(r["overrides"]["outer.scheduled_bandwidth"], r["overrides"]["plant.seed"]) for r in doc["runs"]} == {
+        (50.0, 0), (50.0, 1), (150.0, 0), (150.0, 1)}
+    assert main(["sweep", "constant_force", "--grid", "outer.scheduled_bandwidth=50"]) == 2  # an integer for a double
+    assert "write 50.0" in capsys.readouterr().err

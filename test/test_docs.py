@@ -28,7 +28,7 @@ def test_front_page_offline_examples_run_as_written(tmp_path):
     import sys
 
     block = README.read_text().split("```bash\nhydraulic-loading simulate", 1)[1].split("```", 1)[0]
-    lines = ["hydraulic-loading simulate" + block.splitlines()[0]] + block.splitlines()[1:]
+    lines = ["hydraulic-loading simulate" + block.splitlines()[0], *block.splitlines()[1:]]
     for line in lines:
         argv = shlex.split(line.split("#", 1)[0])
         if argv and argv[1] in ("simulate", "analyze"):
