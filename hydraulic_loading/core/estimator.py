@@ -99,7 +99,8 @@ class RLSEstimator:
         self.b = 0.0  # F at x_ref
         self.noise_var = params.rls_noise_floor**2
         self.sigma = params.rls_noise_floor
-        self.p = list(self._prior())
+        self.set_params(params)
+        self.p = list(self._p0)
         self.resets = 0
         self.confident = False
         self._innovation = 0.0
@@ -108,11 +109,11 @@ class RLSEstimator:
 
     def _prior(self) -> tuple[float, float, float, float]:
         """The covariance of (K_m, b) after a reset, in absolute units."""
-        p = self.params
-        return p.rls_stiffness_prior**2, 0.0, 0.0, p.rls_force_prior**2
+        return self._p0
 
     def set_params(self, params: EstimatorParams) -> None:
         self.params = params
+        self._p0 = (params.rls_stiffness_prior**2, 0.0, 0.0, params.rls_force_prior**2)
 
     def confidence(self) -> tuple[float, float]:
         """(std of K_m_hat in N/m, std of x_e_hat in m) from the covariance."""

@@ -24,12 +24,11 @@ class LoadCellTare:
         self._m2 = 0.0
         self._time = 0.0
         self.frozen = tare_time <= 0.0
+        self.sigma = noise_floor  # the measured load-cell noise standard deviation (N), floored
 
-    @property
-    def sigma(self) -> float:
-        """The measured load-cell noise standard deviation (N), floored."""
+    def _update_sigma(self) -> None:
         var = self._m2 / (self.n - 1) if self.n > 1 else 0.0
-        return max(math.sqrt(var), self.noise_floor)
+        self.sigma = max(math.sqrt(var), self.noise_floor)
 
     def step(self, dt: float, force: float) -> None:
         """Add one free-space reading (ignored once frozen)."""
@@ -39,6 +38,7 @@ class LoadCellTare:
         d = force - self.offset
         self.offset += d / self.n
         self._m2 += d * (force - self.offset)
+        self._update_sigma()
         self._time += dt
         if self._time >= self.tare_time:
             self.frozen = True
