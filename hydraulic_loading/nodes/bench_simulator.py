@@ -121,8 +121,12 @@ class BenchSimulator(RigNode):
             return
         if self._graph_ok_at is None:
             self._graph_ok_at = now
-        if now - self._graph_ok_at < (0.3 if p.wait_for_graph else 0.0):
-            return  # let endpoint matching settle
+        # let endpoint matching settle: the graph's counts are discovery-level, and a writer can match its
+        # readers later than they see it (Fast DDS with this profile: < 0.5 s); with observers (recorder,
+        # collector) that must miss nothing from sample 0, wait 1 s
+        settle = (1.0 if p.extra_subscribers else 0.3) if p.wait_for_graph else 0.0
+        if now - self._graph_ok_at < settle:
+            return
         y = self.plant.peek()  # the check must not advance the sensors' noise: sample 0 is published below
         if self.part("fault").kind != "none":
             y = copy.deepcopy(self.faults).apply(0.0, y)

@@ -46,32 +46,37 @@ class ParamClient:
             self.close()
             raise ParamToolError(f"node {self.target} did not answer within {timeout:g} s; is it running in this ROS_DOMAIN_ID?")
 
-    def _wait(self, fut: Any) -> Any:
-        rclpy.spin_until_future_complete(self.node, fut, timeout_sec=self.timeout)
-        if not fut.done() or fut.result() is None:
-            raise ParamToolError(f"no answer from {self.target}")
-        return fut.result()
+    def _wait(self, request: Any) -> Any:
+        """Call ``request()`` (a future factory) and wait; a request whose answer is lost (the server's
+        response writer may not have matched this client yet, right after discovery) is sent again, up to
+        three times within the timeout. Every request here is idempotent (get, list, describe, set)."""
+        for _ in range(3):
+            fut = request()
+            rclpy.spin_until_future_complete(self.node, fut, timeout_sec=self.timeout / 3.0)
+            if fut.done() and fut.result() is not None:
+                return fut.result()
+        raise ParamToolError(f"no answer from {self.target} within {self.timeout:g} s")
 
     def list(self) -> list[str]:
-        return sorted(self._wait(self.client.list_parameters()).result.names)
+        return sorted(self._wait(lambda: self.client.list_parameters()).result.names)
 
     def get(self, names: list[str]) -> dict[str, Any]:
-        res = self._wait(self.client.get_parameters(names))
+        res = self._wait(lambda: self.client.get_parameters(names))
         return {n: Parameter.from_parameter_msg(_pmsg(n, v)).value for n, v in zip(names, res.values, strict=True)}
 
     def get_messages(self, names: list[str]) -> list[Any]:
         """The raw ParameterValue messages (type and value), as ``ros2 param get`` prints them."""
-        return list(self._wait(self.client.get_parameters(names)).values)
+        return list(self._wait(lambda: self.client.get_parameters(names)).values)
 
     def set_many(self, values: dict[str, Any]) -> list[tuple[str, bool, str]]:
-        res = self._wait(self.client.set_parameters([Parameter(n, value=v) for n, v in values.items()]))
+        res = self._wait(lambda: self.client.set_parameters([Parameter(n, value=v) for n, v in values.items()]))
         return [(n, bool(r.successful), str(r.reason)) for n, r in zip(values, res.results, strict=True)]
 
     def describe(self, names: list[str]) -> list[Any]:
-        return list(self._wait(self.client.describe_parameters(names)).descriptors)
+        return list(self._wait(lambda: self.client.describe_parameters(names)).descriptors)
 
     def set(self, name: str, value: Any) -> tuple[bool, str]:
-        res = self._wait(self.client.set_parameters([Parameter(name, value=value)]))
+        res = self._wait(lambda: self.client.set_parameters([Parameter(name, value=value)]))
         r = res.results[0]
         return bool(r.successful), str(r.reason)
 

@@ -58,3 +58,22 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
     assert got["load"].returncode == 0, got["load"].stdout + got["load"].stderr
     assert "Set parameter inner.k_1 successful" in got["load"].stdout
     assert got["alive"].stdout.strip() == "Double value is: 100.0"  # the graph was still running
+
+
+def test_sigint_mid_run_leaves_no_fatal_or_traceback(tmp_path, domain):
+    """SIGINT to every node of a running graph (separate processes), three times: clean logs, exit 0."""
+    from hydraulic_loading.launch import ros_env, start_graph
+
+    _, path = load_scenario("constant_force", {"duration": 100.0})
+    for rep in range(3):
+        logs = tmp_path / f"r{rep}"
+        logs.mkdir()
+        graph = start_graph(path, {"duration": 100.0, "use_sim_time": True}, ros_env(domain), logs, False)
+        try:
+            assert _param(domain, "get", "bench_simulator", "duration").returncode == 0  # it is up and running
+        finally:
+            graph.stop()
+        for c in graph.children:
+            text = c.log.read_text()
+            assert "FATAL" not in text and "Traceback" not in text, (c.name, text[-2000:])
+            assert graph.exit_codes[c.name] == 0, (c.name, graph.exit_codes, text[-1000:])
