@@ -80,3 +80,17 @@ def test_trips_are_in_the_bag_and_the_report(tmp_path):
     assert trips and trips[0]["source"] == "invalid force" and trips[0]["action"] == "stop"
     assert abs(trips[0]["time_s"] - 1.0) < 1e-9
     assert "## Safety trips" in write_report(result, tmp_path / "rep").read_text()
+
+
+def test_a_diverging_estimate_stops_the_run_and_the_cli_says_so(capsys):
+    """An observer at 1e36 m/s (an unstable setting, a numerical failure) is a stop, whatever else trips;
+    the command exits 4 for such a run (it must not end 'ok')."""
+    from hydraulic_loading.cli import _diverged
+
+    sup = SafetySupervisor(SafetyParams())
+    assert sup.step(2e-4, _signals(velocity=1e36)) == "stop"
+    assert sup.trips[0].source == "estimate diverged"
+    assert sup.step(2e-4, _signals(stiffness_estimate=math.nan)) == "stop"
+    assert _diverged({"trips": [{"source": "estimate diverged"}]}) == 4
+    assert "diverged" in capsys.readouterr().err
+    assert _diverged({"trips": [{"source": "velocity high"}]}) == 0
