@@ -48,18 +48,6 @@ def resolve(name_or_path: str) -> Path:
     )
 
 
-def flatten(tree: dict[str, Any], prefix: str = "") -> dict[str, Any]:
-    """Nested maps -> dotted names, as the ROS parameter-file parser does."""
-    out: dict[str, Any] = {}
-    for key, value in tree.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, dict):
-            out.update(flatten(value, name + "."))
-        else:
-            out[name] = value
-    return out
-
-
 def parameters_of(path: Path) -> dict[str, Any]:
     """The flat parameter dict of a ROS parameter file (``/**`` or any node key), typed as rcl types it."""
     return {k: v for k, (v, _) in _lines_of(path).items()}
@@ -122,8 +110,3 @@ def sensor_profile(name_or_path: str) -> dict[str, Any]:
                                 "or give a path")
         p = found[0]
     return {k: v for k, v in parameters_of(p).items() if k not in RUN_ONLY}
-
-
-def profile_sources(name_or_path: str, values: dict[str, Any]) -> dict[str, str]:
-    """Where each value of a sensor profile came from (for error messages)."""
-    return dict.fromkeys(values, f"sensor profile '{name_or_path}'")
