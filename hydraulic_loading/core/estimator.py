@@ -83,7 +83,7 @@ class RLSEstimator:
     residual's, floored by ``rls_noise_floor``):
     - change detection on the innovation smoothed over ``rls_change_time``: beyond ``rls_change_sigmas``
       of its own noise (and ``rls_reset_force``), at most once per ``rls_refractory``, it resets the
-      covariance to the physical prior P0 = diag(rls_stiffness_prior^2, rls_force_prior^2) / sigma^2;
+      covariance to the physical prior P0 = diag(rls_stiffness_prior^2, rls_force_prior^2) (absolute units);
     - confidence: the standard deviations of K_m_hat and x_e_hat from the covariance and sigma; K_m_hat is
       given out only while its std is below ``rls_confidence`` of it; until then the last confident value
       is held and only x_e_hat is re-fitted to the current force, x_e = x_p - F1_hat(x_p) / K_held.
@@ -107,13 +107,9 @@ class RLSEstimator:
         self._since_reset = 0.0  # first contact counts as a reset: its identification is not a change
         self._last_post = 0.0
 
-    def _prior(self) -> tuple[float, float, float, float]:
-        """The covariance of (K_m, b) after a reset, in absolute units."""
-        return self._p0
-
     def set_params(self, params: EstimatorParams) -> None:
         self.params = params
-        self._p0 = (params.rls_stiffness_prior**2, 0.0, 0.0, params.rls_force_prior**2)
+        self._p0 = (params.rls_stiffness_prior**2, 0.0, 0.0, params.rls_force_prior**2)  # the prior covariance of (K_m, b)
 
     def confidence(self) -> tuple[float, float]:
         """(std of K_m_hat in N/m, std of x_e_hat in m) from the covariance."""
@@ -139,18 +135,17 @@ class RLSEstimator:
             self._innovation += a * (err - self._innovation)
             self._since_reset += dt
             level = max(p.rls_reset_force, p.rls_change_sigmas * sigma * math.sqrt(a / (2.0 - a)))
-            p0 = self._prior()
+            p0 = self._p0
             at_prior = self.p[0] >= p0[0] * 0.999 and self.p[3] >= p0[3] * 0.999  # nothing learnt yet to forget
             if abs(self._innovation) > level and self._since_reset >= p.rls_refractory and not at_prior:
-                self.p = list(self._prior())  # a change: re-identify from the physical prior
+                self.p = list(p0)  # a change: re-identify from the physical prior
                 self.resets += 1
                 self.confident = False
                 self._innovation, self._since_reset = 0.0, 0.0
             p00, p01, p10, p11 = self.p
             pp0 = p00 * phi0 + p01  # P phi, phi = (phi0, 1)
             pp1 = p10 * phi0 + p11
-            prior = self._prior()
-            at_prior = p00 >= prior[0] * 0.999 or p11 >= prior[3] * 0.999
+            at_prior = p00 >= p0[0] * 0.999 or p11 >= p0[3] * 0.999
             wound_up = p00 > (p.rls_drift_limit * self.k_fit) ** 2
             lam = 1.0 if at_prior or wound_up else max(0.0, 1.0 - dt / p.rls_memory)
             den = lam * sigma * sigma + phi0 * pp0 + pp1  # covariance in absolute units, measurement noise sigma^2
@@ -164,7 +159,7 @@ class RLSEstimator:
             self.noise_var += (max(0.5 * d * d, p.rls_noise_floor**2) - self.noise_var) * min(1.0, dt / 0.02)
             if not all(math.isfinite(v) for v in (*self.p, self.k_fit, self.b)):
                 self.k_fit, self.b = self.stiffness, force - self.stiffness * phi0  # numerical failure: restart
-                self.p = list(prior)
+                self.p = list(p0)
             self.confident = math.sqrt(max(self.p[0], 0.0)) <= p.rls_confidence * self.k_fit
             if self.confident:
                 self.stiffness = self.k_fit

@@ -234,12 +234,13 @@ class ImpedanceController:
         raw_rate = (f_e - self._prev_error) / dt
         self._prev_error = f_e
         tau = p.error_rate_time_constant
-        if p.damping_rate_sigmas > 0.0 and p.damping_rate_threshold > 0.0:
+        noise_aware = p.damping_mode == "variable" and p.damping_rate_sigmas > 0.0 and p.damping_rate_threshold > 0.0
+        if noise_aware:
             # documented fix of (39): filter F_E' slowly enough that its noise stays damping_rate_sigmas below
             # D_max (sigma_F' ~ sigma_F / tau), and never switch on less than that many sigmas of it
             tau = max(tau, p.damping_rate_sigmas * self.tare.sigma / p.damping_rate_threshold)
         self.error_rate += (raw_rate - self.error_rate) * (dt / (tau + dt))
-        self._rate_threshold = p.damping_rate_sigmas * rate_noise(self.tare.sigma, dt, tau)
+        self._rate_threshold = p.damping_rate_sigmas * rate_noise(self.tare.sigma, dt, tau) if noise_aware else 0.0
         b_d = self.damping(f_e, self.error_rate)
         if not started:  # the sample that (re)initialised e is given out as it is
             m = p.impedance_mass
