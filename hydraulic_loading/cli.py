@@ -36,12 +36,13 @@ def _overrides(args: argparse.Namespace, sources: dict[str, str] | None = None) 
 
     out: dict[str, Any] = {}
     src = sources if sources is not None else {}
-    if getattr(args, "sensors", None):
-        from .scenarios import sensor_profile
+    for kind in ("sensors", "valve"):
+        if getattr(args, kind, None):
+            from .scenarios import profile
 
-        profile = sensor_profile(args.sensors)
-        out.update(profile)
-        src.update(dict.fromkeys(profile, f"--sensors {args.sensors}"))
+            values = profile(kind, getattr(args, kind))
+            out.update(values)
+            src.update(dict.fromkeys(values, f"--{kind} {getattr(args, kind)}"))
     for flag, name in (("damping", "outer.damping_mode"), ("duration", "duration"),
                        ("control_period", "control_period")):
         if getattr(args, flag, None) is not None:
@@ -502,6 +503,8 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--damping", choices=DAMPING_CHOICES, help="damping law of the outer loop")
         p.add_argument("--sensors", metavar="PROFILE", help="sensor profile layered on the scenario: ideal, realistic "
                        "(R1), r0.5, r2 (config/sensors) or a params file")
+        p.add_argument("--valve", metavar="PROFILE", help="servo-valve profile layered on the scenario: ideal (static, "
+                       "the paper's), realistic (150 Hz), 100hz (config/valve) or a params file")
         p.add_argument("--duration", type=float, help="simulated duration in s (default: the scenario's)")
         p.add_argument("--control-period", type=float, help="control period in s (default: the scenario's)")
         p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter, e.g. outer.damping_range=1e5")
@@ -558,6 +561,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter in every case")
     p.add_argument("--ros", action="store_true", help="run the cases on the node graph (recorded), not offline")
     p.add_argument("--sensors", metavar="PROFILE", help="sensor profile for every case (default: ideal, the paper's)")
+    p.add_argument("--valve", metavar="PROFILE", help="servo-valve profile for every case (default: ideal, static)")
     p.set_defaults(func=cmd_paper)
 
     p = sub.add_parser("analyze", help="metrics, plots and report.md from a bag")

@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
 GENERATED = ROOT / "docs" / "nodes.md"  # holds the <!-- params --> and <!-- contract --> tables
 NODE_PARTS = {
-    "bench_simulator": ["plant", "sensors", "fault"],
+    "bench_simulator": ["plant", "sensors", "valve", "fault"],
     "rbf_observer": ["observer"],
     "position_controller": ["inner"],
     "impedance_controller": ["outer", "estimator", "spectrum", "safety"],

@@ -88,25 +88,44 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None,
 
 
 
-def sensor_profiles() -> list[str]:
-    """Names of the sensor profiles shipped in ``config/sensors``."""
+PROFILE_KINDS = ("sensors", "valve")
+
+
+def profiles(kind: str = "sensors") -> list[str]:
+    """Names of the profiles shipped in ``config/<kind>`` (kind: sensors or valve)."""
     names: set[str] = set()
     for d in config_dirs():
-        names.update(p.stem for p in (d / "sensors").glob("*.yaml"))
+        names.update(p.stem for p in (d / kind).glob("*.yaml"))
     return sorted(names)
+
+
+def profile(kind: str, name_or_path: str) -> dict[str, Any]:
+    """The flat values of a profile: a name from ``config/<kind>`` or a params file."""
+    p = Path(name_or_path)
+    label = "sensor" if kind == "sensors" else kind
+    if p.suffix in (".yaml", ".yml") or os.sep in name_or_path:
+        if not p.is_file():
+            raise ScenarioError(f"{label} profile file '{p}' does not exist")
+    else:
+        found = [d / kind / f"{name_or_path}.yaml" for d in config_dirs()]
+        found = [f for f in found if f.is_file()]
+        if not found:
+            raise ScenarioError(f"unknown {label} profile '{name_or_path}'; known: {', '.join(profiles(kind))}; "
+                                "or give a path")
+        p = found[0]
+    return {k: v for k, v in parameters_of(p).items() if k not in RUN_ONLY}
+
+
+def sensor_profiles() -> list[str]:
+    """Names of the sensor profiles shipped in ``config/sensors``."""
+    return profiles("sensors")
 
 
 def sensor_profile(name_or_path: str) -> dict[str, Any]:
     """The flat ``sensors.*`` values of a profile (a name from config/sensors, or a params file)."""
-    p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or os.sep in name_or_path:
-        if not p.is_file():
-            raise ScenarioError(f"sensor profile file '{p}' does not exist")
-    else:
-        found = [d / "sensors" / f"{name_or_path}.yaml" for d in config_dirs()]
-        found = [f for f in found if f.is_file()]
-        if not found:
-            raise ScenarioError(f"unknown sensor profile '{name_or_path}'; known: {', '.join(sensor_profiles())}; "
-                                "or give a path")
-        p = found[0]
-    return {k: v for k, v in parameters_of(p).items() if k not in RUN_ONLY}
+    return profile("sensors", name_or_path)
+
+
+def valve_profile(name_or_path: str) -> dict[str, Any]:
+    """The flat ``valve.*`` (and matching ``inner.*``) values of a valve profile from config/valve."""
+    return profile("valve", name_or_path)

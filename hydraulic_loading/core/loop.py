@@ -74,7 +74,7 @@ class RigLoop:
         self.config = config
         self.dt = config.run.control_period
         self.plant_faults = PlantFaultSchedule(config.plant, config.fault)
-        self.plant = BenchPlant(self.plant_faults.initial(), config.sensors)
+        self.plant = BenchPlant(self.plant_faults.initial(), config.sensors, config.valve)
         self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
         self.outer.set_protection(config.safety)
         self.observer = ObserverStage(config.observer)

@@ -16,8 +16,9 @@ from .safety import SafetyParams
 from .schema import ParameterError, param
 from .sensors import SensorParams
 from .stability import check_control_period, check_damping
+from .valve import ValveParams
 
-__all__ = ["FaultParams", "ParameterError", "SafetyParams", "SensorParams", "param"]
+__all__ = ["FaultParams", "ParameterError", "SafetyParams", "SensorParams", "ValveParams", "param"]
 
 
 @dataclass(frozen=True)
@@ -268,6 +269,7 @@ class RunParams:
 PART_TYPES: dict[str, type] = {
     "plant": PlantParams,
     "sensors": SensorParams,
+    "valve": ValveParams,
     "observer": ObserverParams,
     "inner": InnerParams,
     "estimator": EstimatorParams,
@@ -285,6 +287,7 @@ class RigConfig:
     run: RunParams = field(default_factory=RunParams)
     plant: PlantParams = field(default_factory=PlantParams)
     sensors: SensorParams = field(default_factory=SensorParams)
+    valve: ValveParams = field(default_factory=ValveParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
     inner: InnerParams = field(default_factory=InnerParams)
     estimator: EstimatorParams = field(default_factory=EstimatorParams)

@@ -8,10 +8,11 @@ States (x_p, v, P_L): piston position, velocity and load pressure. Equations, wi
     F_1             = K_m (x_p - x_e) if x_p > x_e else 0          (27), K_m from (1)
     q(t)            = -Delta_1(t) m_p V_t / (4 A_p beta_e)         so that (40) enters (7) as written (E3)
 
-The valve input u is held over each control period; the plant is integrated with fixed-step RK4,
-sub-steps no longer than ``max_substep``. The environment (K_m, x_e) is sampled once per control
-period, at its start. The valve's square-root argument is floored at zero (no reverse flow through
-a valve edge when |P_L| > P_s, which Assumption (8) excludes in normal work).
+The valve input u is held over each control period; with a spool model (core.valve, ``valve.*``) the flow
+law acts on the spool position s, which lags u by a second-order filter integrated with the hydraulics.
+The plant is integrated with fixed-step RK4, sub-steps no longer than ``max_substep``. The environment
+(K_m, x_e) is sampled once per control period, at its start. The valve's square-root argument is
+floored at zero (no reverse flow through a valve edge when |P_L| > P_s, which Assumption (8) excludes in normal work).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 
 from .params import PlantParams, series_stiffness
 from .sensors import SensorBank, SensorParams
+from .valve import ValveParams
 
 
 class PlantInputError(ValueError):
@@ -60,12 +62,16 @@ class GroundTruth:
 class BenchPlant:
     """The simulated rig. ``step(dt, u)`` integrates one control period with u held."""
 
-    def __init__(self, params: PlantParams, sensors: SensorParams | None = None) -> None:
+    def __init__(self, params: PlantParams, sensors: SensorParams | None = None,
+                 valve: ValveParams | None = None) -> None:
         self.params = params
+        self.valve = valve or ValveParams()
         self.time = 0.0
         self.position = params.initial_position
         self.velocity = 0.0
         self.load_pressure = 0.0
+        self.spool = self.valve.null_bias  # s, V (at rest at its null)
+        self.spool_rate = 0.0  # s', V/s
         self.sensors = SensorBank(sensors or SensorParams(), params.seed)
         self._measured_at: float | None = None
         self._configure()
@@ -105,6 +111,10 @@ class BenchPlant:
         self.params = params
         self._configure()
 
+    def set_valve(self, valve: ValveParams) -> None:
+        """A new spool model at a step boundary; the spool keeps its position (s = u at once when static)."""
+        self.valve = valve
+
     # -- environment -------------------------------------------------------------------------
     def specimen_stiffness(self, t: float) -> float:
         """K_1(t): initial value, optional sudden step, optional linear degradation."""
@@ -143,6 +153,10 @@ class BenchPlant:
         n = max(1, math.ceil(dt / self.params.max_substep - 1e-9))
         h = dt / n
         k_m, x_e = self.environment(self.time)
+        if not self.valve.static:
+            self._step_spool(n, h, u, k_m, x_e)
+            return
+        self.spool = u
         x, v, pl, t = self.position, self.velocity, self.load_pressure, self.time
         f, sin, q_amp, w = self._deriv, math.sin, self._q_amp, self._omega_d
         hh, h6 = 0.5 * h, h / 6.0
@@ -162,6 +176,40 @@ class BenchPlant:
             t += h
             q0 = q1
         self.position, self.velocity, self.load_pressure, self.time = x, v, pl, t
+
+    def _step_spool(self, n: int, h: float, u: float, k_m: float, x_e: float) -> None:
+        """RK4 over (x, v, P_L, s, s') with the spool's second-order lag; the spool stops at its stroke."""
+        vp = self.valve
+        w2, c = vp.omega**2, 2.0 * vp.damping_ratio * vp.omega
+        target = u + vp.null_bias
+        lim = self.params.valve_input_limit
+        x, v, pl, t, sp, sr = self.position, self.velocity, self.load_pressure, self.time, self.spool, self.spool_rate
+        f, sin, q_amp, w = self._deriv, math.sin, self._q_amp, self._omega_d
+        hh, h6 = 0.5 * h, h / 6.0
+        for _ in range(n):
+            q0, qm, q1 = q_amp * sin(w * t), q_amp * sin(w * (t + hh)), q_amp * sin(w * (t + h))
+            a1 = w2 * (target - sp) - c * sr
+            b1, c1 = f(x, v, pl, sp, q0, k_m, x_e)
+            s2, r2, v2 = sp + hh * sr, sr + hh * a1, v + hh * b1
+            a2 = w2 * (target - s2) - c * r2
+            b2, c2 = f(x + hh * v, v2, pl + hh * c1, s2, qm, k_m, x_e)
+            s3, r3, v3 = sp + hh * r2, sr + hh * a2, v + hh * b2
+            a3 = w2 * (target - s3) - c * r3
+            b3, c3 = f(x + hh * v2, v3, pl + hh * c2, s3, qm, k_m, x_e)
+            s4, r4, v4 = sp + h * r3, sr + h * a3, v + h * b3
+            a4 = w2 * (target - s4) - c * r4
+            b4, c4 = f(x + h * v3, v4, pl + h * c3, s4, q1, k_m, x_e)
+            x += h6 * (v + 2.0 * (v2 + v3) + v4)
+            v += h6 * (b1 + 2.0 * (b2 + b3) + b4)
+            pl += h6 * (c1 + 2.0 * (c2 + c3) + c4)
+            sp += h6 * (sr + 2.0 * (r2 + r3) + r4)
+            sr += h6 * (a1 + 2.0 * (a2 + a3) + a4)
+            if sp > lim or sp < -lim:  # the spool at the end of its stroke
+                sp = lim if sp > 0.0 else -lim
+                sr = 0.0
+            t += h
+        self.position, self.velocity, self.load_pressure, self.time = x, v, pl, t
+        self.spool, self.spool_rate = sp, sr
 
     # -- outputs -----------------------------------------------------------------------------
     def measure(self) -> SensorSample:

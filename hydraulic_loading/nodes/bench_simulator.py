@@ -25,6 +25,7 @@ from ..core.faults import FaultParams, PlantFaultSchedule, SensorFaults
 from ..core.params import PlantParams, param
 from ..core.plant import BenchPlant
 from ..core.sensors import SensorParams
+from ..core.valve import ValveParams
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
 from ..ros.node import NodeParams, RigNode
 from ..ros.qos import for_topic
@@ -47,10 +48,10 @@ class SimulatorParams(NodeParams):
 class BenchSimulator(RigNode):
     def __init__(self) -> None:
         super().__init__("bench_simulator", {"plant": ("plant.", PlantParams()), "sensors": ("sensors.", SensorParams()),
-                                             "fault": ("fault.", FaultParams())},
+                                             "valve": ("valve.", ValveParams()), "fault": ("fault.", FaultParams())},
                          SimulatorParams())
         self.plant_faults = PlantFaultSchedule(self.part("plant"), self.part("fault"))
-        self.plant = BenchPlant(self.plant_faults.initial(), self.part("sensors"))
+        self.plant = BenchPlant(self.plant_faults.initial(), self.part("sensors"), self.part("valve"))
         self.faults = SensorFaults(self.part("fault"))
         self.stale_commands = 0
         self.k = 0
@@ -313,6 +314,8 @@ class BenchSimulator(RigNode):
             self.plant.set_params(obj)
         elif part == "sensors":
             self.plant.sensors.set_params(obj)
+        elif part == "valve":
+            self.plant.set_valve(obj)
 
 
 def main(args: list[str] | None = None) -> int:
