@@ -6,3 +6,8 @@
       natural_frequency: 100.0
       damping_ratio: 0.7
       null_bias: 0.0
+    inner:
+      valve_natural_frequency: 100.0
+      valve_damping_ratio: 0.7
+    outer:
+      approach_speed: 0.7  # valve headroom: |u| stays below 8 V (1 m/s needs ~8.3 V against B_p)

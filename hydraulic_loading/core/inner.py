@@ -116,3 +116,12 @@ def load_flow_voltage(big_u: float, load_pressure: float, supply_pressure: float
     arg = supply_pressure - load_pressure if big_u >= 0.0 else supply_pressure + load_pressure
     floor = 0.01 * supply_pressure
     return big_u / math.sqrt(arg if arg > floor else floor)
+
+
+def build_position_controller(params: InnerParams, period: float) -> BacksteppingController:
+    """The position law ``params.law`` names (resolved once; core.servo for ``classical``)."""
+    if params.resolved_law == "classical":
+        from .servo import ClassicalPositionController
+
+        return ClassicalPositionController(params, period)  # type: ignore[return-value]
+    return BacksteppingController(params)

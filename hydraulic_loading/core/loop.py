@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .faults import PlantFaultSchedule, SensorFaults
-from .inner import BacksteppingController, ValveCommand
+from .inner import ValveCommand, build_position_controller
 from .observer import RBFObserver, StateEstimate, load_flow_input
 from .outer import ImpedanceController, OuterOutput
 from .params import ObserverParams, RigConfig
@@ -78,7 +78,7 @@ class RigLoop:
         self.outer = ImpedanceController(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum))
         self.outer.set_protection(config.safety)
         self.observer = ObserverStage(config.observer)
-        self.inner = BacksteppingController(config.inner)
+        self.inner = build_position_controller(config.inner, self.dt)
         self.faults = SensorFaults(config.fault)
         self.safety = SafetySupervisor(config.safety, cycle_counter=self.outer.spectrum.cycles)
         self._faulty = config.fault.kind != "none"

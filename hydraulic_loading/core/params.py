@@ -15,7 +15,7 @@ from .faults import FaultParams
 from .safety import SafetyParams
 from .schema import ParameterError, param
 from .sensors import SensorParams
-from .stability import check_control_period, check_damping
+from .stability import check_control_period, check_damping, check_valve
 from .valve import ValveParams
 
 __all__ = ["FaultParams", "ParameterError", "SafetyParams", "SensorParams", "ValveParams", "param"]
@@ -133,6 +133,45 @@ class InnerParams:
     command_filter_bandwidth: float = param(
         600.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
     )
+    law: str = param(
+        "auto", "position law: backstepping (the paper's, eqs. 18-25); classical (ours, core.servo: P+I with model and "
+        "spool-lag feed-forward and load-pressure feedback, for a lagging valve); auto: backstepping for a static "
+        "valve model, classical otherwise", "", choices=("auto", "backstepping", "classical"))
+    valve_natural_frequency: float = param(
+        math.inf, "the controller's model of the servo valve: spool natural frequency (data sheet; inf: static)",
+        "Hz", 1.0, math.inf)
+    valve_damping_ratio: float = param(0.7, "the controller's model of the servo valve: spool damping ratio", "",
+                                       0.05, 5.0)
+    position_gain: float = param(
+        0.0, "classical: K_x, position-loop gain (velocity demand per position error; 0: the largest with 12 dB / "
+        "55 deg modelled margins, core.loop_model)", "1/s", 0.0, 1e4)
+    feedforward_lead: float = param(1e-4, "classical: lead time added to the feed-forward (the zero-order hold's T/2 "
+                                    "and the sensors' lag)", "s", 0.0, 0.01)
+    feedforward_adaptation: float = param(
+        1e4, "classical: gamma_ff, adaptation rate of the feed-forward corrections theta (0: fixed feed-forward)",
+        "1/(m s)", 0.0, 5e4)
+    position_integral: float = param(0.0, "classical: w_i, integral corner of the position loop (0: none; the outer "
+                                     "loop's force integral removes the static error, a position integral winds up "
+                                     "in the approach)",
+                                     "rad/s", 0.0, 1e3)
+    pressure_feedback: float = param(1.5e-7, "classical: k_p, high-passed load-pressure feedback (hydraulic damping)",
+                                     "V/Pa", 0.0, 1e-4)
+    pressure_highpass: float = param(150.0, "classical: w_hp, corner of the load-pressure feedback's high-pass",
+                                     "rad/s", 0.01, 1e4)
+    nominal_beta_1: float = param(_NOMINAL_BETA[0], "classical: beta_1 of the nominal model (7) it inverts",
+                                  "1/s^2", 1.0, 1e8)
+    nominal_beta_2: float = param(_NOMINAL_BETA[1], "classical: beta_2 of the nominal model (7) it inverts (E2)",
+                                  "1/s", 0.0, 1e6)
+    piston_area: float = param(4.71e-4, "classical: A_p of the nominal model (load pressure from acceleration)",
+                               "m^2", 1e-6, 1.0)
+    piston_mass: float = param(10.0, "classical: m_p of the nominal model", "kg", 0.1, 1e4)
+
+    @property
+    def resolved_law(self) -> str:
+        """backstepping or classical (``auto``: backstepping for a static valve model)."""
+        if self.law != "auto":
+            return self.law
+        return "backstepping" if math.isinf(self.valve_natural_frequency) else "classical"
 
 
 @dataclass(frozen=True)
@@ -314,9 +353,12 @@ class RigConfig:
         return new
 
     def check(self) -> None:
-        """Checks across parts: the control period against the stability limit of the gains, the
-        impedance damping against a floor for the stiffness estimate."""
+        """Checks across parts: the control period against the stability limit of the gains, the position
+        law against the servo valve's bandwidth, the impedance damping against a floor for the stiffness estimate."""
         check_control_period(self.run.control_period, self.observer, self.inner)
+        # the law against the controller's valve model and, where it is slower, the bench's valve
+        for frequency in sorted({self.inner.valve_natural_frequency, self.valve.natural_frequency}):
+            check_valve(self.run.control_period, self.observer, self.inner, frequency)
         check_damping(self.outer, self.estimator.initial_stiffness)
 
     def flat(self) -> dict[str, Any]:

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import fields, replace
 from typing import Any
 
 
 class ParameterRamp:
-    """From dataclass ``start`` to ``target`` in ``duration`` s; non-float fields switch at once.
+    """From dataclass ``start`` to ``target`` in ``duration`` s; non-float fields (and a change from or to
+    inf, e.g. a static valve model) switch at once.
 
     ``step(dt)`` returns the parameter set to use for the next control period and sets ``done``
     once the target is reached.
@@ -19,6 +21,7 @@ class ParameterRamp:
         self._floats = [
             f.name for f in fields(target)
             if isinstance(getattr(target, f.name), float) and getattr(start, f.name) != getattr(target, f.name)
+            and math.isfinite(getattr(target, f.name)) and math.isfinite(getattr(start, f.name))
         ]
         self.done = duration <= 0.0 or not self._floats
 

@@ -47,6 +47,58 @@ def check_control_period(period: float, observer: ObserverParams, inner: InnerPa
         )
 
 
+# Backstepping with a lagging valve (issue 14): the same criterion, bisection on the spool's natural frequency
+# (valve.natural_frequency, zeta_v 0.7) at T_s = 0.2 ms, ideal sensors; it limit-cycles below:
+#
+#     l0 [rad/s]   k1, k2, k3            limit [Hz]
+#     1000         1000, 1000, 1500      219-225
+#     500          1000, 1000, 1500      148-152
+#     1500         1000, 1000, 1500      252-259
+#     1000         1000, 1000, 3000      245-252
+#     1000          500,  500,  750      <= 103 (not measured lower)
+#
+# Fit: f_min = 225 Hz (l0 / 1000)^0.57 (sqrt(k1 k2) / 1000)^1.2 (k3 / 1500)^0.17, at or above every row;
+# a valve must be at least f_min / MARGIN fast. The classical law is checked on its modelled margins instead.
+
+
+def valve_frequency_limit(observer: ObserverParams, inner: InnerParams) -> float:
+    """Slowest spool natural frequency (Hz) at which backstepping with these gains does not limit-cycle."""
+    k = math.sqrt(inner.k_1 * inner.k_2)
+    return 225.0 * (observer.bandwidth / 1000.0) ** 0.57 * (k / 1000.0) ** 1.2 * (inner.k_3 / 1500.0) ** 0.17
+
+
+def check_valve(period: float, observer: ObserverParams, inner: InnerParams, valve_frequency: float) -> None:
+    """Raise ParameterError if the position law would limit-cycle with a valve of ``valve_frequency`` (Hz):
+    backstepping below its measured limit, the classical law with modelled margins below 6 dB / 30 deg."""
+    if inner.resolved_law == "backstepping":
+        if math.isinf(valve_frequency):
+            return
+        need = valve_frequency_limit(observer, inner) / MARGIN
+        if valve_frequency < need:
+            raise ParameterError(
+                "inner.law",
+                f"backstepping limit-cycles with a {valve_frequency:g} Hz servo valve (these gains need at least "
+                f"{need:.0f} Hz: observer.bandwidth {observer.bandwidth:g} rad/s, inner.k_1/k_2/k_3 {inner.k_1:g}/"
+                f"{inner.k_2:g}/{inner.k_3:g} 1/s); use inner.law classical (or auto with "
+                "inner.valve_natural_frequency set) or lower the gains")
+        return
+    from dataclasses import replace
+
+    from .loop_model import MIN_GAIN_MARGIN_DB, MIN_PHASE_MARGIN_DEG, automatic_position_gain, classical_margins
+
+    model = inner if valve_frequency == inner.valve_natural_frequency else replace(
+        inner, valve_natural_frequency=valve_frequency)
+    gain = inner.position_gain if inner.position_gain > 0.0 else automatic_position_gain(inner, period)
+    m = classical_margins(model, period, gain)
+    if m.gain_margin_db < MIN_GAIN_MARGIN_DB or m.phase_margin_deg < MIN_PHASE_MARGIN_DEG:
+        raise ParameterError(
+            "inner.position_gain",
+            f"the classical position loop with K_x {gain:.0f} 1/s, k_p {inner.pressure_feedback:g} V/Pa and a "
+            f"{valve_frequency:g} Hz valve has modelled margins {m.gain_margin_db:.1f} dB / {m.phase_margin_deg:.0f} deg "
+            f"(at least {MIN_GAIN_MARGIN_DB:g} dB / {MIN_PHASE_MARGIN_DEG:g} deg are needed, or it rings and "
+            "limit-cycles); lower inner.position_gain or inner.pressure_feedback (0: the automatic gain)")
+
+
 MIN_DAMPING_RATIO = 0.1
 
 

@@ -1,4 +1,4 @@
-"""position_controller: adaptive backstepping inner loop -> servo-valve voltage."""
+"""position_controller: the inner position loop (adaptive backstepping or the classical law) -> servo-valve voltage."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from typing import Any
 from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
-from ..core.inner import BacksteppingController, ControllerInputError
+from ..core.inner import ControllerInputError, build_position_controller
 from ..core.observer import StateEstimate
 from ..core.params import InnerParams
 from ..ros.messages import NamedValuesPublisher
@@ -20,7 +20,7 @@ INPUTS = ("pos", "pa", "pb", "est", "cmd")
 class PositionControllerNode(RigNode):
     def __init__(self) -> None:
         super().__init__("position_controller", {"inner": ("inner.", InnerParams())})
-        self.core = BacksteppingController(self.part("inner"))
+        self.core = build_position_controller(self.part("inner"), self.period)
         self.invalid_inputs = 0
         self.stale_inputs: list[str] = []
         self.next_k = 0

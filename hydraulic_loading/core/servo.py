@@ -1,0 +1,107 @@
+"""Classical servo-hydraulic position loop for a real (lagging) servo valve (issue 14, ours).
+
+What industrial test controllers do, written on the controller's nominal model (7) (beta_1, beta_2, p_1):
+
+    e      = x_c - x_p
+    U_ff   = [beta_1 x_c' + (beta_2 + beta_1 c_1) x_c'' + (1 + beta_2 c_1 + beta_1 c_2) x_c'''
+              + (c_1 + beta_2 c_2) x_c''''] / p_1        model (7) inverted, times the spool lag's inverse
+              c_1 = 2 zeta_v / omega_v + T / 2,  c_2 = 1 / omega_v^2   (T/2: the zero-order hold)
+    U_fb   = (beta_1 / p_1) K_x (e + w_i int e)         velocity demand as flow (beta_1/p_1 ~ A_p/k_t)
+    U_ad   = (beta_1 / p_1) (theta_v x_c' + theta_p P_L / P_s)     adapted feed-forward corrections
+    theta' = gamma_ff [x_c', P_L / P_s] e,  |theta_i| <= 0.5          (gradient, projection; slow)
+    u      = (U_ff + U_fb + U_ad) / sqrt(P_s - sign P_L) - k_p HP(P_L)      HP = s / (s + w_hp)
+
+The feed-forward makes x_p follow x_c through the hydraulics and the spool lag; the adapted terms learn
+what the nominal model misses in proportion to velocity (a flow-gain error, the spring's compression
+flow) and to load pressure (leakage); the feedback corrects the rest, so its gain K_x can stay where the valve allows (margins in
+core.loop_model; ``position_gain = 0`` picks the largest K_x with 12 dB / 55 deg). The high-passed
+load-pressure feedback adds hydraulic damping (it acts as leakage at the resonance, zero static
+stiffness loss). The integral stops while the valve saturates (no wind-up). The observer's estimates
+are not used: the law needs only x_p and P_L, which makes it robust to the valve lag the observer's
+model does not know.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .command import CommandFilter
+from .inner import ControllerInputError, ValveCommand, load_flow_voltage
+from .loop_model import automatic_position_gain
+from .observer import StateEstimate, load_flow_input
+from .params import InnerParams
+
+
+class ClassicalPositionController:
+    """``step(dt, position, estimate, raw_command, load_pressure, feedforward)`` -> ValveCommand
+    (the same interface as the backstepping controller; the estimate is not used)."""
+
+    def __init__(self, params: InnerParams, period: float = 2e-4) -> None:
+        self.filter = CommandFilter(params.command_filter_bandwidth, 0.0)
+        self.integral = 0.0  # K_x K_i int e dt, the integral's velocity demand, m/s (kept across gain changes)
+        self.pressure_lowpass = 0.0
+        self.theta_velocity = 0.0  # theta_v: relative correction of the velocity feed-forward
+        self.theta_pressure = 0.0  # theta_p: velocity demand per P_L / P_s (leakage), m/s
+        self._first = True
+        self._period = period
+        self.params = params
+        self._configure()
+
+    def _configure(self) -> None:
+        p = self.params
+        self.gain = p.position_gain if p.position_gain > 0.0 else automatic_position_gain(p, self._period)
+        if math.isinf(p.valve_natural_frequency):
+            c1, c2 = 0.0, 0.0
+        else:
+            w = 2.0 * math.pi * p.valve_natural_frequency
+            c1, c2 = 2.0 * p.valve_damping_ratio / w, 1.0 / (w * w)
+        c1 += p.feedforward_lead
+        b1, b2, p1 = p.nominal_beta_1, p.nominal_beta_2, p.input_gain
+        self._ff = (b1 / p1, (b2 + b1 * c1) / p1, (1.0 + b2 * c1 + b1 * c2) / p1, (c1 + b2 * c2) / p1)
+        self._fb = b1 / p1
+
+    def set_params(self, params: InnerParams) -> None:
+        """New gains at a step boundary; the integral and the filters keep their state (bumpless)."""
+        self.params = params
+        self._configure()
+        if params.command_filter_bandwidth != self.filter.bandwidth:
+            self.filter.set_bandwidth(params.command_filter_bandwidth)
+
+    def step(
+        self, dt: float, position: float, estimate: StateEstimate | None, raw_command: float, load_pressure: float,
+        feedforward: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    ) -> ValveCommand:
+        if not (math.isfinite(position) and math.isfinite(raw_command) and math.isfinite(load_pressure)):
+            raise ControllerInputError(
+                f"non-finite controller input: x_p={position!r}, x_c={raw_command!r}, P_L={load_pressure!r}")
+        p = self.params
+        if dt != self._period:
+            self._period = dt
+            self._configure()
+        if self._first:
+            self.filter.state = [position, 0.0, 0.0, 0.0]
+            self.pressure_lowpass = load_pressure
+            self._first = False
+        r1, r2, r3 = feedforward
+        xc, xc1, xc2, xc3 = self.filter.step(dt, raw_command, r1, r2, r3)
+        w = self.filter.bandwidth
+        xc4 = w**4 * (raw_command - xc) + 4 * w**3 * (r1 - xc1) + 6 * w * w * (r2 - xc2) + 4 * w * (r3 - xc3)
+        f = self._ff
+        big_u = f[0] * xc1 + f[1] * xc2 + f[2] * xc3 + f[3] * xc4
+        e = xc - position  # x_c at t_k+1: where the piston must be when u_k has acted
+        ps = p.supply_pressure
+        big_u += self._fb * (self.gain * e + self.integral + self.theta_velocity * xc1
+                             + self.theta_pressure * load_pressure / ps)
+        self.pressure_lowpass += (1.0 - math.exp(-p.pressure_highpass * dt)) * (load_pressure - self.pressure_lowpass)
+        u = load_flow_voltage(big_u, load_pressure, p.supply_pressure)
+        u -= p.pressure_feedback * (load_pressure - self.pressure_lowpass)
+        lim = p.valve_input_limit
+        saturated = abs(u) > lim
+        if saturated:
+            u = lim if u > 0 else -lim
+        if not saturated or (e > 0.0) != (u > 0.0):  # conditional integration: no wind-up
+            self.integral += dt * self.gain * p.position_integral * e
+            g = dt * p.feedforward_adaptation * e
+            self.theta_velocity = min(0.5, max(-0.5, self.theta_velocity + g * xc1))
+            self.theta_pressure = min(0.5, max(-0.5, self.theta_pressure + g * load_pressure / ps))
+        return ValveCommand(u, load_flow_input(u, load_pressure, p.supply_pressure), saturated, xc, xc1)
