@@ -21,7 +21,7 @@ the -180 deg crossings, the phase margin the smallest over the gain crossovers. 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -30,7 +30,11 @@ if TYPE_CHECKING:
     from .params import InnerParams
 
 TARGET_GAIN_MARGIN_DB = 12.0  # the design target of the automatic gain
-TARGET_PHASE_MARGIN_DEG = 55.0
+TARGET_PHASE_MARGIN_DEG = 65.0
+# ... and on the plants it must stand (bulk modulus x, valve flow gain x), robust margins:
+ROBUST_PLANTS = ((0.7, 1.0), (1.0, 1.25), (1.0, 0.8))
+ROBUST_GAIN_MARGIN_DB = 12.0
+ROBUST_PHASE_MARGIN_DEG = 50.0
 MIN_GAIN_MARGIN_DB = 6.0  # below these a setting is refused: it would ring or limit-cycle
 MIN_PHASE_MARGIN_DEG = 30.0
 
@@ -55,17 +59,20 @@ def valve_response(w: np.ndarray, natural_frequency: float, damping_ratio: float
     return 1.0 / (1.0 - r * r + 2j * damping_ratio * r)
 
 
-def loop_response(inner: InnerParams, period: float, w: np.ndarray, position_gain: float | None = None) -> np.ndarray:
-    """L(jw) of the classical loop for these parameters (``position_gain`` overrides K_x)."""
+def loop_response(inner: InnerParams, period: float, w: np.ndarray, position_gain: float | None = None,
+                  pressure_feedback: float | None = None, bulk_scale: float = 1.0, flow_scale: float = 1.0) -> np.ndarray:
+    """L(jw) of the classical loop for these parameters (``position_gain``, ``pressure_feedback`` override); the
+    plant's bulk modulus and valve flow gain may differ from the controller's model by the given factors."""
     s = 1j * w
     kx = inner.position_gain if position_gain is None else position_gain
     ki = kx * inner.position_integral
     b1, b2, p1 = inner.nominal_beta_1, inner.nominal_beta_2, inner.input_gain
     root = math.sqrt(inner.supply_pressure)
-    plant = p1 * root / (s * (s * s + b2 * s + b1))
+    plant = p1 * bulk_scale * flow_scale * root / (s * (s * s + b2 * s + b1 * bulk_scale))
     plant = plant * valve_response(w, inner.valve_natural_frequency, inner.valve_damping_ratio) * np.exp(-s * period / 2)
     position = (b1 / p1) / root * (kx + ki / s)
-    pressure = inner.pressure_feedback * s / (s + inner.pressure_highpass) * (inner.piston_mass / inner.piston_area) * (
+    kp = inner.pressure_feedback if pressure_feedback is None else pressure_feedback
+    pressure = max(kp, 0.0) * s / (s + inner.pressure_highpass) * (inner.piston_mass / inner.piston_area) * (
         s * s + b2 * s)
     return (position + pressure) * plant
 
@@ -90,27 +97,53 @@ def margins(w: np.ndarray, loop: np.ndarray) -> Margins:
     return Margins(gm, pm, wc, wpc)
 
 
-def classical_margins(inner: InnerParams, period: float, position_gain: float | None = None) -> Margins:
+def classical_margins(inner: InnerParams, period: float, position_gain: float | None = None,
+                      pressure_feedback: float | None = None) -> Margins:
     w = frequencies(period)
-    return margins(w, loop_response(inner, period, w, position_gain))
+    return margins(w, loop_response(inner, period, w, position_gain, pressure_feedback))
 
 
-def automatic_position_gain(inner: InnerParams, period: float) -> float:
-    """The largest K_x (1/s, a 1.5x grid from 10, then bisection to 1 %) whose modelled loop keeps TARGET margins
-    (a coarse 300-point grid: cheap enough to run at every step of a parameter ramp)."""
+PRESSURE_FEEDBACK_GRID = (0.0, 5e-8, 1e-7, 1.5e-7, 2e-7, 2.5e-7)  # V/Pa, for the automatic design
+
+
+def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback: float | None = None) -> float:
+    """The largest K_x (1/s, a 1.5x grid from 10, then bisection to 1 %) whose modelled loop keeps TARGET
+    margins with this pressure feedback, and ROBUST margins on the ROBUST_PLANTS (coarse 300-point grid)."""
     w = frequencies(period, 300)
+    model = inner if pressure_feedback is None else replace(inner, pressure_feedback=pressure_feedback)
 
     def ok(kx: float) -> bool:
-        m = margins(w, loop_response(inner, period, w, kx))
-        return m.gain_margin_db >= TARGET_GAIN_MARGIN_DB and m.phase_margin_deg >= TARGET_PHASE_MARGIN_DEG
+        m = margins(w, loop_response(model, period, w, kx))
+        if m.gain_margin_db < TARGET_GAIN_MARGIN_DB or m.phase_margin_deg < TARGET_PHASE_MARGIN_DEG:
+            return False
+        for bulk, flow in ROBUST_PLANTS:
+            m = margins(w, loop_response(model, period, w, kx, bulk_scale=bulk, flow_scale=flow))
+            if m.gain_margin_db < ROBUST_GAIN_MARGIN_DB or m.phase_margin_deg < ROBUST_PHASE_MARGIN_DEG:
+                return False
+        return True
 
     grid = [10.0 * 1.5**i for i in range(18)]  # 10 ... 9 850 1/s
     good = [i for i, kx in enumerate(grid) if ok(kx)]
     if not good:
-        return grid[0]
+        return 0.0
     lo = grid[good[-1]]
     hi = lo * 1.5
     while hi / lo > 1.01:
         mid = math.sqrt(lo * hi)
         lo, hi = (mid, hi) if ok(mid) else (lo, mid)
     return lo
+
+
+def automatic_design(inner: InnerParams, period: float) -> tuple[float, float]:
+    """(K_x, k_p): ``inner.position_gain`` and ``inner.pressure_feedback`` where set (> 0), else the pair with the
+    largest K_x that keeps TARGET modelled margins (k_p from PRESSURE_FEEDBACK_GRID; the largest k_p on a tie)."""
+    if inner.position_gain > 0.0 and inner.pressure_feedback >= 0.0:
+        return inner.position_gain, inner.pressure_feedback
+    if inner.pressure_feedback >= 0.0:
+        return max(10.0, automatic_position_gain(inner, period)), inner.pressure_feedback
+    best = (0.0, 0.0)
+    for kp in PRESSURE_FEEDBACK_GRID:
+        kx = automatic_position_gain(inner, period, kp)
+        if kx >= best[0] * 0.98:
+            best = (kx, kp)
+    return max(10.0, best[0]), best[1]

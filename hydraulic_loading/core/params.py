@@ -144,7 +144,7 @@ class InnerParams:
                                        0.05, 5.0)
     position_gain: float = param(
         0.0, "classical: K_x, position-loop gain (velocity demand per position error; 0: the largest with 12 dB / "
-        "55 deg modelled margins, core.loop_model)", "1/s", 0.0, 1e4)
+        "65 deg modelled margins, core.loop_model)", "1/s", 0.0, 1e4)
     feedforward_lead: float = param(1e-4, "classical: lead time added to the feed-forward (the zero-order hold's T/2 "
                                     "and the sensors' lag)", "s", 0.0, 0.01)
     feedforward_adaptation: float = param(
@@ -154,8 +154,9 @@ class InnerParams:
                                      "loop's force integral removes the static error, a position integral winds up "
                                      "in the approach)",
                                      "rad/s", 0.0, 1e3)
-    pressure_feedback: float = param(1.5e-7, "classical: k_p, high-passed load-pressure feedback (hydraulic damping)",
-                                     "V/Pa", 0.0, 1e-4)
+    pressure_feedback: float = param(-1.0, "classical: k_p, high-passed load-pressure feedback (hydraulic damping; "
+                                     "< 0: designed with position_gain from the loop model, core.loop_model)",
+                                     "V/Pa", -1.0, 1e-4)
     pressure_highpass: float = param(150.0, "classical: w_hp, corner of the load-pressure feedback's high-pass",
                                      "rad/s", 0.01, 1e4)
     nominal_beta_1: float = param(_NOMINAL_BETA[0], "classical: beta_1 of the nominal model (7) it inverts",

@@ -14,7 +14,8 @@ What industrial test controllers do, written on the controller's nominal model (
 The feed-forward makes x_p follow x_c through the hydraulics and the spool lag; the adapted terms learn
 what the nominal model misses in proportion to velocity (a flow-gain error, the spring's compression
 flow) and to load pressure (leakage); the feedback corrects the rest, so its gain K_x can stay where the valve allows (margins in
-core.loop_model; ``position_gain = 0`` picks the largest K_x with 12 dB / 55 deg). The high-passed
+core.loop_model; ``position_gain = 0`` and ``pressure_feedback < 0`` pick the pair with the largest K_x
+at 12 dB / 65 deg modelled margins). The high-passed
 load-pressure feedback adds hydraulic damping (it acts as leakage at the resonance, zero static
 stiffness loss). The integral stops while the valve saturates (no wind-up). The observer's estimates
 are not used: the law needs only x_p and P_L, which makes it robust to the valve lag the observer's
@@ -27,7 +28,7 @@ import math
 
 from .command import CommandFilter
 from .inner import ControllerInputError, ValveCommand, load_flow_voltage
-from .loop_model import automatic_position_gain
+from .loop_model import automatic_design
 from .observer import StateEstimate, load_flow_input
 from .params import InnerParams
 
@@ -49,7 +50,7 @@ class ClassicalPositionController:
 
     def _configure(self) -> None:
         p = self.params
-        self.gain = p.position_gain if p.position_gain > 0.0 else automatic_position_gain(p, self._period)
+        self.gain, self.pressure_gain = automatic_design(p, self._period)
         if math.isinf(p.valve_natural_frequency):
             c1, c2 = 0.0, 0.0
         else:
@@ -94,7 +95,7 @@ class ClassicalPositionController:
                              + self.theta_pressure * load_pressure / ps)
         self.pressure_lowpass += (1.0 - math.exp(-p.pressure_highpass * dt)) * (load_pressure - self.pressure_lowpass)
         u = load_flow_voltage(big_u, load_pressure, p.supply_pressure)
-        u -= p.pressure_feedback * (load_pressure - self.pressure_lowpass)
+        u -= self.pressure_gain * (load_pressure - self.pressure_lowpass)
         lim = p.valve_input_limit
         saturated = abs(u) > lim
         if saturated:

@@ -84,19 +84,19 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
         return
     from dataclasses import replace
 
-    from .loop_model import MIN_GAIN_MARGIN_DB, MIN_PHASE_MARGIN_DEG, automatic_position_gain, classical_margins
+    from .loop_model import MIN_GAIN_MARGIN_DB, MIN_PHASE_MARGIN_DEG, automatic_design, classical_margins
 
     model = inner if valve_frequency == inner.valve_natural_frequency else replace(
         inner, valve_natural_frequency=valve_frequency)
-    gain = inner.position_gain if inner.position_gain > 0.0 else automatic_position_gain(inner, period)
-    m = classical_margins(model, period, gain)
+    gain, kp = automatic_design(inner, period)
+    m = classical_margins(model, period, gain, kp)
     if m.gain_margin_db < MIN_GAIN_MARGIN_DB or m.phase_margin_deg < MIN_PHASE_MARGIN_DEG:
         raise ParameterError(
             "inner.position_gain",
-            f"the classical position loop with K_x {gain:.0f} 1/s, k_p {inner.pressure_feedback:g} V/Pa and a "
+            f"the classical position loop with K_x {gain:.0f} 1/s, k_p {kp:g} V/Pa and a "
             f"{valve_frequency:g} Hz valve has modelled margins {m.gain_margin_db:.1f} dB / {m.phase_margin_deg:.0f} deg "
             f"(at least {MIN_GAIN_MARGIN_DB:g} dB / {MIN_PHASE_MARGIN_DEG:g} deg are needed, or it rings and "
-            "limit-cycles); lower inner.position_gain or inner.pressure_feedback (0: the automatic gain)")
+            "limit-cycles); lower inner.position_gain or inner.pressure_feedback (0 and -1: the automatic design)")
 
 
 MIN_DAMPING_RATIO = 0.1

@@ -1,0 +1,201 @@
+"""Stepped-sine frequency-response tests of the rig, offline (issue 14): ``hydraulic-loading freqresp``.
+
+Position loop (free space, the piston mid-stroke, the specimen out of reach):
+  closed loop  T(f) = x_p / x_c        a sine on the raw position command (no derivative feed-forward:
+                                       a live command), true piston position;
+  open loop    L(f) = -u_c / u         a sine d added to the valve input u = u_c + d; u_c is the
+                                       controller's answer. Gain and phase margins come from L.
+Force loop (in contact): T_F(f) = F_1 / F_r for a sine of ``force_amplitude`` on the scenario's load level,
+the true force, every loop element (outer, estimator, observer, inner) running.
+
+Each frequency is an independent run from rest (a process pool runs them side by side); the bench is the
+scenario's, with its sensors and valve, so the plant may differ from the controller's nominal model
+(``--set plant.valve_flow_gain=...`` keeps the controller's). Numbers come from core.freqresp.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from .core.freqresp import bandwidth, log_frequencies, loop_margins, measurement_window, phasor
+from .core.inner import build_position_controller
+from .core.loop import ObserverStage, RigLoop
+from .core.params import RigConfig
+from .core.plant import BenchPlant
+
+FREE_POSITION = 0.05  # m: the piston's mid-stroke for the position-loop test
+FREE_CONTACT = 0.9  # m: the specimen moved out of reach
+
+
+@dataclass(frozen=True)
+class TestSignal:
+    position_amplitude: float = 2e-4  # m, command sine of the closed-loop test
+    injection_amplitude: float = 0.2  # V, valve-input sine of the open-loop test
+    force_amplitude: float = 50.0  # N, force-reference sine of the force-loop test
+    force_settle: float = 0.6  # s, approach and first contact before the force sine starts
+
+
+def _position_point(job: tuple[RigConfig, float, TestSignal]) -> dict[str, Any]:
+    config, f, sig = job
+    dt = config.run.control_period
+    plant_p = replace(config.plant, initial_position=FREE_POSITION, contact_position=FREE_CONTACT)
+    settle, measure = measurement_window(f)
+    n_settle, n_meas = round(settle / dt), round(measure / dt)
+    w = 2.0 * math.pi * f
+    out: dict[str, Any] = {"frequency_hz": f}
+    for test in ("closed", "open"):
+        plant = BenchPlant(plant_p, config.sensors, config.valve)
+        observer = ObserverStage(config.observer)
+        ctrl = build_position_controller(config.inner, dt)
+        lim = config.plant.valve_input_limit
+        t_s: list[float] = []
+        a: list[float] = []
+        b: list[float] = []
+        for k in range(n_settle + n_meas):
+            t = k * dt
+            y = plant.measure()
+            p_l = y.pressure_a - y.pressure_b
+            est = observer.step(dt, y.position)
+            cmd = FREE_POSITION + (sig.position_amplitude * math.sin(w * t) if test == "closed" else 0.0)
+            u_c = ctrl.step(dt, y.position, est, cmd, p_l).voltage
+            d = sig.injection_amplitude * math.sin(w * t) if test == "open" else 0.0
+            u = max(-lim, min(lim, u_c + d))
+            observer.applied(u, p_l)
+            if k >= n_settle:
+                t_s.append(t)
+                if test == "closed":
+                    a.append(cmd)
+                    b.append(plant.position)
+                else:
+                    a.append(u)
+                    b.append(u_c)
+            plant.step(dt, u)
+            plant.time = (k + 1) * dt
+        pa, pb = phasor(a, t_s, f), phasor(b, t_s, f)
+        out[test] = pb / pa if test == "closed" else -pb / pa
+    return out
+
+
+def _force_point(job: tuple[RigConfig, float, TestSignal]) -> dict[str, Any]:
+    config, f, sig = job
+    settle, measure = measurement_window(f)
+    start = sig.force_settle
+    spectrum = replace(config.spectrum, kind="sine", level=config.spectrum.level, amplitude=sig.force_amplitude,
+                       frequency=f, cycles=0)
+    cfg = replace(config, spectrum=spectrum, run=replace(config.run, duration=start + settle + measure))
+    loop = RigLoop(cfg)
+    n = round(cfg.run.duration / cfg.run.control_period)
+    t_s, ref, force = [], [], []
+    for k in range(n):
+        rec = loop.step()
+        t = k * cfg.run.control_period
+        if t >= start + settle:
+            t_s.append(t)
+            ref.append(rec.outer.force_reference)
+            force.append(rec.truth.force)
+        if loop.stopped:
+            return {"frequency_hz": f, "closed": None, "stopped": True}
+    return {"frequency_hz": f, "closed": phasor(force, t_s, f) / phasor(ref, t_s, f)}
+
+
+def _pool_map(fn: Callable, jobs: list, workers: int | None, progress: Callable | None) -> list[dict[str, Any]]:
+    results: list[dict[str, Any]] = []
+    if workers == 1:
+        for i, job in enumerate(jobs):
+            results.append(fn(job))
+            if progress:
+                progress(i + 1, len(jobs), "frequencies")
+        return results
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for i, r in enumerate(pool.map(fn, jobs)):
+            results.append(r)
+            if progress:
+                progress(i + 1, len(jobs), "frequencies")
+    return results
+
+
+def _db(z: complex) -> float:
+    return 20.0 * math.log10(abs(z))
+
+
+def _deg(z: complex) -> float:
+    return math.degrees(math.atan2(z.imag, z.real))
+
+
+def run_freqresp(config: RigConfig, loops: tuple[str, ...] = ("position", "force"), low: float = 2.0,
+                 high: float = 300.0, count: int = 24, signal: TestSignal | None = None, jobs: int | None = None,
+                 progress: Callable | None = None) -> dict[str, Any]:
+    """The Bode data and the summary (bandwidths, margins) of the chosen loops."""
+    sig = signal or TestSignal()
+    freqs = log_frequencies(low, high, count)
+    doc: dict[str, Any] = {"frequencies_hz": freqs, "position_law": config.inner.resolved_law,
+                           "valve_natural_frequency_hz": config.valve.natural_frequency}
+    if "position" in loops:
+        pts = _pool_map(_position_point, [(config, f, sig) for f in freqs], jobs, progress)
+        closed = [p["closed"] for p in pts]
+        open_ = [p["open"] for p in pts]
+        m = loop_margins(freqs, open_)
+        doc["position"] = {
+            "closed_db": [_db(z) for z in closed], "closed_deg": [_deg(z) for z in closed],
+            "open_db": [_db(z) for z in open_], "open_deg": [_deg(z) for z in open_],
+            "bandwidth_hz": bandwidth(freqs, [abs(z) for z in closed]),
+            "gain_margin_db": m.gain_margin_db, "phase_margin_deg": m.phase_margin_deg,
+            "crossover_hz": m.crossover_rad_s / (2 * math.pi),
+            "phase_crossover_hz": m.phase_crossover_rad_s / (2 * math.pi),
+        }
+    if "force" in loops:
+        f_freqs = [f for f in freqs if f <= 100.0]
+        pts = _pool_map(_force_point, [(config, f, sig) for f in f_freqs], jobs, progress)
+        ok = [p for p in pts if p["closed"] is not None]
+        doc["force"] = {
+            "frequencies_hz": [p["frequency_hz"] for p in ok],
+            "closed_db": [_db(p["closed"]) for p in ok], "closed_deg": [_deg(p["closed"]) for p in ok],
+            "bandwidth_hz": bandwidth([p["frequency_hz"] for p in ok], [abs(p["closed"]) for p in ok]) if ok else None,
+            "peak_db": max(_db(p["closed"]) for p in ok) if ok else None,
+            "stopped_at_hz": [p["frequency_hz"] for p in pts if p["closed"] is None],
+        }
+    return doc
+
+
+def plot_bode(doc: dict[str, Any], path: Path) -> Path:
+    """Bode plot PNG: magnitude and phase of every measured response, margins marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax_m, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(8, 6.5))
+    f = doc["frequencies_hz"]
+    if "position" in doc:
+        pos = doc["position"]
+        ax_m.semilogx(f, pos["open_db"], "o-", ms=3, label="position loop, open L = -u_c/u")
+        ax_p.semilogx(f, pos["open_deg"], "o-", ms=3)
+        ax_m.semilogx(f, pos["closed_db"], "s-", ms=3, label=f"position loop, closed x_p/x_c (-3 dB {pos['bandwidth_hz']:.1f} Hz)")
+        ax_p.semilogx(f, pos["closed_deg"], "s-", ms=3)
+        title = (f"gain margin {pos['gain_margin_db']:.1f} dB at {pos['phase_crossover_hz']:.0f} Hz, "
+                 f"phase margin {pos['phase_margin_deg']:.0f} deg at {pos['crossover_hz']:.0f} Hz")
+        ax_m.set_title(f"{doc['position_law']} position law, valve {doc['valve_natural_frequency_hz']:g} Hz: {title}",
+                       fontsize=9)
+    if "force" in doc and doc["force"]["frequencies_hz"]:
+        fo = doc["force"]
+        ax_m.semilogx(fo["frequencies_hz"], fo["closed_db"], "^-", ms=3,
+                      label=f"force loop, closed F_1/F_r (-3 dB {fo['bandwidth_hz']:.1f} Hz)")
+        ax_p.semilogx(fo["frequencies_hz"], fo["closed_deg"], "^-", ms=3)
+    ax_m.axhline(0.0, color="k", lw=0.6)
+    ax_m.axhline(-3.0, color="k", lw=0.6, ls=":")
+    ax_p.axhline(-180.0, color="k", lw=0.6)
+    ax_m.set_ylabel("magnitude (dB)")
+    ax_p.set_ylabel("phase (deg)")
+    ax_p.set_xlabel("frequency (Hz)")
+    ax_m.legend(fontsize=8)
+    for ax in (ax_m, ax_p):
+        ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
