@@ -113,6 +113,59 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return _diverged(summary)
 
 
+def cmd_freqresp(args: argparse.Namespace) -> int:
+    """Stepped-sine Bode test of the position loop (closed and open, margins) and of the force loop."""
+    from .freqresp import TestSignal, plot_bode, run_freqresp
+    from .progress import Progress
+    from .tables import fmt, grid
+
+    config, _, _ = _load(args.scenario, args)
+    if not 0.0 < args.low < args.high:
+        raise CliError(f"--low {args.low} and --high {args.high} must satisfy 0 < low < high (Hz)")
+    nyquist = 0.5 / config.run.control_period
+    if args.high >= nyquist:
+        raise CliError(f"--high {args.high} Hz is at or above the Nyquist frequency {nyquist:g} Hz of the control period")
+    loops = ("position", "force") if args.loop == "both" else (args.loop,)
+    out = _prepare_out(args.out)
+    bar = Progress(f"freqresp {config.run.scenario}", enabled=None if not args.json else False)
+    doc = run_freqresp(config, loops, args.low, args.high, args.points,
+                       TestSignal(force_amplitude=args.force_amplitude), args.jobs, bar.update)
+    bar.close()
+    doc["scenario"] = config.run.scenario
+    if out is not None:
+        doc["plot"] = str(plot_bode(doc, out / "bode.png"))
+        (out / "freqresp.json").write_text(dumps(doc, indent=1))
+    if args.json:
+        print(dumps(doc))
+        return 0
+    rows = []
+    pos, frc = doc.get("position"), doc.get("force")
+    force_at = dict(zip(frc["frequencies_hz"], zip(frc["closed_db"], frc["closed_deg"], strict=True), strict=True)) if frc else {}
+    for i, f in enumerate(doc["frequencies_hz"]):
+        row = [fmt(f)]
+        if pos:
+            row += [fmt(pos["closed_db"][i]), fmt(pos["closed_deg"][i]), fmt(pos["open_db"][i]), fmt(pos["open_deg"][i])]
+        if frc:
+            row += [fmt(force_at[f][0]), fmt(force_at[f][1])] if f in force_at else ["-", "-"]
+        rows.append(row)
+    head = ["f (Hz)"] + (["x/x_c dB", "deg", "L dB", "L deg"] if pos else []) + (["F/F_r dB", "deg"] if frc else [])
+    print(grid(head, rows))
+    print(f"\nposition law {doc['position_law']}, valve {doc['valve_natural_frequency_hz']:g} Hz")
+    if pos:
+        print(f"position loop: -3 dB {fmt(pos['bandwidth_hz'])} Hz; gain margin {fmt(pos['gain_margin_db'])} dB at "
+              f"{fmt(pos['phase_crossover_hz'])} Hz; phase margin {fmt(pos['phase_margin_deg'])} deg at "
+              f"{fmt(pos['crossover_hz'])} Hz")
+    if frc:
+        bw = (f"-3 dB {fmt(frc['bandwidth_hz'])} Hz" if frc["bandwidth_hz"] is not None
+              else f"-3 dB not reached up to {fmt(frc['bandwidth_at_least_hz'])} Hz")
+        held = ", ".join(fmt(f) for f in frc["stopped_at_hz"])
+        print(f"force loop: {bw}; peak {fmt(frc['peak_db'])} dB"
+              + (f"; not held at {held} Hz ({', '.join(frc['stopped_by'])})" if held else ""))
+    if out is not None:
+        print(f"\nwrote {out / 'freqresp.json'} and {doc['plot']}")
+    return 0
+
+
 def _diverged(summary: dict[str, Any]) -> int:
     """Exit code 4 when the supervisor stopped the run because an estimate diverged (the run is not ok)."""
     if any(t.get("source") == "estimate diverged" for t in summary.get("trips") or []):
@@ -515,6 +568,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
     run_options(p)
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser("freqresp", help="stepped-sine Bode test of the position loop (margins) and the force loop")
+    p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path (its bench and gains)")
+    p.add_argument("--loop", choices=("position", "force", "both"), default="both")
+    p.add_argument("--low", type=float, default=2.0, help="lowest test frequency in Hz (default 2)")
+    p.add_argument("--high", type=float, default=300.0, help="highest test frequency in Hz (default 300; the force "
+                   "loop stops at 100)")
+    p.add_argument("--points", type=int, default=24, help="log-spaced test frequencies (default 24)")
+    p.add_argument("--force-amplitude", type=float, default=50.0, help="force-loop sine amplitude in N (default 50)")
+    p.add_argument("--jobs", type=int, help="worker processes (default: all cores)")
+    run_options(p)
+    p.set_defaults(func=cmd_freqresp)
 
     p = sub.add_parser("sweep", help="offline runs over a parameter grid and seeds on a process pool")
     p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")

@@ -98,8 +98,10 @@ def _force_point(job: tuple[RigConfig, float, TestSignal]) -> dict[str, Any]:
             t_s.append(t)
             ref.append(rec.outer.force_reference)
             force.append(rec.truth.force)
-        if loop.stopped:
-            return {"frequency_hz": f, "closed": None, "stopped": True}
+        if loop.stopped or loop.safety.action in ("hold", "unload", "stop"):
+            return {"frequency_hz": f, "closed": None, "stopped": loop.safety.action}
+    if min(force) <= 0.0:  # the SEA left the specimen: the loop is no longer the one under test
+        return {"frequency_hz": f, "closed": None, "stopped": "lost contact"}
     return {"frequency_hz": f, "closed": phasor(force, t_s, f) / phasor(ref, t_s, f)}
 
 
@@ -123,8 +125,11 @@ def _db(z: complex) -> float:
     return 20.0 * math.log10(abs(z))
 
 
-def _deg(z: complex) -> float:
-    return math.degrees(math.atan2(z.imag, z.real))
+def _deg(values: list[complex]) -> list[float]:
+    """Phases in degrees, unwrapped along frequency (a Bode plot's continuous phase)."""
+    import numpy as np
+
+    return [float(x) for x in np.degrees(np.unwrap(np.angle(np.asarray(values, dtype=complex))))]
 
 
 def run_freqresp(config: RigConfig, loops: tuple[str, ...] = ("position", "force"), low: float = 2.0,
@@ -141,8 +146,8 @@ def run_freqresp(config: RigConfig, loops: tuple[str, ...] = ("position", "force
         open_ = [p["open"] for p in pts]
         m = loop_margins(freqs, open_)
         doc["position"] = {
-            "closed_db": [_db(z) for z in closed], "closed_deg": [_deg(z) for z in closed],
-            "open_db": [_db(z) for z in open_], "open_deg": [_deg(z) for z in open_],
+            "closed_db": [_db(z) for z in closed], "closed_deg": _deg(closed),
+            "open_db": [_db(z) for z in open_], "open_deg": _deg(open_),
             "bandwidth_hz": bandwidth(freqs, [abs(z) for z in closed]),
             "gain_margin_db": m.gain_margin_db, "phase_margin_deg": m.phase_margin_deg,
             "crossover_hz": m.crossover_rad_s / (2 * math.pi),
@@ -151,13 +156,22 @@ def run_freqresp(config: RigConfig, loops: tuple[str, ...] = ("position", "force
     if "force" in loops:
         f_freqs = [f for f in freqs if f <= 100.0]
         pts = _pool_map(_force_point, [(config, f, sig) for f in f_freqs], jobs, progress)
-        ok = [p for p in pts if p["closed"] is not None]
+        ok = []
+        for p in pts:  # up to the first frequency the loop did not hold
+            if p["closed"] is None:
+                break
+            ok.append(p)
+        bw = bandwidth([p["frequency_hz"] for p in ok], [abs(p["closed"]) for p in ok]) if ok else math.nan
         doc["force"] = {
             "frequencies_hz": [p["frequency_hz"] for p in ok],
-            "closed_db": [_db(p["closed"]) for p in ok], "closed_deg": [_deg(p["closed"]) for p in ok],
-            "bandwidth_hz": bandwidth([p["frequency_hz"] for p in ok], [abs(p["closed"]) for p in ok]) if ok else None,
+            "closed_db": [_db(p["closed"]) for p in ok], "closed_deg": _deg([p["closed"] for p in ok]),
+            # not crossed before the loop stopped holding: the bandwidth is at least the last frequency held
+            "bandwidth_hz": None if math.isnan(bw) else bw,
+            "bandwidth_at_least_hz": ok[-1]["frequency_hz"] if ok and math.isnan(bw) else None,
             "peak_db": max(_db(p["closed"]) for p in ok) if ok else None,
+            # the supervisor acted (hold, unload, stop) or the SEA left the specimen: out of the loop's range
             "stopped_at_hz": [p["frequency_hz"] for p in pts if p["closed"] is None],
+            "stopped_by": sorted({p["stopped"] for p in pts if p["closed"] is None}),
         }
     return doc
 
@@ -183,8 +197,9 @@ def plot_bode(doc: dict[str, Any], path: Path) -> Path:
                        fontsize=9)
     if "force" in doc and doc["force"]["frequencies_hz"]:
         fo = doc["force"]
-        ax_m.semilogx(fo["frequencies_hz"], fo["closed_db"], "^-", ms=3,
-                      label=f"force loop, closed F_1/F_r (-3 dB {fo['bandwidth_hz']:.1f} Hz)")
+        bw = (f"-3 dB {fo['bandwidth_hz']:.1f} Hz" if fo["bandwidth_hz"] is not None
+              else f"holds to {fo['bandwidth_at_least_hz']:.0f} Hz")
+        ax_m.semilogx(fo["frequencies_hz"], fo["closed_db"], "^-", ms=3, label=f"force loop, closed F_1/F_r ({bw})")
         ax_p.semilogx(fo["frequencies_hz"], fo["closed_deg"], "^-", ms=3)
     ax_m.axhline(0.0, color="k", lw=0.6)
     ax_m.axhline(-3.0, color="k", lw=0.6, ls=":")

@@ -75,3 +75,19 @@ def test_sweep_runs_the_grid_times_the_seeds(tmp_path, capsys):
         (50.0, 0), (50.0, 1), (150.0, 0), (150.0, 1)}
     assert main(["sweep", "constant_force", "--grid", "outer.scheduled_bandwidth=50"]) == 2  # an integer for a double
     assert "write 50.0" in capsys.readouterr().err
+
+
+def test_freqresp_measures_the_margins_of_the_valve_aware_loop(tmp_path, capsys):
+    """The stepped-sine test of the classical law with a 150 Hz valve (realistic sensors): measured margins
+    within the design's reach (model: 16 dB / 69 deg), a Bode PNG and the JSON written."""
+    out = tmp_path / "fr"
+    assert main(["freqresp", "constant_force", "--sensors", "realistic", "--valve", "realistic", "--loop", "position",
+                 "--low", "10.0", "--high", "300.0", "--points", "16", "--jobs", "2", "--out", str(out), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    pos = doc["position"]
+    assert doc["position_law"] == "classical"
+    assert pos["gain_margin_db"] >= 12.0 and pos["phase_margin_deg"] >= 55.0  # the issue's nominal goals
+    assert 20.0 < pos["bandwidth_hz"] < 100.0
+    assert (out / "bode.png").stat().st_size > 10_000 and (out / "freqresp.json").is_file()
+    assert main(["freqresp", "constant_force", "--high", "3000.0"]) == 2
+    assert "Nyquist" in capsys.readouterr().err

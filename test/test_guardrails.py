@@ -12,6 +12,11 @@ from hydraulic_loading.core.params import ParameterError, RigConfig
     ({"inner.beta_1_initial": 5.0e6}, "inner.beta_1_initial", "widen the bounds"),
     ({"outer.damping_mode": "fixed", "outer.impedance_damping": 50.0}, "outer.impedance_damping", "raise it"),
     ({"outer.damping_mode": "variable", "outer.damping_initial": 10.0}, "outer.damping_initial", "raise it"),
+    # the paper's backstepping limit-cycles with a 150 Hz valve (measured: below ~220 Hz at these gains)
+    ({"valve.natural_frequency": 150.0}, "inner.law", "use inner.law classical"),
+    ({"inner.valve_natural_frequency": 150.0, "inner.law": "backstepping"}, "inner.law", "lower the gains"),
+    # the classical law with a position gain beyond what the valve allows (modelled margins)
+    ({"inner.valve_natural_frequency": 150.0, "inner.position_gain": 600.0}, "inner.position_gain", "lower"),
 ])
 def test_rejected_with_a_reason(values, field, hint):
     base = RigConfig()
@@ -23,3 +28,13 @@ def test_rejected_with_a_reason(values, field, hint):
 
 def test_a_longer_period_is_fine_with_a_lower_bandwidth():
     assert RigConfig().with_values({"observer.bandwidth": 500.0, "control_period": 4.5e-4}).run.control_period == 4.5e-4
+
+
+def test_the_valve_guard_follows_the_valve_and_the_gains():
+    """Backstepping is accepted with a 300 Hz valve; lower gains (measured: stable at 100 Hz) accept a 150 Hz
+    valve; the classical law (auto) accepts the 150 Hz valve with the automatic design."""
+    RigConfig().with_values({"valve.natural_frequency": 300.0})
+    RigConfig().with_values({"valve.natural_frequency": 150.0, "inner.k_1": 500.0, "inner.k_2": 500.0,
+                             "inner.k_3": 750.0})
+    cfg = RigConfig().with_values({"valve.natural_frequency": 150.0, "inner.valve_natural_frequency": 150.0})
+    assert cfg.inner.resolved_law == "classical"

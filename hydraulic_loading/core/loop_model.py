@@ -141,6 +141,11 @@ def automatic_design(inner: InnerParams, period: float) -> tuple[float, float]:
         return inner.position_gain, inner.pressure_feedback
     if inner.pressure_feedback >= 0.0:
         return max(10.0, automatic_position_gain(inner, period)), inner.pressure_feedback
+    if inner.position_gain > 0.0:  # K_x given: the k_p with the largest modelled gain margin
+        w = frequencies(period, 300)
+        kps = PRESSURE_FEEDBACK_GRID
+        gm = [margins(w, loop_response(inner, period, w, inner.position_gain, kp)).gain_margin_db for kp in kps]
+        return inner.position_gain, kps[int(np.argmax(gm))]
     best = (0.0, 0.0)
     for kp in PRESSURE_FEEDBACK_GRID:
         kx = automatic_position_gain(inner, period, kp)

@@ -82,12 +82,14 @@ def test_live_tuning_takes_effect_without_a_bump():
     assert run.series["force"][-1] == pytest.approx(1000.0, abs=1.0)  # the run went on to its end
 
 
-def test_realistic_sensors_graph_equals_offline():
+@pytest.mark.parametrize("valve", ["ideal", "realistic"])
+def test_realistic_sensors_graph_equals_offline(valve):
     """With the realistic sensor profile (seeded noise, ADC, bandwidth) the graph still equals the offline
-    runner: the simulator's start-up check peeks at the sensors without advancing their noise."""
-    from hydraulic_loading.scenarios import sensor_profile
+    runner: the simulator's start-up check peeks at the sensors without advancing their noise. With the
+    realistic valve the bench integrates the spool and the position controller runs the classical law."""
+    from hydraulic_loading.scenarios import sensor_profile, valve_profile
 
-    over = {**sensor_profile("realistic"), "duration": 0.3, "plant.seed": 3}
+    over = {**sensor_profile("realistic"), **valve_profile(valve), "duration": 0.3, "plant.seed": 3}
     config, path = load_scenario("constant_force", over)
     ref = simulate(config)
     a = run_on_graph(config, path, over, "lockstep", True, None)

@@ -1,0 +1,112 @@
+"""Classical position law (core.servo) on a bench with a lagging servo valve."""
+
+import itertools
+import math
+from dataclasses import replace
+
+import pytest
+
+from hydraulic_loading.core.inner import BacksteppingController, build_position_controller
+from hydraulic_loading.core.loop import ObserverStage
+from hydraulic_loading.core.params import InnerParams, ObserverParams, PlantParams
+from hydraulic_loading.core.plant import BenchPlant
+from hydraulic_loading.core.servo import ClassicalPositionController
+from hydraulic_loading.core.valve import ValveParams
+
+DT = 2e-4
+FREE = PlantParams(disturbance_amplitude=0.0, initial_position=0.05, contact_position=0.9)
+VALVE = ValveParams(natural_frequency=150.0)
+INNER = InnerParams(valve_natural_frequency=150.0)
+
+
+def _run(controller, command, steps, plant_params=FREE, valve=VALVE):
+    """Drive the inner loop alone with ``command(t)``; returns the plant and every (t, x_c, x, u)."""
+    plant = BenchPlant(plant_params, valve=valve)
+    observer = ObserverStage(ObserverParams())
+    rows = []
+    for k in range(steps):
+        t = k * DT
+        y = plant.measure()
+        est = observer.step(DT, y.position)
+        out = controller.step(DT, y.position, est, command(t), y.load_pressure)
+        observer.applied(out.voltage, y.load_pressure)
+        rows.append((t, out.position_command, plant.position, out.voltage))
+        plant.step(DT, out.voltage)
+        plant.time = (k + 1) * DT
+    return plant, rows
+
+
+def test_auto_picks_the_classical_law_for_a_lagging_valve_model():
+    assert isinstance(build_position_controller(INNER, DT), ClassicalPositionController)
+    assert isinstance(build_position_controller(InnerParams(), DT), BacksteppingController)
+    assert isinstance(build_position_controller(replace(INNER, law="backstepping"), DT), BacksteppingController)
+
+
+def test_classical_law_holds_a_150_hz_valve_where_backstepping_limit_cycles():
+    """A 5 mm command step through a 150 Hz valve: the classical law settles with a quiet valve; the paper's
+    backstepping rails the valve (the limit cycle the stability check refuses)."""
+    def step(t):
+        return 0.055
+
+    _, rows = _run(ClassicalPositionController(INNER, DT), step, 2500)
+    tail = rows[-1000:]
+    assert max(abs(r[2] - 0.055) for r in tail) < 5e-6  # within 5 um of the command
+    du = [b[3] - a[3] for a, b in itertools.pairwise(tail)]
+    assert max(abs(d) for d in du) < 1e-3  # no chatter (ideal sensors)
+    _, rows = _run(BacksteppingController(InnerParams()), step, 2500)
+    assert sum(abs(r[3]) >= 9.99 for r in rows[-1000:]) > 300  # saturated a third of the time or more
+
+
+def _tracking_error(rows):
+    """Worst |x_c - x_p| over the last 2 000 steps, x_c(t_k+1) (the shaped command) against x_p(t_k+1)."""
+    return max(abs(a[1] - b[2]) for a, b in zip(rows[-2000:], rows[-1999:], strict=False))
+
+
+def test_feedforward_tracks_a_sine_through_the_valve_lag():
+    """A 5 Hz, 2 mm sine: with the model and spool-lag feed-forward the shaped command is tracked within 2 %
+    of the amplitude; without the spool-lag inverse (the model told the valve is static) the error is larger."""
+    def sine(t):
+        return 0.05 + 0.002 * math.sin(2 * math.pi * 5.0 * t)
+
+    def worst(params):
+        _, rows = _run(ClassicalPositionController(params, DT), sine, 5000)
+        return _tracking_error(rows)
+
+    with_inverse = worst(replace(INNER, feedforward_adaptation=0.0))
+    without = worst(replace(INNER, feedforward_adaptation=0.0, valve_natural_frequency=1e4, position_gain=183.0,
+                            pressure_feedback=2e-7))
+    assert with_inverse < 0.02 * 0.002
+    assert with_inverse < 0.75 * without  # measured 1.7e-5 against 2.6e-5 m
+
+
+def test_adaptation_learns_a_flow_gain_error():
+    """The bench's valve 20 % weaker than the model: the adapted velocity correction moves toward the +25 % it
+    lacks (slowly: gamma_ff is kept low for the loop's margins) and the tracking error falls to a third."""
+    weak = replace(FREE, valve_flow_gain=FREE.valve_flow_gain * 0.8)
+
+    def sine(t):
+        return 0.05 + 0.005 * math.sin(2 * math.pi * 2.0 * t)
+
+    fixed = ClassicalPositionController(replace(INNER, feedforward_adaptation=0.0), DT)
+    _, rows_fixed = _run(fixed, sine, 40000, plant_params=weak)
+    ctrl = ClassicalPositionController(INNER, DT)
+    _, rows = _run(ctrl, sine, 40000, plant_params=weak)
+    assert 0.1 < ctrl.theta_velocity < 0.3  # measured 0.17 after 8 s
+    assert _tracking_error(rows) < 0.5 * _tracking_error(rows_fixed)  # measured 2.9e-5 against 9.7e-5 m
+
+
+def test_set_params_is_bumpless_and_keeps_the_adapted_state():
+    ctrl = ClassicalPositionController(INNER, DT)
+    _, rows = _run(ctrl, lambda t: 0.052, 2000)
+    theta = ctrl.theta_velocity, ctrl.theta_pressure
+    ctrl.set_params(replace(INNER, pressure_highpass=100.0, command_filter_bandwidth=500.0))
+    assert (ctrl.theta_velocity, ctrl.theta_pressure) == theta
+    assert ctrl.filter.state[0] == pytest.approx(rows[-1][1])
+
+
+def test_non_finite_input_is_refused():
+    from hydraulic_loading.core.inner import ControllerInputError
+
+    ctrl = ClassicalPositionController(INNER, DT)
+    with pytest.raises(ControllerInputError, match="non-finite"):
+        ctrl.step(DT, math.nan, None, 0.05, 0.0)
