@@ -22,7 +22,7 @@ def test_links_resolve_and_the_front_page_is_short():
 
 
 def test_front_page_offline_examples_run_as_written(tmp_path):
-    """The README's simulate and analyze lines, word for word (the graph and paper lines run in the demo)."""
+    """The README's simulate, analyze and freqresp lines, word for word (graph and paper lines run in the demo)."""
     import shlex
     import subprocess
     import sys
@@ -31,7 +31,7 @@ def test_front_page_offline_examples_run_as_written(tmp_path):
     lines = ["hydraulic-loading simulate" + block.splitlines()[0], *block.splitlines()[1:]]
     for line in lines:
         argv = shlex.split(line.split("#", 1)[0])
-        if argv and argv[1] in ("simulate", "analyze"):
+        if argv and argv[1] in ("simulate", "analyze", "freqresp"):
             p = subprocess.run([sys.executable, "-m", "hydraulic_loading", *argv[1:]], cwd=tmp_path,
                                capture_output=True, text=True, timeout=300)
             assert p.returncode == 0, (line, p.stderr[-1000:])

@@ -170,6 +170,8 @@ class ImpedanceController:
         specimen only) at the unload rate, ``unload_rate / K_m_hat``, so no hold leaves the specimen
         overloaded."""
         held = self._held
+        if held is None:
+            return
         bound = held.force_reference * (1.0 + self.overload_fraction) + 5.0 * self.tare.sigma  # 5 sigma_F: not on noise
         if force <= bound or held.force_reference < 0.0:
             return

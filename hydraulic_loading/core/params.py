@@ -472,7 +472,7 @@ def describe(obj_type: type) -> list[dict[str, Any]]:
     """Field name, default, description, unit and range of a parameter dataclass (for docs and ROS)."""
     rows = []
     for f in fields(obj_type):
-        default = f.default if f.default is not MISSING else f.default_factory()
+        default = f.default if f.default is not MISSING else f.default_factory()  # type: ignore[operator]
         rows.append({"name": f.name, "default": default, **f.metadata})
     return rows
 

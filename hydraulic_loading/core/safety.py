@@ -142,6 +142,7 @@ class SafetySupervisor:
         self._first_contact: float | None = None
         self._k_ref: float | None = None
         self._force_avg: float | None = None
+        self._ref_avg = 0.0
         self._tripped: set[str] = set()
         self._ref_last: float | None = None
         self._last_force: float | None = None
@@ -226,7 +227,7 @@ class SafetySupervisor:
                       f"state estimate diverged (velocity {s.velocity:.3g} m/s, K_m_hat {s.stiffness_estimate:.3g} N/m)")
         if s.in_contact and self._first_contact is None:
             self._first_contact = t
-        c = s.cycles
+        c: float | None = s.cycles
         if not (p.contact_force_low <= s.force <= p.contact_force_high):
             self._range(t, "contact force", s.force, p.contact_force_low, p.contact_force_high, p.contact_force_action,
                         self.cycles_at(t))

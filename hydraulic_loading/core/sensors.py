@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import random
 from dataclasses import dataclass, fields
+from typing import Any
 
 from .schema import param
 
@@ -49,7 +50,7 @@ class SensorParams:
     pressure_bandwidth: float = param(math.inf, "chamber-pressure -3 dB bandwidth (first order; inf: none)", "Hz",
                                       1.0, math.inf)
 
-    def channel(self, name: str) -> dict[str, float]:
+    def channel(self, name: str) -> dict[str, Any]:
         """The six values of one channel, without its prefix."""
         n = len(name) + 1
         return {f.name[n:]: getattr(self, f.name) for f in fields(self) if f.name.startswith(name + "_")}
