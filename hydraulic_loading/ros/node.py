@@ -31,7 +31,7 @@ class NodeParams:
     watchdog_timeout: float = param(5.0, "lockstep: an input missing this long (wall clock) is stale", "s", 0.01, 600.0)
 
 
-STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",)}
+STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",), "inner": ("law",)}
 RIG_NAMES = frozenset(RigConfig().flat())  # every parameter of the rig (all parts), as the nodes name them
 
 
@@ -65,6 +65,10 @@ class RigNode(Node):
                 for n in names:
                     if part in values and getattr(values[part], n) != getattr(self.params.values[part], n):
                         raise ParameterError(n, "can only be set at start (restart the node with the new value)")
+            if "inner" in values and values["inner"].resolved_law != self.params.values["inner"].resolved_law:
+                raise ParameterError("inner.valve_natural_frequency", "this change would switch inner.law auto from "
+                                     f"{self.params.values['inner'].resolved_law} to {values['inner'].resolved_law}, "
+                                     "which can only happen at start (restart the node with the new value)")
         flat = dict(self._peers)
         for part, obj in values.items():
             if part in PART_TYPES or part == "run":

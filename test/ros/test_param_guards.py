@@ -35,6 +35,9 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
         got = {key: _param(domain, *argv) for key, argv in (
             ("bandwidth", ("set", "rbf_observer", "observer.bandwidth", "50000.0")),
             ("k1", ("set", "position_controller", "inner.k_1", "100000.0")),
+            ("valve", ("set", "bench_simulator", "valve.natural_frequency", "150.0")),
+            ("law", ("set", "position_controller", "inner.law", "classical")),
+            ("switch", ("set", "position_controller", "inner.valve_natural_frequency", "150.0")),
             ("get", ("get", "position_controller", "inner.k_1")),
             ("foreign", ("get", "position_controller", "plant.specimen_stiffness")),
             ("describe", ("describe", "position_controller", "inner.k_3")),
@@ -47,6 +50,10 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
         graph.stop()
     for key in ("bandwidth", "k1"):  # refused with the reason, and the run goes on
         assert got[key].returncode == 2 and "stability limit" in got[key].stderr, got[key].stderr
+    # the bench's valve slower than the running backstepping law tolerates: refused by the bench with the reason
+    assert got["valve"].returncode == 2 and "limit-cycles" in got["valve"].stderr, got["valve"].stderr
+    for key in ("law", "switch"):  # the position law is chosen once, at start
+        assert got[key].returncode == 2 and "at start" in got[key].stderr, got[key].stderr
     assert got["get"].stdout.strip() == "Double value is: 1000.0"  # unchanged
     assert got["foreign"].returncode == 2 and got["foreign"].stderr.count("\n") == 1
     assert "Traceback" not in got["foreign"].stderr
