@@ -1,11 +1,14 @@
 """Environment estimator (34): gating, force fit, what parameter convergence really holds (E13)."""
 
 import math
+import random
 
 import pytest
 
-from hydraulic_loading.core.estimator import EnvironmentEstimator
+from hydraulic_loading.core.estimator import EnvironmentEstimator, RLSEstimator
 from hydraulic_loading.core.params import EstimatorParams
+
+DT = 2e-4
 
 K_M, X_E = 23076.923, 0.1
 
@@ -98,3 +101,27 @@ def test_auto_method_keeps_the_paper_law_with_the_paper_laws():
     assert isinstance(make_estimator(EstimatorParams(), "fixed"), EnvironmentEstimator)
     assert isinstance(make_estimator(EstimatorParams(), "variable"), EnvironmentEstimator)
     assert isinstance(make_estimator(EstimatorParams(), "scheduled"), RLSEstimator)
+
+
+def test_rls_has_no_false_change_under_a_noisy_static_load():
+    rng = random.Random(4)
+    est = RLSEstimator(EstimatorParams(initial_stiffness=23077.0, initial_contact_position=0.1))
+    x = 0.1 + 1000.0 / 23077.0
+    before = None
+    for k in range(55_000):  # 1 s of 1 mm sine motion to identify, then 10 s static at 1000 N; 1 N, 2 um noise
+        xt = x + 1e-3 * math.sin(2 * math.pi * k * DT) * (k < 5000)
+        est.step(DT, xt + rng.gauss(0.0, 2e-6), 23077.0 * (xt - 0.1) + rng.gauss(0.0, 1.0), True, 1.0)
+        if k == 5000:
+            before = est.resets  # the start (b(0) = 0 against 1000 N) is a real change
+    assert est.resets == before
+    assert abs(est.stiffness / 23077.0 - 1.0) < 0.02
+
+
+def test_rls_detects_a_stiffness_jump_on_noise():
+    rng = random.Random(5)
+    est = RLSEstimator(EstimatorParams(initial_stiffness=23077.0, initial_contact_position=0.1))
+    x = 0.1 + 200.0 / 23077.0
+    for k in range(10_000):
+        k_m = 23077.0 if k < 5000 else 25000.0
+        est.step(DT, x, k_m * (x - 0.1) + rng.gauss(0.0, 1.0), True, 1.0)
+    assert est.resets == 1

@@ -1,0 +1,55 @@
+"""Outer loop (core.outer): the variable law's noise-aware switch, the bumpless start, the fixed law's
+steady state."""
+
+import numpy as np
+import pytest
+
+from hydraulic_loading.core.outer import rate_noise
+
+DT = 2e-4
+
+
+def test_variable_switch_noise_level_matches_a_simulation():
+    """rate_noise() is the std of the filtered difference of white noise: checked by simulation."""
+    rng = np.random.default_rng(6)
+    n = rng.normal(0.0, 1.0, 200_000)
+    tau = 1e-3
+    a = DT / (tau + DT)
+    y, out = 0.0, []
+    for d in np.diff(n) / DT:
+        y += a * (d - y)
+        out.append(y)
+    assert np.std(out[1000:]) == pytest.approx(rate_noise(1.0, DT, tau), rel=0.03)
+
+
+def _controller(**outer):
+    from hydraulic_loading.core.outer import ImpedanceController
+    from hydraulic_loading.core.params import EstimatorParams, OuterParams, SpectrumParams
+    from hydraulic_loading.core.spectra import build_spectrum
+
+    return ImpedanceController(OuterParams(**outer), EstimatorParams(), build_spectrum(SpectrumParams()))
+
+
+@pytest.mark.parametrize("law", ["fixed", "variable", "scheduled"])
+def test_the_command_starts_where_the_piston_is(law):
+    """initial_state measured (the default): the first position command is the measured position (bumpless) for
+    every law: at most one period of the approach speed away (the scheduled law's profile starts moving)."""
+    out = _controller(damping_mode=law).step(DT, 0.0, 0.0123, 0.0)
+    assert abs(out.position_command - 0.0123) <= 1.0 * DT + 1e-12
+
+
+def test_the_literal_reading_steps_the_command_to_the_reference():
+    """initial_state reference (eq. 28 read literally: e(0) = 0): the command jumps to x_r = F_r / K_m_hat + x_e_hat."""
+    out = _controller(damping_mode="fixed", initial_state="reference").step(DT, 0.0, 0.0, 0.0)
+    assert out.position_command == pytest.approx(1000.0 / 2.0e4 + 0.095, rel=1e-3)
+
+
+def test_fixed_law_settles_on_a_spring_with_the_impedance_error():
+    """On the estimator's own spring (K_m = K_m_hat(0), x_e = x_e_hat(0)) and a perfect position loop, the
+    fixed law's force settles at F_r K_m / (K_m + K_d) ... plus its model-error term: within 1 % of F_r."""
+    c = _controller(damping_mode="fixed")
+    x, k_m, x_e = 0.0, 2.0e4, 0.095
+    for k in range(40000):
+        f = k_m * (x - x_e) if x > x_e else 0.0
+        x = c.step(DT, k * DT, x, f).position_command  # the position loop follows the command exactly
+    assert k_m * (x - x_e) == pytest.approx(1000.0, rel=0.01)

@@ -1,0 +1,58 @@
+"""Parameter sets (core.params, core.schema): typed values, ranges, cross-field checks, flat names."""
+
+import math
+
+import pytest
+
+from hydraulic_loading.core.params import PART_TYPES, InnerParams, ParameterError, RigConfig, coerce, describe
+from hydraulic_loading.core.schema import param
+
+
+def test_every_field_has_a_description_and_numbers_a_range():
+    for part, cls in PART_TYPES.items():
+        for row in describe(cls):
+            assert row["description"], f"{part}.{row['name']}"
+            if isinstance(row["default"], float):
+                assert row["low"] is not None and row["high"] is not None, f"{part}.{row['name']}"
+
+
+def test_flat_names_round_trip():
+    cfg = RigConfig().with_values({"outer.damping_mode": "fixed", "duration": 2.0, "valve.natural_frequency": 300.0})
+    flat = cfg.flat()
+    assert flat["outer.damping_mode"] == "fixed" and flat["duration"] == 2.0 and flat["valve.natural_frequency"] == 300.0
+    assert RigConfig().with_values(flat) == cfg
+
+
+@pytest.mark.parametrize("values, needle", [
+    ({"inner.k_1": 1000}, "write 1000.0"),  # an INTEGER for a DOUBLE, as rclpy refuses it
+    ({"inner.k_1": -1.0}, "outside"),
+    ({"inner.k_1": math.nan}, "NaN"),
+    ({"outer.damping_mode": "fast"}, "not one of"),
+    ({"nosuch.value": 1.0}, "unknown part"),
+    ({"inner.nosuch": 1.0}, "unknown parameter"),
+])
+def test_bad_values_are_refused_with_the_reason(values, needle):
+    with pytest.raises(ParameterError, match=needle):
+        RigConfig().with_values(values)
+
+
+def test_cross_field_check_and_coerce_leave_the_original_alone():
+    base = InnerParams()
+    with pytest.raises(ParameterError, match="widen the bounds"):
+        coerce(base, {"beta_1_initial": 1e7})
+    assert base == InnerParams()
+    assert coerce(base, {"k_3": 2000.0}).k_3 == 2000.0
+
+
+def test_param_helper_carries_metadata_and_copies_list_defaults():
+    from dataclasses import dataclass, field, fields
+
+    @dataclass
+    class Part:
+        level: float = param(1.0, "a level", "N", 0.0, 10.0)
+        items: tuple = param((1.0, 2.0), "a list")
+        other: int = field(default=0)
+
+    meta = {f.name: f.metadata for f in fields(Part)}
+    assert meta["level"]["unit"] == "N" and meta["level"]["high"] == 10.0
+    assert Part().items == (1.0, 2.0) and Part().items is not Part.__dataclass_fields__["items"]

@@ -1,0 +1,46 @@
+"""Stability guards (core.stability): the fits against the measured rows they came from, and the refusals."""
+
+import math
+
+import pytest
+
+from hydraulic_loading.core.params import InnerParams, ObserverParams, OuterParams
+from hydraulic_loading.core.schema import ParameterError
+from hydraulic_loading.core.stability import (
+    check_control_period,
+    check_damping,
+    check_valve,
+    control_period_limit,
+    valve_frequency_limit,
+)
+
+# (l0, k1 = k2, k3) -> measured period limit, ms (bisection, the docstring's table)
+PERIOD_ROWS = [(1000, 1000, 1500, 0.341), (500, 1000, 1500, 0.564), (2000, 1000, 1500, 0.229),
+               (1000, 500, 750, 0.444), (500, 500, 750, 0.659)]
+# (l0, k1 = k2, k3) -> measured valve frequency band below which backstepping limit-cycles, Hz
+VALVE_ROWS = [(1000, 1000, 1500, 219, 225), (500, 1000, 1500, 148, 152), (1500, 1000, 1500, 252, 259),
+              (1000, 1000, 3000, 245, 252)]
+
+
+@pytest.mark.parametrize("l0, k, k3, limit_ms", PERIOD_ROWS)
+def test_period_fit_is_within_ten_percent_of_every_measured_row(l0, k, k3, limit_ms):
+    fit = control_period_limit(ObserverParams(bandwidth=float(l0)), InnerParams(k_1=float(k), k_2=float(k), k_3=float(k3)))
+    assert fit * 1e3 == pytest.approx(limit_ms, rel=0.10)
+
+
+@pytest.mark.parametrize("l0, k, k3, low, high", VALVE_ROWS)
+def test_valve_fit_is_at_or_above_every_measured_limit(l0, k, k3, low, high):
+    """Conservative: the fit never accepts a valve the bisection saw limit-cycling (and is within 12 %)."""
+    fit = valve_frequency_limit(ObserverParams(bandwidth=float(l0)), InnerParams(k_1=float(k), k_2=float(k), k_3=float(k3)))
+    assert low <= fit <= 1.12 * high
+
+
+def test_checks_refuse_with_what_to_change():
+    obs, inner = ObserverParams(), InnerParams()
+    with pytest.raises(ParameterError, match="shorten the period"):
+        check_control_period(4e-4, obs, inner)
+    with pytest.raises(ParameterError, match="classical"):
+        check_valve(2e-4, obs, inner, 150.0)
+    check_valve(2e-4, obs, inner, math.inf)  # the static valve: nothing to check
+    with pytest.raises(ParameterError, match="raise it"):
+        check_damping(OuterParams(damping_mode="fixed", impedance_damping=10.0), 2e4)
