@@ -119,7 +119,7 @@ def cmd_freqresp(args: argparse.Namespace) -> int:
     from .progress import Progress
     from .tables import fmt, grid
 
-    config, _, _ = _load(args.scenario, args)
+    config, path, overrides = _load(args.scenario, args)
     if not 0.0 < args.low < args.high:
         raise CliError(f"--low {args.low} and --high {args.high} must satisfy 0 < low < high (Hz)")
     nyquist = 0.5 / config.run.control_period
@@ -128,9 +128,22 @@ def cmd_freqresp(args: argparse.Namespace) -> int:
     loops = ("position", "force") if args.loop == "both" else (args.loop,)
     out = _prepare_out(args.out)
     bar = Progress(f"freqresp {config.run.scenario}", enabled=None if not args.json else False)
-    doc = run_freqresp(config, loops, args.low, args.high, args.points,
-                       TestSignal(force_amplitude=args.force_amplitude), args.jobs, bar.update)
-    bar.close()
+    runner = None
+    if args.ros:  # the force programme on the node graph (composed, lockstep), recorded when --out is given
+        def runner(cfg: Any, program: dict[str, Any]) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+            run_cfg = cfg.with_values(program)
+            try:
+                res = run_on_graph(run_cfg, path, {**overrides, **program}, "lockstep", True, out,
+                                   record=out is not None, domain_id=args.domain_id)
+            except GraphError as exc:
+                raise CliError(str(exc)) from None
+            return res.series, res.extra["trips"]
+    try:
+        doc = run_freqresp(config, loops, args.low, args.high, args.points,
+                           TestSignal(force_amplitude=args.force_amplitude), args.jobs, bar.update, runner)
+    finally:
+        bar.close()
+    doc["force_loop_on"] = "graph" if args.ros else "offline"
     doc["scenario"] = config.run.scenario
     if out is not None:
         doc["plot"] = str(plot_bode(doc, out / "bode.png"))
@@ -162,7 +175,8 @@ def cmd_freqresp(args: argparse.Namespace) -> int:
         print(f"force loop: {bw}; peak {fmt(frc['peak_db'])} dB"
               + (f"; not held at {held} Hz ({', '.join(frc['stopped_by'])})" if held else ""))
     if out is not None:
-        print(f"\nwrote {out / 'freqresp.json'} and {doc['plot']}")
+        print(f"\nwrote {out / 'freqresp.json'} and {doc['plot']}" + (f" and the force test's bag {out / 'bag'}"
+                                                                         if args.ros and frc else ""))
     return 0
 
 
@@ -578,6 +592,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--points", type=int, default=24, help="log-spaced test frequencies (default 24)")
     p.add_argument("--force-amplitude", type=float, default=50.0, help="force-loop sine amplitude in N (default 50)")
     p.add_argument("--jobs", type=int, help="worker processes (default: all cores)")
+    p.add_argument("--ros", action="store_true", help="run the force-loop test on the node graph (composed, lockstep; "
+                   "recorded as a bag with --out)")
+    p.add_argument("--domain-id", type=int, help="--ros: ROS_DOMAIN_ID of the run (default: a free one in 40-99)")
     run_options(p)
     p.set_defaults(func=cmd_freqresp)
 

@@ -6,9 +6,11 @@ Position loop (free space, the piston mid-stroke, the specimen out of reach):
   open loop    L(f) = -u_c / u         a sine d added to the valve input u = u_c + d; u_c is the
                                        controller's answer. Gain and phase margins come from L.
 Force loop (in contact): T_F(f) = F_1 / F_r for a sine of ``force_amplitude`` on the scenario's load level,
-the true force, every loop element (outer, estimator, observer, inner) running.
+the true force (the load cell on a rig without ground truth), every loop element running: one run of a
+load programme, a dwell for the approach then one sine segment per frequency (``force_program``), offline
+or on the node graph (recorded as a bag).
 
-Each frequency is an independent run from rest (a process pool runs them side by side); the bench is the
+Each position-loop frequency is an independent run from rest (a process pool runs them side by side); the bench is the
 scenario's, with its sensors and valve, so the plant may differ from the controller's nominal model
 (``--set plant.valve_flow_gain=...`` keeps the controller's). Numbers come from core.freqresp.
 """
@@ -24,7 +26,7 @@ from typing import Any
 
 from .core.freqresp import bandwidth, log_frequencies, loop_margins, measurement_window, phasor
 from .core.inner import build_position_controller
-from .core.loop import ObserverStage, RigLoop
+from .core.loop import ObserverStage
 from .core.params import RigConfig
 from .core.plant import BenchPlant
 
@@ -81,28 +83,64 @@ def _position_point(job: tuple[RigConfig, float, TestSignal]) -> dict[str, Any]:
     return out
 
 
-def _force_point(job: tuple[RigConfig, float, TestSignal]) -> dict[str, Any]:
-    config, f, sig = job
-    settle, measure = measurement_window(f)
-    start = sig.force_settle
-    spectrum = replace(config.spectrum, kind="sine", level=config.spectrum.level, amplitude=sig.force_amplitude,
-                       frequency=f, cycles=0)
-    cfg = replace(config, spectrum=spectrum, run=replace(config.run, duration=start + settle + measure))
-    loop = RigLoop(cfg)
-    n = round(cfg.run.duration / cfg.run.control_period)
-    t_s, ref, force = [], [], []
-    for k in range(n):
-        rec = loop.step()
-        t = k * cfg.run.control_period
-        if t >= start + settle:
-            t_s.append(t)
-            ref.append(rec.outer.force_reference)
-            force.append(rec.truth.force)
-        if loop.stopped or loop.safety.action in ("hold", "unload", "stop"):
-            return {"frequency_hz": f, "closed": None, "stopped": loop.safety.action}
-    if min(force) <= 0.0:  # the SEA left the specimen: the loop is no longer the one under test
-        return {"frequency_hz": f, "closed": None, "stopped": "lost contact"}
-    return {"frequency_hz": f, "closed": phasor(force, t_s, f) / phasor(ref, t_s, f)}
+def force_program(config: RigConfig, frequencies: list[float], sig: TestSignal) -> tuple[dict[str, Any], list[tuple]]:
+    """The force-loop test as one load programme: a dwell at the scenario's level (approach and first contact),
+    then one sine segment per frequency, each a whole number of periods (so the next starts where it ended).
+    Returns the flat overrides (for a scenario, offline or on the graph) and the (f, t_start, t_end) windows
+    to correlate (each segment's last whole periods, after its settling periods)."""
+    level = config.spectrum.level
+    kinds, durations, amplitudes, freqs = ["dwell"], [sig.force_settle], [0.0], [1.0]
+    windows = []
+    t = sig.force_settle
+    for f in frequencies:
+        settle, measure = measurement_window(f)
+        n_settle, n_measure = math.ceil(settle * f), round(measure * f)
+        d = (n_settle + n_measure) / f
+        kinds.append("sine")
+        durations.append(d)
+        amplitudes.append(sig.force_amplitude)
+        freqs.append(float(f))
+        windows.append((f, t + n_settle / f, t + d))
+        t += d
+    n = len(kinds)
+    over = {"spectrum.kind": "block", "spectrum.level": level, "spectrum.segment_kinds": kinds,
+            "spectrum.segment_durations": durations, "spectrum.segment_levels": [level] * n,
+            "spectrum.segment_amplitudes": amplitudes, "spectrum.segment_frequencies": freqs,
+            "spectrum.segment_repeats": [1] * n, "spectrum.program_repeats": 1,
+            "duration": t + 2 * config.run.control_period}
+    return over, windows
+
+
+def force_response(series: dict[str, Any], windows: list[tuple], trips: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """F_1 / F_r at each window of a force-programme run (true force where the bench gives it, else the load
+    cell); from the first window the loop did not hold on (the supervisor acted, the SEA left the specimen),
+    the rest are not measured."""
+    import numpy as np
+
+    from .core.metrics import true_force
+
+    t = np.asarray(series["time"])
+    force, ref = true_force(series), np.asarray(series["force_reference"])
+    acted = min([tr["time"] for tr in trips if tr.get("action") in ("hold", "unload", "stop")], default=math.inf)
+    out: list[dict[str, Any]] = []
+    for f, t0, t1 in windows:
+        sel = (t >= t0 - 1e-9) & (t < t1 - 1e-9)
+        if acted < t1 or not sel.any():
+            out.append({"frequency_hz": f, "closed": None, "stopped": "supervisor" if acted < t1 else "run ended"})
+            break
+        if np.min(force[sel]) <= 0.0:
+            out.append({"frequency_hz": f, "closed": None, "stopped": "lost contact"})
+            break
+        out.append({"frequency_hz": f, "closed": phasor(force[sel], t[sel], f) / phasor(ref[sel], t[sel], f)})
+    return out
+
+
+def offline_force_run(config: RigConfig, overrides: dict[str, Any]) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """The force programme offline: (series, trips)."""
+    from .offline import simulate
+
+    res = simulate(config.with_values(overrides))
+    return res.series, res.extra["trips"]
 
 
 def _pool_map(fn: Callable, jobs: list, workers: int | None, progress: Callable | None) -> list[dict[str, Any]]:
@@ -134,8 +172,9 @@ def _deg(values: list[complex]) -> list[float]:
 
 def run_freqresp(config: RigConfig, loops: tuple[str, ...] = ("position", "force"), low: float = 2.0,
                  high: float = 300.0, count: int = 24, signal: TestSignal | None = None, jobs: int | None = None,
-                 progress: Callable | None = None) -> dict[str, Any]:
-    """The Bode data and the summary (bandwidths, margins) of the chosen loops."""
+                 progress: Callable | None = None, force_runner: Callable | None = None) -> dict[str, Any]:
+    """The Bode data and the summary (bandwidths, margins) of the chosen loops. ``force_runner(config,
+    overrides) -> (series, trips)`` runs the force programme (default offline; the CLI's --ros: the graph)."""
     sig = signal or TestSignal()
     freqs = log_frequencies(low, high, count)
     doc: dict[str, Any] = {"frequencies_hz": freqs, "position_law": config.inner.resolved_law,
@@ -155,12 +194,10 @@ def run_freqresp(config: RigConfig, loops: tuple[str, ...] = ("position", "force
         }
     if "force" in loops:
         f_freqs = [f for f in freqs if f <= 100.0]
-        pts = _pool_map(_force_point, [(config, f, sig) for f in f_freqs], jobs, progress)
-        ok = []
-        for p in pts:  # up to the first frequency the loop did not hold
-            if p["closed"] is None:
-                break
-            ok.append(p)
+        over, windows = force_program(config, f_freqs, sig)
+        series, trips = (force_runner or offline_force_run)(config, over)
+        pts = force_response(series, windows, trips)
+        ok = [p for p in pts if p["closed"] is not None]
         bw = bandwidth([p["frequency_hz"] for p in ok], [abs(p["closed"]) for p in ok]) if ok else math.nan
         doc["force"] = {
             "frequencies_hz": [p["frequency_hz"] for p in ok],
@@ -170,7 +207,8 @@ def run_freqresp(config: RigConfig, loops: tuple[str, ...] = ("position", "force
             "bandwidth_at_least_hz": ok[-1]["frequency_hz"] if ok and math.isnan(bw) else None,
             "peak_db": max(_db(p["closed"]) for p in ok) if ok else None,
             # the supervisor acted (hold, unload, stop) or the SEA left the specimen: out of the loop's range
-            "stopped_at_hz": [p["frequency_hz"] for p in pts if p["closed"] is None],
+            "stopped_at_hz": [p["frequency_hz"] for p in pts if p["closed"] is None]
+                             + [f for f in f_freqs if f > pts[-1]["frequency_hz"]] if pts else [],
             "stopped_by": sorted({p["stopped"] for p in pts if p["closed"] is None}),
         }
     return doc

@@ -95,3 +95,21 @@ def test_realistic_sensors_graph_equals_offline(valve):
     a = run_on_graph(config, path, over, "lockstep", True, None)
     assert np.max(np.abs(a.series["force"] - ref.series["force"])) <= 1e-6
     assert np.max(np.abs(a.series["valve_voltage"] - ref.series["valve_voltage"])) <= 1e-6
+
+
+def test_freqresp_force_loop_on_the_graph_equals_offline(tmp_path, capfd):
+    """The force-loop Bode test as one load programme on the graph (recorded) gives the offline numbers."""
+    import json
+
+    from hydraulic_loading.cli import main
+
+    argv = ["freqresp", "constant_force", "--sensors", "realistic", "--valve", "realistic", "--loop", "force",
+            "--low", "5.0", "--high", "20.0", "--points", "2", "--json"]
+    assert main(argv) == 0
+    offline = json.loads(capfd.readouterr().out)["force"]
+    assert main([*argv, "--ros", "--out", str(tmp_path / "fr")]) == 0
+    graph = json.loads(capfd.readouterr().out)["force"]
+    assert graph["frequencies_hz"] == offline["frequencies_hz"] and len(graph["closed_db"]) == 2
+    assert np.allclose(graph["closed_db"], offline["closed_db"], atol=1e-6)
+    assert np.allclose(graph["closed_deg"], offline["closed_deg"], atol=1e-5)
+    assert any((tmp_path / "fr" / "bag").glob("*.mcap"))
