@@ -1,7 +1,7 @@
-"""ros2 launch hydraulic_loading rig.launch.py scenario:=constant_force [sensors:=realistic] [bag_path:=/tmp/run1]
+"""ros2 launch hydraulic_loading rig.launch.py scenario:=constant_force [sensors:=realistic] [valve:=realistic] [bag_path:=/tmp/run1]
 
 Starts the rig's four nodes (bench_simulator, impedance_controller, rbf_observer, position_controller, all
-in /rig) with a scenario's params file layered under a sensor profile, and the bag recorder. On a real rig,
+in /rig) with a scenario's params file layered under a sensor and a servo-valve profile, and the bag recorder. On a real rig,
 leave out bench_simulator (simulator:=false) and start the hardware driver that publishes the same topics.
 This machine has no `launch` package (PyPI ships none); `hydraulic-loading run` does the same job here.
 """
@@ -21,7 +21,8 @@ def generate_launch_description() -> LaunchDescription:
     share = FindPackageShare(PACKAGE)
     scenario = PathJoinSubstitution([share, "config", "scenarios", [LaunchConfiguration("scenario"), ".yaml"]])
     sensors = PathJoinSubstitution([share, "config", "sensors", [LaunchConfiguration("sensors"), ".yaml"]])
-    params = [scenario, sensors]
+    valve = PathJoinSubstitution([share, "config", "valve", [LaunchConfiguration("valve"), ".yaml"]])
+    params = [scenario, sensors, valve]
     nodes = [Node(package=PACKAGE, executable=name, name=name, output="screen", parameters=params)
              for name in RIG_NODES]
     nodes.append(Node(package=PACKAGE, executable="bench_simulator", name="bench_simulator", output="screen",
@@ -35,6 +36,8 @@ def generate_launch_description() -> LaunchDescription:
                                           "step_spectrum, sine)"),
         DeclareLaunchArgument("sensors", default_value="ideal",
                               description="a sensor profile of config/sensors (ideal, r0.5, realistic, r2)"),
+        DeclareLaunchArgument("valve", default_value="ideal",
+                              description="a servo-valve profile of config/valve (ideal, realistic, 100hz)"),
         DeclareLaunchArgument("simulator", default_value="true",
                               description="start bench_simulator (false on a real rig with its hardware driver)"),
         DeclareLaunchArgument("bag_path", default_value="",

@@ -34,3 +34,4 @@ def test_launch_file_names_installed_executables_and_files():
     assert (ROOT / "config" / "scenarios" / "constant_force.yaml").is_file()
     assert (ROOT / "config" / "sensors" / "ideal.yaml").is_file()
     assert 'config/sensors/*.yaml' in setup
+    assert (ROOT / "config" / "valve" / "ideal.yaml").is_file() and 'config/valve/*.yaml' in setup

@@ -102,7 +102,8 @@ def test_parameter_change_is_recorded_with_its_time(recorded_with_change):
     changes = analyze_bag(bag)["summary"]["parameter_changes"]
     hit = [c for c in changes if c["name"] == "outer.damping_range"]
     assert hit and hit[0]["value"] == 150000.0 and hit[0]["node"].endswith("impedance_controller")
-    assert 0.0 < hit[0]["time_s"] <= 1.0  # a sim-time stamp inside the run
+    # a sim-time stamp inside the run (0 when the change landed before sample 0: the run waits for the graph)
+    assert 0.0 <= hit[0]["time_s"] <= 1.0
 
 
 def test_sigkill_then_recover(tmp_path, domain):
