@@ -21,10 +21,10 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import GROUND_TRUTH_NAMES, RECORDER_NAMES, SERIES_TOPICS, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
-from ..core.faults import FaultParams, PlantFaultSchedule, SensorFaults
+from ..core.faults import FaultParams
 from ..core.params import PlantParams, param
-from ..core.plant import BenchPlant
 from ..core.sensors import SensorParams
+from ..core.stages import BenchStage
 from ..core.valve import ValveParams
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
 from ..ros.node import NodeParams, RigNode
@@ -50,11 +50,10 @@ class BenchSimulator(RigNode):
         super().__init__("bench_simulator", {"plant": ("plant.", PlantParams()), "sensors": ("sensors.", SensorParams()),
                                              "valve": ("valve.", ValveParams()), "fault": ("fault.", FaultParams())},
                          SimulatorParams())
-        self.plant_faults = PlantFaultSchedule(self.part("plant"), self.part("fault"))
-        self.plant = BenchPlant(self.plant_faults.initial(), self.part("sensors"), self.part("valve"))
-        self.faults = SensorFaults(self.part("fault"))
+        self.stage = BenchStage(self.part("plant"), self.part("sensors"), self.part("valve"), self.part("fault"),
+                                self.period)
+        self.plant = self.stage.plant
         self.stale_commands = 0
-        self.k = 0
         self.n_steps = int(round(self.part("run").duration / self.period))
         self.held_voltage = 0.0
         self.misses = 0
@@ -130,7 +129,7 @@ class BenchSimulator(RigNode):
             return
         y = self.plant.peek()  # the check must not advance the sensors' noise: sample 0 is published below
         if self.part("fault").kind != "none":
-            y = copy.deepcopy(self.faults).apply(0.0, y)
+            y = copy.deepcopy(self.stage.faults).apply(0.0, y)
         vals = (y.position, y.force, y.pressure_a, y.pressure_b) if y is not None else (math.nan,)
         if not all(math.isfinite(v) for v in vals):
             self.get_logger().error(f"refusing to start: a feedback signal is invalid at t = 0 ({vals})")
@@ -151,12 +150,7 @@ class BenchSimulator(RigNode):
     def publish_sample(self) -> bool:
         """Publish sample k; False if a dropout fault swallowed the sensor messages."""
         ns = self.stamp_ns(self.k)
-        t = self.k * self.period
-        self.plant_faults.update(self.plant, t)
-        y = self.plant.measure()
-        g = self.plant.truth()
-        if self.part("fault").kind != "none":
-            y = self.faults.apply(t, y)  # injected sensor fault: what the rig's sensors would send
+        y, _, g = self.stage.sample()  # an injected sensor fault is what the rig's sensors would send
         clock = self._clock_msg.clock
         clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
         self.p_clock.publish(self._clock_msg)
@@ -195,11 +189,7 @@ class BenchSimulator(RigNode):
             self.step_boundary(self.period)
             if not math.isfinite(voltage):
                 self.get_logger().error(f"non-finite valve command {voltage!r} at sample {self.k}: valve null")
-                voltage = 0.0
-            self.held_voltage = voltage
-            self.plant.step(self.period, voltage)
-            self.k += 1
-            self.plant.time = self.k * self.period
+            self.held_voltage = self.stage.advance(voltage)  # a non-finite command: valve null
             if self.k >= self.n_steps:
                 self.finish()
                 return
@@ -309,13 +299,13 @@ class BenchSimulator(RigNode):
         arr.header.stamp = stamp(self.stamp_ns(self.k))
         self.p_diag.publish(arr)
 
+    @property
+    def k(self) -> int:
+        """The sample the bench is at (BenchStage's)."""
+        return self.stage.k
+
     def apply_params(self, part: str, obj: Any) -> None:
-        if part == "plant":
-            self.plant.set_params(obj)
-        elif part == "sensors":
-            self.plant.sensors.set_params(obj)
-        elif part == "valve":
-            self.plant.set_valve(obj)
+        self.stage.set_params(part, obj)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -11,10 +11,9 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_srvs.srv import Trigger
 
 from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, IMPEDANCE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
-from ..core.outer import ImpedanceController
 from ..core.params import EstimatorParams, OuterParams, SpectrumParams
-from ..core.safety import SafetyParams, SafetySignals, SafetySupervisor
-from ..core.spectra import build_spectrum
+from ..core.safety import SafetyParams
+from ..core.stages import Feedback, OuterStage
 from ..jsonio import dumps
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, stamp
 from ..ros.node import RigNode
@@ -30,9 +29,9 @@ class ImpedanceControllerNode(RigNode):
             "spectrum": ("spectrum.", SpectrumParams()),
             "safety": ("safety.", SafetyParams()),
         })
-        self.core = ImpedanceController(self.part("outer"), self.part("estimator"), build_spectrum(self.part("spectrum")))
-        self.supervisor = SafetySupervisor(self.part("safety"), cycle_counter=self.core.spectrum.cycles)
-        self.core.set_protection(self.part("safety"))
+        self.stage = OuterStage(self.part("outer"), self.part("estimator"), self.part("spectrum"), self.part("safety"))
+        self.supervisor = self.stage.supervisor
+        self.core = self.stage.law
         self._latest: dict[str, Any] = {"velocity": 0.0, "pa": 0.0, "pb": 0.0, "saturated": False}
         self._n_trips = 0
         self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
@@ -43,7 +42,6 @@ class ImpedanceControllerNode(RigNode):
         self.sub(FluidPressure, "/rig/pressure_b", lambda m: self._set("pb", m.fluid_pressure))
         self.sub(JointState, "/rig/valve_command", lambda m: self._set("saturated", named_values(m, VALVE_NAMES)[2] > 0.5))
         self.next_k = 0
-        self._last_valid = (0.0, 0.0)
         self._pos: dict[int, float] = {}
         self._force: dict[int, float] = {}
         self.p_cmd = NamedValuesPublisher(self.pub(JointState, "/rig/position_command"), COMMAND_NAMES)
@@ -92,29 +90,19 @@ class ImpedanceControllerNode(RigNode):
 
     def step(self, k: int, position: float, force: float) -> None:
         dt = self.period
-        t = k * dt
         self.step_boundary(dt)
-        sup = self.supervisor
-        if not sup.sample_ok(t, position, force, self._latest["pa"], self._latest["pb"], dt):
-            position, force = self._last_valid  # an invalid sample is not given to the loop
-        else:
-            self._last_valid = (position, force)
-        out = self.core.step(dt, t, position, force)
+        lat = self._latest  # the pressures as they arrived; the previous sample's estimate and valve state
+        out, _, run = self.stage.step(dt, k * dt, (position, force, lat["pa"], lat["pb"]),
+                                      Feedback(lat["velocity"], lat["saturated"]))
         ns = self.stamp_ns(k)
-        self.p_cmd.publish((out.position_command, *out.feedforward, 0.0 if sup.action == "stop" else 1.0), ns)
+        self.p_cmd.publish((out.position_command, *out.feedforward, 1.0 if run else 0.0), ns)
         self.p_ref.msg.wrench.force.x = out.force_reference
         self.p_ref.publish_stamped(ns)
         self.p_state.publish((
             out.stiffness, out.contact_position, out.damping, out.force_error, out.force_error_rate,
             out.reference_position, float(out.in_contact),
         ), ns)
-        # the supervisor sees this sample with the newest estimate and valve state (the previous sample's)
-        lat = self._latest
-        action = sup.step(dt, SafetySignals(t, out.force, out.force_reference, position, lat["velocity"], lat["pa"],
-                                            lat["pb"], lat["saturated"], out.stiffness, out.in_contact,
-                                            force_noise=out.force_noise))
-        self.core.set_action(action, t, self.part("safety").unload_rate)
-        if len(sup.trips) != self._n_trips or k == 0:
+        if len(self.supervisor.trips) != self._n_trips or k == 0:
             self.publish_status(ns)
         self.next_k = k + 1
 
@@ -157,16 +145,7 @@ class ImpedanceControllerNode(RigNode):
         return response
 
     def apply_params(self, part: str, obj: Any) -> None:
-        if part == "outer":
-            self.core.set_params(obj)
-        elif part == "estimator":
-            self.core.set_estimator_params(obj)
-        elif part == "spectrum":
-            self.core.spectrum = build_spectrum(obj)
-            self.supervisor.cycle_counter = self.core.spectrum.cycles
-        elif part == "safety":
-            self.supervisor.params = obj
-            self.core.set_protection(obj)
+        self.stage.set_params(part, obj)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -7,9 +7,9 @@ from typing import Any
 from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
-from ..core.inner import ControllerInputError, build_position_controller
 from ..core.observer import StateEstimate
 from ..core.params import InnerParams
+from ..core.stages import InnerStage
 from ..ros.messages import NamedValuesPublisher
 from ..ros.node import RigNode
 from ._main import run_nodes
@@ -20,7 +20,7 @@ INPUTS = ("pos", "pa", "pb", "est", "cmd")
 class PositionControllerNode(RigNode):
     def __init__(self) -> None:
         super().__init__("position_controller", {"inner": ("inner.", InnerParams())})
-        self.core = build_position_controller(self.part("inner"), self.period)
+        self.stage = InnerStage(self.part("inner"), self.period)
         self.invalid_inputs = 0
         self.stale_inputs: list[str] = []
         self.next_k = 0
@@ -61,24 +61,19 @@ class PositionControllerNode(RigNode):
     def step(self, k: int, s: dict[str, Any]) -> None:
         dt = self.period
         self.step_boundary(dt)
-        est = StateEstimate(*s["est"])
-        try:
-            cmd = s["cmd"]
-            if cmd[4] < 0.5:  # stop: valve null, the controller frozen
-                raise ControllerInputError("the outer loop's safety supervisor stopped the run")
-            out = self.core.step(dt, s["pos"], est, cmd[0], s["pa"] - s["pb"], cmd[1:4])
-            values = (out.voltage, out.flow_input, float(out.saturated), out.position_command, out.velocity_command)
-        except ControllerInputError as exc:
-            # defined safe action: valve null (never a NaN on the wire), counted and logged
+        cmd = s["cmd"]
+        before = self.stage.invalid_inputs
+        out = self.stage.step(dt, s["pos"], StateEstimate(*s["est"]), cmd[0], cmd[1:4], cmd[4] >= 0.5, s["pa"] - s["pb"])
+        if self.stage.invalid_inputs != before:  # the stage's defined safe action: valve null, counted and logged
             self.invalid_inputs += 1
-            self.get_logger().error(f"sample {k}: {exc}; valve null", throttle_duration_sec=1.0)
-            values = (0.0, 0.0, 0.0, s["pos"], 0.0)
-        self.p_valve.publish(values, self.stamp_ns(k))
+            self.get_logger().error(f"sample {k}: {self.stage.last_error}; valve null", throttle_duration_sec=1.0)
+        self.p_valve.publish((out.voltage, out.flow_input, float(out.saturated), out.position_command,
+                              out.velocity_command), self.stamp_ns(k))
         self.next_k = k + 1
 
     def apply_params(self, part: str, obj: Any) -> None:
         if part == "inner":
-            self.core.set_params(obj)
+            self.stage.set_params(obj)
 
 
 def main(args: list[str] | None = None) -> int:

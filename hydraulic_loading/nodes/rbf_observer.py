@@ -8,8 +8,8 @@ from typing import Any
 from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
-from ..core.loop import ObserverStage
 from ..core.params import ObserverParams
+from ..core.stages import ObserverStage
 from ..ros.messages import NamedValuesPublisher
 from ..ros.node import RigNode
 from ._main import run_nodes

@@ -1,0 +1,183 @@
+"""The per-step stages of the rig, each one loop element with one ``step``, composed by both runtimes (issue 13).
+
+``RigLoop`` (core.loop) calls them in the documented order in one process; each node of the graph runs one
+of them and only translates messages and parameters:
+
+    BenchStage     faults + plant + sensors + sample clock; a non-finite command means valve null   bench_simulator
+    OuterStage     sample validity + impedance law + estimator + safety supervisor + its action      impedance_controller
+    ObserverStage  the RBF observer with the valve input applied over the last period                rbf_observer
+    InnerStage     command filter + position law; stop or invalid input means valve null             position_controller
+
+The supervisor of the outer stage sees the velocity estimate and the valve saturation of the previous sample
+(what the graph can know when the sample arrives: the observer and the inner loop answer it later).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .faults import FaultParams, PlantFaultSchedule, SensorFaults
+from .inner import ControllerInputError, ValveCommand, build_position_controller
+from .observer import RBFObserver, StateEstimate, load_flow_input
+from .outer import ImpedanceController, OuterOutput
+from .params import EstimatorParams, InnerParams, ObserverParams, OuterParams, PlantParams, SpectrumParams
+from .plant import BenchPlant, GroundTruth, SensorSample
+from .safety import SafetyParams, SafetySignals, SafetySupervisor
+from .sensors import SensorParams
+from .spectra import LoadSpectrum, build_spectrum
+from .valve import ValveParams
+
+
+class BenchStage:
+    """The bench for one control period: ``sample()`` gives sample k (faults applied, ``None`` for a dropout)
+    and the truth at t_k = k T_s; ``advance(u)`` integrates [t_k, t_k+1] with u held (a non-finite u is
+    valve null) and moves to k + 1."""
+
+    def __init__(self, plant: PlantParams, sensors: SensorParams, valve: ValveParams, fault: FaultParams,
+                 period: float) -> None:
+        self.period = period
+        self.plant_faults = PlantFaultSchedule(plant, fault)
+        self.plant = BenchPlant(self.plant_faults.initial(), sensors, valve)
+        self.faults = SensorFaults(fault)
+        self._faulty = fault.kind != "none"
+        self.k = 0
+        self.invalid_commands = 0
+
+    def sample(self) -> tuple[SensorSample | None, SensorSample, GroundTruth]:
+        """(what the sensors send, what they measured before any injected fault, the truth) at sample k."""
+        t = self.k * self.period
+        self.plant_faults.update(self.plant, t)
+        raw = self.plant.measure()
+        truth = self.plant.truth()
+        return (self.faults.apply(t, raw) if self._faulty else raw), raw, truth
+
+    def advance(self, voltage: float) -> float:
+        """Integrate one period with ``voltage`` held; returns the voltage applied."""
+        if not math.isfinite(voltage):
+            self.invalid_commands += 1
+            voltage = 0.0
+        self.plant.step(self.period, voltage)
+        self.k += 1
+        self.plant.time = self.k * self.period  # sample times exactly k T_s
+        return voltage
+
+    def set_params(self, part: str, obj: object) -> None:
+        if part == "plant":
+            self.plant.set_params(obj)  # type: ignore[arg-type]
+        elif part == "sensors":
+            self.plant.sensors.set_params(obj)  # type: ignore[arg-type]
+        elif part == "valve":
+            self.plant.set_valve(obj)  # type: ignore[arg-type]
+
+
+class ObserverStage:
+    """The observer plus the bookkeeping of the last applied valve input (what rbf_observer does).
+
+    The estimate starts at the first position sample, at rest.
+    """
+
+    def __init__(self, params: ObserverParams) -> None:
+        self.observer = RBFObserver(params)
+        self.last_voltage = 0.0
+        self.last_load_pressure = 0.0
+        self._first = True
+
+    def step(self, dt: float, position: float) -> StateEstimate:
+        """Estimate at this sample from x_p and the input applied over the last period."""
+        if self._first:
+            self.observer.x1 = position
+            self._first = False
+        p = self.observer.params
+        flow = load_flow_input(self.last_voltage, self.last_load_pressure, p.supply_pressure)
+        return self.observer.step(dt, position, flow)
+
+    def applied(self, voltage: float, load_pressure: float) -> None:
+        """Remember the valve voltage applied from this sample on, and P_L measured at it."""
+        self.last_voltage = voltage
+        self.last_load_pressure = load_pressure
+
+
+@dataclass(slots=True)
+class Feedback:
+    """What the outer stage's supervisor knows of the other stages: the previous sample's answers."""
+
+    velocity: float = 0.0  # x2_hat, m/s
+    valve_saturated: bool = False
+
+
+class OuterStage:
+    """``step(dt, t, sample, feedback)`` -> OuterOutput: an invalid or missing sample is not given to the law
+    (the last valid one is, and the watchdog counts it); the supervisor's latched action goes to the law."""
+
+    def __init__(self, outer: OuterParams, estimator: EstimatorParams, spectrum: SpectrumParams | LoadSpectrum,
+                 safety: SafetyParams) -> None:
+        spec = spectrum if isinstance(spectrum, LoadSpectrum) else build_spectrum(spectrum)
+        self.law = ImpedanceController(outer, estimator, spec)
+        self.law.set_protection(safety)
+        self.supervisor = SafetySupervisor(safety, cycle_counter=spec.cycles)
+        self.safety = safety
+        self.last_valid: tuple[float, float, float, float] | None = None
+        self.stale = 0
+
+    @property
+    def stopped(self) -> bool:
+        return self.supervisor.action == "stop"
+
+    def step(self, dt: float, t: float, sample: tuple[float, float, float, float] | None,
+             feedback: Feedback) -> tuple[OuterOutput, tuple[float, float, float, float], bool]:
+        """One sample (x_p, F_1, P_A, P_B) or None; returns the law's output, the sample it used, and whether
+        the inner loop may run on it (False once the supervisor stopped, sample validity included; the
+        supervision of this sample acts from the next one, as on the graph)."""
+        sup = self.supervisor
+        if sample is not None and sup.sample_ok(t, *sample, dt):
+            self.last_valid, self.stale = sample, 0
+        else:
+            self.stale += 1
+            sup.stale(t, "sensor sample", self.stale, sup.cycles_at(t))
+        used = self.last_valid if self.last_valid is not None else (sample or (0.0, 0.0, 0.0, 0.0))
+        x, f, pa, pb = used
+        out = self.law.step(dt, t, x, f)
+        run = sup.action != "stop"
+        sig = SafetySignals(t, out.force, out.force_reference, x, feedback.velocity, pa, pb, feedback.valve_saturated,
+                            out.stiffness, out.in_contact, force_noise=out.force_noise)
+        action = sup.step(dt, sig)
+        self.law.set_action(action, t, self.safety.unload_rate)
+        return out, used, run
+
+    def set_params(self, part: str, obj: object) -> None:
+        if part == "outer":
+            self.law.set_params(obj)  # type: ignore[arg-type]
+        elif part == "estimator":
+            self.law.set_estimator_params(obj)  # type: ignore[arg-type]
+        elif part == "spectrum":
+            self.law.spectrum = build_spectrum(obj)  # type: ignore[arg-type]
+            self.supervisor.cycle_counter = self.law.spectrum.cycles
+        elif part == "safety":
+            self.safety = obj  # type: ignore[assignment]
+            self.supervisor.params = obj  # type: ignore[assignment]
+            self.law.set_protection(obj)  # type: ignore[arg-type]
+
+
+class InnerStage:
+    """``step(dt, position, estimate, command, run, load_pressure)`` -> ValveCommand; ``run`` False (the
+    supervisor stopped) or an invalid input gives valve null (counted), never a NaN."""
+
+    def __init__(self, params: InnerParams, period: float) -> None:
+        self.law = build_position_controller(params, period)
+        self.invalid_inputs = 0
+        self.last_error: str | None = None
+
+    def step(self, dt: float, position: float, estimate: StateEstimate, command: float,
+             feedforward: tuple[float, float, float], run: bool, load_pressure: float) -> ValveCommand:
+        if not run:
+            return ValveCommand(0.0, 0.0, False, position, 0.0)  # stop: valve null, the law frozen
+        try:
+            return self.law.step(dt, position, estimate, command, load_pressure, feedforward)
+        except ControllerInputError as exc:
+            self.invalid_inputs += 1
+            self.last_error = str(exc)
+            return ValveCommand(0.0, 0.0, False, position, 0.0)
+
+    def set_params(self, params: InnerParams) -> None:
+        self.law.set_params(params)
