@@ -103,7 +103,7 @@ def run_case(case: FaultCase, duration: float = 4.0) -> Measured:
     true_force = np.maximum(s["stiffness_true"] * (s["position"] - s["contact_position_true"]), 0.0)
     after = s["time"] >= case.onset
     excursion = float(np.max(true_force[after]) - np.max(s["force_reference"])) if np.any(after) else 0.0
-    n = round(config.run.duration / config.run.control_period)
+    n = config.run.steps
     return Measured(
         case.name, first["source"] if first else None, first["action"] if first else None, res.extra["safety_action"],
         (first["time"] - case.onset) if first else None, len(s["time"]) < n, float(s["time"][-1]), excursion, trips,

@@ -31,7 +31,7 @@ def run_on_graph(
     from .ros.collector import Collector
     from .ros.spin import make_executor
 
-    n_steps = int(round(config.run.duration / config.run.control_period))
+    n_steps = config.run.steps
     params = {"use_sim_time": True, **overrides, "pacing": pacing, "extra_subscribers": 1}
     with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
         base = out if out is not None else Path(tmp)

@@ -58,7 +58,7 @@ def simulate(
     """Run ``config`` offline to its duration and compute its metrics."""
     spectrum = spectrum or build_spectrum(config.spectrum)
     loop = RigLoop(config, spectrum)
-    n = round(config.run.duration / config.run.control_period)
+    n = config.run.steps
     rows: list[tuple[float, ...]] = []
     append, step = rows.append, loop.step
     every = max(1, n // 100)

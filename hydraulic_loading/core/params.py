@@ -305,6 +305,11 @@ class RunParams:
     headline_time: float = param(0.0, "time of the headline event", "s", 0.0, 1e6)
     sine_start: float = param(5.0, "sine statistics are taken from this time on", "s", 0.0, 1e6)
 
+    @property
+    def steps(self) -> int:
+        """Control periods in the run, round(duration / control_period)."""
+        return int(round(self.duration / self.control_period))
+
 
 PART_TYPES: dict[str, type] = {
     "plant": PlantParams,

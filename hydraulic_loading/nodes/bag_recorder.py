@@ -125,9 +125,11 @@ class BagRecorder(Node):
             add(name, msgtype, t, raw)
             self.counts[name] += 1
             if is_valve:
-                if not period_ns[0]:
-                    period_ns[0] = int(round(self.period() * 1e9)) or 1
-                self._last_sample = max(self._last_sample, round(t / period_ns[0]))
+                # sample k is stamped k T_s: the smallest positive valve stamp is sample 1's, i.e. T_s itself
+                # (a topic delivers in order, so it comes before sample 2's); no parameter query, no fallback
+                if t > 0 and (not period_ns[0] or t < period_ns[0]):
+                    period_ns[0] = t
+                self._last_sample = max(self._last_sample, round(t / period_ns[0]) if period_ns[0] else 0)
                 self._since_status += 1
                 if self._since_status >= self.params.values["node"].status_every:
                     self._since_status = 0
@@ -144,10 +146,6 @@ class BagRecorder(Node):
         by_topic = {sub.topic_name: sub for sub in self.subs}
         if all(by_topic[name].get_publisher_count() > 0 for name in self._expected if name in by_topic):
             self.p_status.publish((-1.0,), 0)
-
-    def period(self) -> float:
-        sim = self._answers.get("bench_simulator", {})
-        return float(sim.get("control_period", 2e-4))
 
     # -- manifest ---------------------------------------------------------------------------
     def collect_manifest(self) -> None:

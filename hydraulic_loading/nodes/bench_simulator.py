@@ -54,7 +54,7 @@ class BenchSimulator(RigNode):
                                 self.period)
         self.plant = self.stage.plant
         self.stale_commands = 0
-        self.n_steps = int(round(self.part("run").duration / self.period))
+        self.n_steps = self.part("run").steps
         self.held_voltage = 0.0
         self.misses = 0
         self.resends = 0
