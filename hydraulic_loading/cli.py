@@ -15,14 +15,14 @@ from .core.estimator import EstimatorInputError
 from .core.inner import ControllerInputError
 from .core.observer import ObserverInputError
 from .core.outer import OuterInputError
-from .core.params import ParameterError
+from .core.params import OuterParams, ParameterError, choices_of
 from .core.plant import PlantInputError
 from .graph_run import run_on_graph
 from .jsonio import dumps
 from .launch import GraphError
 from .scenarios import ScenarioError, load_scenario
 
-DAMPING_CHOICES = ("fixed", "variable", "scheduled")
+DAMPING_CHOICES = choices_of(OuterParams, "damping_mode")  # the parameter metadata is the one source
 CORE_INPUT_ERRORS = (EstimatorInputError, ControllerInputError, ObserverInputError, OuterInputError, PlantInputError)
 
 

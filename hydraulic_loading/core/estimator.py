@@ -169,9 +169,8 @@ class RLSEstimator:
         return EnvironmentEstimate(self.stiffness, self.contact_position, in_contact, err)
 
 
-def make_estimator(params: EstimatorParams, damping_mode: str) -> EnvironmentEstimator | RLSEstimator:
-    """The estimator ``params.method`` selects; 'auto': eq. (34) for the paper's laws, RLS otherwise."""
-    method = params.method
-    if method == "auto":
-        method = "gradient" if damping_mode in ("fixed", "variable") else "rls"
+def make_estimator(params: EstimatorParams, auto: str) -> EnvironmentEstimator | RLSEstimator:
+    """The estimator ``params.method`` names; 'auto' means ``auto`` (the damping law's own: eq. (34) for the
+    paper's laws, RLS for scheduled, core.damping)."""
+    method = auto if params.method == "auto" else params.method
     return RLSEstimator(params) if method == "rls" else EnvironmentEstimator(params)

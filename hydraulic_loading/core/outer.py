@@ -31,6 +31,7 @@ from dataclasses import dataclass, replace
 
 from .approach import ApproachGuard, ApproachLimits
 from .contact import ContactDetector
+from .damping import VariableDamping, damping_law, rate_noise  # noqa: F401  (rate_noise: re-exported)
 from .estimator import make_estimator
 from .params import EstimatorParams, OuterParams
 from .safety import SafetyParams
@@ -60,18 +61,9 @@ class OuterOutput:
     force_noise: float = 0.0  # sigma_F measured by the tare, N
 
 
-def rate_noise(sigma: float, dt: float, tau: float) -> float:
-    """Standard deviation of the filtered derivative of white force noise sigma: y_k = y_k-1 +
-    a ((n_k - n_k-1) / dt - y_k-1), a = dt / (tau + dt), has variance sigma^2 a^2 / dt^2 * 2 / (2 - a)."""
-    a = dt / (tau + dt)
-    return sigma * a / dt * math.sqrt(2.0 / (2.0 - a))
-
-
 def variable_damping(p: OuterParams, force_error: float, force_error_rate: float, rate_threshold: float = 0.0) -> float:
-    """B_d(t) of eqs. (38)-(39); the switch needs |F_E'| above D_max and above ``rate_threshold``."""
-    if abs(force_error_rate) > max(p.damping_rate_threshold, rate_threshold):
-        return p.damping_initial + p.damping_range * math.exp(-force_error * force_error / p.damping_sigma)
-    return p.damping_initial
+    """B_d(t) of eqs. (38)-(39) (core.damping.VariableDamping)."""
+    return VariableDamping().damping(p, force_error, force_error_rate, rate_threshold)
 
 
 class ImpedanceController:
@@ -79,7 +71,8 @@ class ImpedanceController:
 
     def __init__(self, params: OuterParams, estimator: EstimatorParams, spectrum: LoadSpectrum) -> None:
         self.params = params
-        self.estimator = make_estimator(estimator, params.damping_mode)
+        self.law = damping_law(params.damping_mode)  # chosen once here (and on a change of damping_mode)
+        self.estimator = make_estimator(estimator, self.law.estimator)
         self.tare = LoadCellTare(params.tare_time, params.force_noise_floor)
         self.contact = ContactDetector(estimator.contact_force_threshold, estimator.contact_sigmas,
                                        estimator.contact_persistence)
@@ -124,15 +117,16 @@ class ImpedanceController:
         """New impedance / damping parameters, applied from the next step (state kept: no bump).
         A switch between the paper's laws and ``scheduled`` also switches an 'auto' estimator,
         which starts from the current estimates."""
-        old = self.params
+        old = self.law
         self.params = params
+        self.law = damping_law(params.damping_mode)
         est_params = self.estimator.params
-        if est_params.method == "auto" and (old.damping_mode == "scheduled") != (params.damping_mode == "scheduled"):
+        if est_params.method == "auto" and old.estimator != self.law.estimator:
             start = replace(est_params, initial_stiffness=self.estimator.stiffness,
                             initial_contact_position=self.estimator.contact_position)
-            self.estimator = make_estimator(start, params.damping_mode)
+            self.estimator = make_estimator(start, self.law.estimator)
             self.estimator.params = est_params
-        if params.damping_mode == "scheduled" and old.damping_mode != "scheduled":
+        if self.law.scheduled and not old.scheduled:
             self._command = None
 
     def set_estimator_params(self, params: EstimatorParams) -> None:
@@ -144,9 +138,7 @@ class ImpedanceController:
 
     def damping(self, force_error: float, force_error_rate: float) -> float:
         """B_d by the selected law."""
-        if self.params.damping_mode == "variable":
-            return variable_damping(self.params, force_error, force_error_rate, self._rate_threshold)
-        return self.params.impedance_damping
+        return self.law.damping(self.params, force_error, force_error_rate, self._rate_threshold)
 
     def set_action(self, action: str, t: float, unload_rate: float) -> None:
         """Apply a safety action from the next step: hold / stop freeze the command where it is;
@@ -186,7 +178,7 @@ class ImpedanceController:
             t0, f0 = self._unload_from
             f = max(0.0, f0 - self.unload_rate * (t - t0))
             return f, (-self.unload_rate if f > 0.0 else 0.0), 0.0, 0.0
-        if self.params.damping_mode == "scheduled" and self.params.reference_feedforward:
+        if self.law.reference_feedforward and self.params.reference_feedforward:
             return self.spectrum.derivatives(t)
         return self.spectrum.value(t), 0.0, 0.0, 0.0
 
@@ -224,7 +216,7 @@ class ImpedanceController:
 
     def _step_law(self, dt: float, t: float, position: float, force: float) -> OuterOutput:
         p = self.params
-        if p.damping_mode == "scheduled":
+        if self.law.scheduled:
             return self._step_scheduled(dt, t, position, force)
         f_r = self.reference(t)[0]
         est = self.estimator.step(dt, position, force, self._in_contact, self.tare.sigma)
@@ -235,14 +227,8 @@ class ImpedanceController:
             self._prev_error = f_e
         raw_rate = (f_e - self._prev_error) / dt
         self._prev_error = f_e
-        tau = p.error_rate_time_constant
-        noise_aware = p.damping_mode == "variable" and p.damping_rate_sigmas > 0.0 and p.damping_rate_threshold > 0.0
-        if noise_aware:
-            # documented fix of (39): filter F_E' slowly enough that its noise stays damping_rate_sigmas below
-            # D_max (sigma_F' ~ sigma_F / tau), and never switch on less than that many sigmas of it
-            tau = max(tau, p.damping_rate_sigmas * self.tare.sigma / p.damping_rate_threshold)
+        tau, self._rate_threshold = self.law.rate_filter(p, self.tare.sigma, dt)
         self.error_rate += (raw_rate - self.error_rate) * (dt / (tau + dt))
-        self._rate_threshold = p.damping_rate_sigmas * rate_noise(self.tare.sigma, dt, tau) if noise_aware else 0.0
         b_d = self.damping(f_e, self.error_rate)
         if not started:  # the sample that (re)initialised e is given out as it is
             m = p.impedance_mass
@@ -250,7 +236,7 @@ class ImpedanceController:
             self.e += dt * self.e_dot
         command = x_r + self.e
         guard = self.guard
-        if guard is not None and p.damping_mode != "scheduled":
+        if guard is not None and self.law.approach_guard:
             prev = guard.previous
             limited = guard.limit(dt, command, est.contact_position, est.in_contact, force, f_r)
             if limited != command and prev is not None:

@@ -11,6 +11,7 @@ import math
 from dataclasses import MISSING, dataclass, field, fields, replace
 from typing import Any
 
+from .damping import DAMPING_LAWS
 from .faults import FaultParams
 from .safety import SafetyParams
 from .schema import ParameterError, param
@@ -220,7 +221,7 @@ class OuterParams:
 
     damping_mode: str = param(
         "scheduled", "damping law: fixed B_d or variable (eqs. 38-39) as the paper; scheduled (ours, see docs/results.md)", "",
-        choices=("fixed", "variable", "scheduled"),
+        choices=tuple(DAMPING_LAWS),
     )
     initial_state: str = param(
         "measured", "impedance state at the first sample (and after a reset): measured: e(0) = x_p(0) - x_r(0), "
@@ -481,3 +482,8 @@ def describe(obj_type: type) -> list[dict[str, Any]]:
         rows.append({"name": f.name, "default": default, **f.metadata})
     return rows
 
+
+
+def choices_of(obj_type: type, name: str) -> tuple[str, ...]:
+    """The allowed values of a string parameter (its metadata: one source for YAML, ROS, the CLI and docs)."""
+    return tuple(next(f for f in fields(obj_type) if f.name == name).metadata["choices"])

@@ -106,13 +106,17 @@ def check_damping(outer: OuterParams, stiffness: float) -> None:
     """Reject impedance damping below a floor for the stiffness estimate: the fixed law's
     m_d e'' + B_d e' + (K_d + K_m) e = ... needs zeta = B_d / (2 sqrt(m_d (K_d + K_m))) >= 0.1,
     and the variable law's B_i is its damping whenever it does not switch."""
+    from .damping import damping_law
+
+    law = damping_law(outer.damping_mode)
+    if law.floor_parameter is None:
+        return
     k = outer.impedance_stiffness + stiffness
     floor = 2.0 * MIN_DAMPING_RATIO * math.sqrt(outer.impedance_mass * k)
-    for name, value, used in (("impedance_damping", outer.impedance_damping, outer.damping_mode == "fixed"),
-                              ("damping_initial", outer.damping_initial, outer.damping_mode == "variable")):
-        if used and value < floor:
-            raise ParameterError(
-                f"outer.{name}",
-                f"{value:g} N s/m gives a damping ratio below {MIN_DAMPING_RATIO} with m_d = {outer.impedance_mass:g} kg "
-                f"and K_d + K_m_hat = {k:.0f} N/m; raise it to at least {floor:.0f} N s/m or lower outer.impedance_mass",
-            )
+    value = law.floor_value(outer)
+    if value < floor:
+        raise ParameterError(
+            f"outer.{law.floor_parameter}",
+            f"{value:g} N s/m gives a damping ratio below {MIN_DAMPING_RATIO} with m_d = {outer.impedance_mass:g} kg "
+            f"and K_d + K_m_hat = {k:.0f} N/m; raise it to at least {floor:.0f} N s/m or lower outer.impedance_mass",
+        )

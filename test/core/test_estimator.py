@@ -96,11 +96,16 @@ def test_rls_resets_and_relearns_after_a_stiffness_jump():
 
 
 def test_auto_method_keeps_the_paper_law_with_the_paper_laws():
+    from hydraulic_loading.core.damping import damping_law
     from hydraulic_loading.core.estimator import EnvironmentEstimator, RLSEstimator, make_estimator
 
-    assert isinstance(make_estimator(EstimatorParams(), "fixed"), EnvironmentEstimator)
-    assert isinstance(make_estimator(EstimatorParams(), "variable"), EnvironmentEstimator)
-    assert isinstance(make_estimator(EstimatorParams(), "scheduled"), RLSEstimator)
+    def auto(law):
+        return make_estimator(EstimatorParams(), damping_law(law).estimator)
+
+    assert isinstance(auto("fixed"), EnvironmentEstimator)
+    assert isinstance(auto("variable"), EnvironmentEstimator)
+    assert isinstance(auto("scheduled"), RLSEstimator)
+    assert isinstance(make_estimator(EstimatorParams(method="rls"), "gradient"), RLSEstimator)  # explicit wins
 
 
 def test_rls_has_no_false_change_under_a_noisy_static_load():
