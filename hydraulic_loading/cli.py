@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -188,39 +186,8 @@ def _diverged(summary: dict[str, Any]) -> int:
     return 0
 
 
-def _paper_job(job: tuple[str, str, dict[str, Any]]) -> tuple[str, str, Any]:
-    from .offline import simulate
-
-    case, law, overrides = job
-    config, _ = load_scenario(case, {**paper_law_overrides(law), **overrides})
-    return case, law, simulate(config)
-
-
-def paper_law_overrides(law: str) -> dict[str, Any]:
-    """The paper's laws run as published: no limit detector or protection acts on them (trips only indicate)."""
-    from .paper import run_overrides
-
-    return run_overrides(law)
-
-
-def run_paper_cases(
-    laws: list[str], overrides: dict[str, Any], progress: Callable[[float, float, str], None] | None = None
-) -> dict[str, dict[str, Any]]:
-    """All four cases under each law, in parallel over the cores; case -> law -> RunResult."""
-    from .paper import CASES
-
-    jobs = [(case, law, overrides) for case in CASES for law in laws]
-    results: dict[str, dict[str, Any]] = {}
-    workers = min(len(jobs), os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        for i, (case, law, res) in enumerate(pool.map(_paper_job, jobs), start=1):
-            results.setdefault(case, {})[law] = res
-            if progress:
-                progress(i, len(jobs), "runs")
-    return results
-
-
 def cmd_paper(args: argparse.Namespace) -> int:
+    from . import paper
     from .core.params import PlantParams
     from .paper import PAPER_RUNS, claim_verdicts, compare_case
     from .progress import Progress
@@ -232,9 +199,9 @@ def cmd_paper(args: argparse.Namespace) -> int:
     if getattr(args, "ros", False):
         if out is None:
             raise CliError("paper --ros needs --out DIR (each run is recorded as a bag there)")
-        results = run_paper_cases_on_graph(laws, _overrides(args), out, bar.update)
+        results = paper.run_paper_cases_on_graph(laws, _overrides(args), out, bar.update)
     else:
-        results = run_paper_cases(laws, _overrides(args), bar.update)
+        results = paper.run_paper_cases(laws, _overrides(args), bar.update)
     bar.close()
     comparison = {
         case: compare_case(case, {law: r.metrics for law, r in by_law.items()}, PlantParams())
@@ -253,24 +220,6 @@ def cmd_paper(args: argparse.Namespace) -> int:
         if report is not None:
             print(f"report: {report}")
     return 0
-
-
-def run_paper_cases_on_graph(laws: list[str], overrides: dict[str, Any], out: Path,
-                             progress: Callable[[float, float, str], None] | None = None) -> dict[str, dict[str, Any]]:
-    """All four cases under each law on the node graph, each recorded as a bag under ``out``."""
-    from .paper import CASES
-
-    results: dict[str, dict[str, Any]] = {}
-    total = len(CASES) * len(laws)
-    for i, (case, law) in enumerate(((c, lw) for c in CASES for lw in laws), start=1):
-        over = {**paper_law_overrides(law), **overrides}
-        config, path = load_scenario(case, over)
-        run_dir = out / f"{case}_{law}"
-        run_dir.mkdir(parents=True)
-        results.setdefault(case, {})[law] = run_on_graph(config, path, over, "lockstep", False, run_dir, record=True)
-        if progress:
-            progress(i, total, "runs")
-    return results
 
 
 def cmd_run(args: argparse.Namespace) -> int:

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 from typing import Any
 
 from .core.params import PlantParams
@@ -182,3 +186,47 @@ def claim_verdicts(comparison: dict[str, list[dict[str, Any]]]) -> list[dict[str
             out.append({"case": case, "metric": r["metric"], "claim": r["text_claim"], "ours_fixed": fixed,
                         "ours_variable": variable, "verdict": verdict})
     return out
+
+
+# -- running the comparison (offline on a process pool, or on the node graph) -----------------------
+def _paper_job(job: tuple[str, str, dict[str, Any]]) -> tuple[str, str, Any]:
+    from .offline import simulate
+    from .scenarios import load_scenario
+
+    case, law, overrides = job
+    config, _ = load_scenario(case, {**run_overrides(law), **overrides})
+    return case, law, simulate(config)
+
+
+def run_paper_cases(
+    laws: list[str], overrides: dict[str, Any], progress: Callable[[float, float, str], None] | None = None
+) -> dict[str, dict[str, Any]]:
+    """All four cases under each law, in parallel over the cores; case -> law -> RunResult."""
+    jobs = [(case, law, overrides) for case in CASES for law in laws]
+    results: dict[str, dict[str, Any]] = {}
+    workers = min(len(jobs), os.cpu_count() or 1)
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for i, (case, law, res) in enumerate(pool.map(_paper_job, jobs), start=1):
+            results.setdefault(case, {})[law] = res
+            if progress:
+                progress(i, len(jobs), "runs")
+    return results
+
+
+def run_paper_cases_on_graph(laws: list[str], overrides: dict[str, Any], out: Path,
+                             progress: Callable[[float, float, str], None] | None = None) -> dict[str, dict[str, Any]]:
+    """All four cases under each law on the node graph, each recorded as a bag under ``out``."""
+    from .graph_run import run_on_graph
+    from .scenarios import load_scenario
+
+    results: dict[str, dict[str, Any]] = {}
+    total = len(CASES) * len(laws)
+    for i, (case, law) in enumerate(((c, lw) for c in CASES for lw in laws), start=1):
+        over = {**run_overrides(law), **overrides}
+        config, path = load_scenario(case, over)
+        run_dir = out / f"{case}_{law}"
+        run_dir.mkdir(parents=True)
+        results.setdefault(case, {})[law] = run_on_graph(config, path, over, "lockstep", False, run_dir, record=True)
+        if progress:
+            progress(i, total, "runs")
+    return results
