@@ -72,17 +72,6 @@ def ros_env(domain: int) -> dict[str, str]:
     return env
 
 
-def ros_value(value: Any) -> str:
-    """A Python value as a ``-p name:=value`` literal with the right ROS type."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value) if "e" in repr(value) or "." in repr(value) or "inf" in repr(value) else f"{value}.0"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(ros_value(v) for v in value) + "]"
-    return str(value)
-
-
 @dataclass
 class Child:
     name: str
@@ -117,21 +106,34 @@ class GraphRun:
         return [c for c in self.children if c.proc.poll() is not None]
 
 
-def node_command(module: str, scenario: Path, params: dict[str, Any]) -> list[str]:
+def node_command(module: str, scenario: Path, overrides: Path | None) -> list[str]:
+    """A node's command line: the scenario's params file, then the run's overrides file on top."""
     cmd = [sys.executable, "-m", f"hydraulic_loading.nodes.{module}", "--ros-args", "--params-file", str(scenario)]
-    for name, value in params.items():
-        cmd += ["-p", f"{name}:={ros_value(value)}"]
-    return cmd
+    return cmd + (["--params-file", str(overrides)] if overrides is not None else [])
+
+
+def write_overrides(params: dict[str, Any], directory: Path) -> Path | None:
+    """The run's overrides as a params file for every node (``/**``), typed as rcl reads them back: the run
+    tool hands the nodes its validated values without a per-value ``-p`` string round trip."""
+    if not params:
+        return None
+    from .paramsfile import params_yaml
+
+    path = directory / "overrides.yaml"
+    path.write_text(params_yaml("/**", params))
+    return path
 
 
 def start_graph(
     scenario: Path, params: dict[str, Any], env: dict[str, str], log_dir: Path, composed: bool,
     extra: list[tuple[str, list[str]]] | None = None,
 ) -> GraphRun:
-    """Start the nodes (and ``extra`` (name, argv) children) with ``params`` as -p overrides."""
+    """Start the nodes (and ``extra`` (name, argv) children) with ``params`` on the scenario (a params file
+    written next to the logs)."""
     run = GraphRun()
     modules = ["composed"] if composed else list(NODES)
-    specs = [(m, node_command(m, scenario, params)) for m in modules] + list(extra or [])
+    overrides = write_overrides(params, log_dir)
+    specs = [(m, node_command(m, scenario, overrides)) for m in modules] + list(extra or [])
     for name, cmd in specs:
         log = log_dir / f"{name}.log"
         fh = log.open("w")
