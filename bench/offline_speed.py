@@ -17,7 +17,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.core.loop import RigLoop
-from hydraulic_loading.offline import simulate
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
 

@@ -20,9 +20,9 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.offline import simulate
 from hydraulic_loading.paper import CASES
 from hydraulic_loading.progress import Progress
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, sensor_profile
 
 PROFILES = ("ideal", "r0.5", "realistic", "r2")

@@ -21,8 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from hydraulic_loading.analysis.analyze import analyze_bag
 from hydraulic_loading.bags.offline_bag import write_run
 from hydraulic_loading.bags.reader import open_bag
-from hydraulic_loading.graph_run import run_on_graph
-from hydraulic_loading.offline import simulate
+from hydraulic_loading.runs.graph import run_on_graph
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
 

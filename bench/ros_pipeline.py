@@ -18,8 +18,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.graph_run import run_on_graph
-from hydraulic_loading.offline import simulate
+from hydraulic_loading.runs.graph import run_on_graph
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
 

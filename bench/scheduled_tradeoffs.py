@@ -17,7 +17,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from hydraulic_loading.offline import simulate  # noqa: E402
+from hydraulic_loading.runs.offline import simulate  # noqa: E402
 from hydraulic_loading.scenarios import load_scenario  # noqa: E402
 
 

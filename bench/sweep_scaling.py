@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.sweep import points, sweep
+from hydraulic_loading.runs.sweep import points, sweep
 
 RUNS = [{**p, "duration": 2.0} for p in points([("outer.scheduled_bandwidth", [50.0, 100.0, 150.0, 200.0])], 2)]
 

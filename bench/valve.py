@@ -23,10 +23,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.freqresp import run_freqresp
-from hydraulic_loading.offline import simulate
 from hydraulic_loading.paper import CASES
 from hydraulic_loading.progress import Progress
+from hydraulic_loading.runs.freqresp import run_freqresp
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
 
 K_T, BETA, C_T = 2.3938e-8, 6.9e8, 1.55e-12

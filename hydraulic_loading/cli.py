@@ -15,9 +15,9 @@ from .core.observer import ObserverInputError
 from .core.outer import OuterInputError
 from .core.params import OuterParams, ParameterError, choices_of
 from .core.plant import PlantInputError
-from .graph_run import run_on_graph
 from .jsonio import dumps
-from .launch import GraphError
+from .runs.graph import run_on_graph
+from .runs.launch import GraphError
 from .scenarios import ScenarioError, load_scenario
 
 DAMPING_CHOICES = choices_of(OuterParams, "damping_mode")  # the parameter metadata is the one source
@@ -88,8 +88,8 @@ def _prepare_out(path: str | None) -> Path | None:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from .offline import simulate
     from .progress import Progress
+    from .runs.offline import simulate
     from .tables import run_table
 
     config, _, _ = _load(args.scenario, args)
@@ -113,8 +113,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 def cmd_freqresp(args: argparse.Namespace) -> int:
     """Stepped-sine Bode test of the position loop (closed and open, margins) and of the force loop."""
-    from .freqresp import TestSignal, plot_bode, run_freqresp
     from .progress import Progress
+    from .runs.freqresp import TestSignal, plot_bode, run_freqresp
     from .tables import fmt, grid
 
     config, path, overrides = _load(args.scenario, args)
@@ -394,7 +394,7 @@ def cmd_bag_recover(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     """N offline runs over a grid and seeds on a process pool: one table, one JSON, one plot."""
     from .progress import Progress
-    from .sweep import METRICS, SweepError, parse_axis, plot, points, sweep
+    from .runs.sweep import METRICS, SweepError, parse_axis, plot, points, sweep
     from .tables import fmt, grid
 
     try:

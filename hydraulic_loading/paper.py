@@ -190,7 +190,7 @@ def claim_verdicts(comparison: dict[str, list[dict[str, Any]]]) -> list[dict[str
 
 # -- running the comparison (offline on a process pool, or on the node graph) -----------------------
 def _paper_job(job: tuple[str, str, dict[str, Any]]) -> tuple[str, str, Any]:
-    from .offline import simulate
+    from .runs.offline import simulate
     from .scenarios import load_scenario
 
     case, law, overrides = job
@@ -216,7 +216,7 @@ def run_paper_cases(
 def run_paper_cases_on_graph(laws: list[str], overrides: dict[str, Any], out: Path,
                              progress: Callable[[float, float, str], None] | None = None) -> dict[str, dict[str, Any]]:
     """All four cases under each law on the node graph, each recorded as a bag under ``out``."""
-    from .graph_run import run_on_graph
+    from .runs.graph import run_on_graph
     from .scenarios import load_scenario
 
     results: dict[str, dict[str, Any]] = {}

@@ -15,7 +15,7 @@ sys.path.insert(0, str(ROOT))
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(ROOT / "config" / "fastdds_localhost.xml"))
 
-from hydraulic_loading.launch import reserved_domain  # noqa: E402
+from hydraulic_loading.runs.launch import reserved_domain  # noqa: E402
 
 # this session's own domain (a lock file per ID, shared with `hydraulic-loading run`)
 _session_domain = reserved_domain()

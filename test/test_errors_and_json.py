@@ -53,7 +53,7 @@ def test_domain_id_out_of_range_is_one_line(domain):
 
 
 def test_busy_pinned_domain_says_busy():
-    from hydraulic_loading.launch import reserved_domain
+    from hydraulic_loading.runs.launch import reserved_domain
 
     with reserved_domain(97):
         p = subprocess.run([sys.executable, "-m", "hydraulic_loading", "run", "constant_force", "--duration", "0.01",
@@ -64,7 +64,7 @@ def test_busy_pinned_domain_says_busy():
 @pytest.fixture(scope="module")
 def offline_bag(tmp_path_factory):
     from hydraulic_loading.bags.offline_bag import write_run
-    from hydraulic_loading.offline import simulate
+    from hydraulic_loading.runs.offline import simulate
     from hydraulic_loading.scenarios import load_scenario
 
     config, _ = load_scenario("constant_force", {"duration": 0.4})

@@ -1,9 +1,9 @@
-"""The fault matrix (hydraulic_loading/fault_cases.py): every injected fault and every limit, offline.
+"""The fault matrix (hydraulic_loading/runs/fault_matrix.py): every injected fault and every limit, offline.
 
 For each row: the expected detector trips, its action comes within the stated bound of the onset,
 the final action and whether the run ended are as specified, and the true contact force never
 exceeds the programme's highest level by more than the stated margin. docs/safety.md's fault matrix is
-printed from the same definitions (`python -m hydraulic_loading.fault_cases`).
+printed from the same definitions (`python -m hydraulic_loading.runs.fault_matrix`).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import math
 import pytest
 
 from hydraulic_loading.core.safety import SafetyParams, SafetySignals, SafetySupervisor
-from hydraulic_loading.fault_cases import CASES, run_case
+from hydraulic_loading.runs.fault_matrix import CASES, run_case
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
@@ -70,7 +70,7 @@ def test_trip_reports_the_cycle_count():
 def test_trips_are_in_the_bag_and_the_report(tmp_path):
     from hydraulic_loading.analysis.analyze import analyze_bag, write_report
     from hydraulic_loading.bags.offline_bag import write_run
-    from hydraulic_loading.offline import simulate
+    from hydraulic_loading.runs.offline import simulate
     from hydraulic_loading.scenarios import load_scenario
 
     config, _ = load_scenario("constant_force", {"duration": 1.2, "fault.kind": "nan_value", "fault.start": 1.0})

@@ -5,8 +5,8 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-from hydraulic_loading.offline import simulate
 from hydraulic_loading.paper import CASES, max_valve_speed
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
 DT = 2e-4

@@ -5,7 +5,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
-from hydraulic_loading.offline import simulate
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, sensor_profile
 
 

@@ -12,7 +12,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from hydraulic_loading.bags.layout import TYPESTORE
 from hydraulic_loading.bags.offline_bag import write_run
 from hydraulic_loading.cli import main
-from hydraulic_loading.offline import simulate
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
 

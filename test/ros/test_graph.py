@@ -10,8 +10,8 @@ import time
 import numpy as np
 import pytest
 
-from hydraulic_loading.graph_run import run_on_graph
-from hydraulic_loading.offline import simulate
+from hydraulic_loading.runs.graph import run_on_graph
+from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
 from .helpers import env_for

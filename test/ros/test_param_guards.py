@@ -26,7 +26,7 @@ def _param(domain: int, *argv: str) -> subprocess.CompletedProcess:
 
 def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
     """On a running graph (a long lockstep run, stopped once the commands are done)."""
-    from hydraulic_loading.launch import ros_env, start_graph
+    from hydraulic_loading.runs.launch import ros_env, start_graph
 
     _, path = load_scenario("constant_force", {"duration": 100.0})
     graph = start_graph(path, {"duration": 100.0, "use_sim_time": True}, ros_env(domain), tmp_path, True)
@@ -69,7 +69,7 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
 
 def test_sigint_mid_run_leaves_no_fatal_or_traceback(tmp_path, domain):
     """SIGINT to every node of a running graph (separate processes), three times: clean logs, exit 0."""
-    from hydraulic_loading.launch import ros_env, start_graph
+    from hydraulic_loading.runs.launch import ros_env, start_graph
 
     _, path = load_scenario("constant_force", {"duration": 100.0})
     for rep in range(3):

@@ -14,7 +14,7 @@ import pytest
 
 from hydraulic_loading.bags.reader import bag_series, open_bag
 from hydraulic_loading.contract import SERIES_TOPICS
-from hydraulic_loading.graph_run import run_on_graph
+from hydraulic_loading.runs.graph import run_on_graph
 from hydraulic_loading.scenarios import load_scenario
 
 from .helpers import env_for
@@ -111,7 +111,7 @@ def test_sigkill_then_recover(tmp_path, domain):
     import rclpy
     from rosgraph_msgs.msg import Clock
 
-    from hydraulic_loading.launch import ros_env, start_graph
+    from hydraulic_loading.runs.launch import ros_env, start_graph
 
     config, path = load_scenario("constant_force", {"duration": 20.0})
     bag = tmp_path / "bag"
@@ -158,7 +158,7 @@ def test_sigkill_then_recover(tmp_path, domain):
 def test_offline_and_graph_bags_give_the_same_metrics(recorded, tmp_path):
     from hydraulic_loading.analysis.analyze import analyze_bag
     from hydraulic_loading.bags.offline_bag import write_run
-    from hydraulic_loading.offline import simulate
+    from hydraulic_loading.runs.offline import simulate
 
     _, graph_bag, _ = recorded
     config, _ = load_scenario("constant_force", OVER)
@@ -256,7 +256,7 @@ def test_bag_params_reproduces_the_run(recorded, tmp_path):
     """`bag params` of a lockstep graph bag without live changes -> `simulate FILE` gives its force series."""
     import numpy as np
 
-    from hydraulic_loading.offline import simulate
+    from hydraulic_loading.runs.offline import simulate
 
     _, bag, _ = recorded
     params = tmp_path / "run.yaml"

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from hydraulic_loading.graph_run import run_on_graph
-from hydraulic_loading.launch import GraphError, ros_env, start_graph, supervise
+from hydraulic_loading.runs.graph import run_on_graph
+from hydraulic_loading.runs.launch import GraphError, ros_env, start_graph, supervise
 from hydraulic_loading.scenarios import load_scenario
 
 from .helpers import env_for

@@ -10,11 +10,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .contract import trip_of
-from .core.run_metrics import run_metrics
+from ..contract import trip_of
+from ..core.run_metrics import run_metrics
+from ..series import to_series
 from .launch import GraphError, reserved_domain, ros_env, start_graph, supervise
 from .offline import RunResult
-from .series import to_series
 
 RECORDER_WINDOW = 2000
 
@@ -28,8 +28,8 @@ def run_on_graph(
     metrics come from that bag, else a live collector in this process gathers the samples."""
     import rclpy
 
-    from .ros.collector import Collector
-    from .ros.spin import make_executor
+    from ..ros.collector import Collector
+    from ..ros.spin import make_executor
 
     n_steps = config.run.steps
     params = {"use_sim_time": True, **overrides, "pacing": pacing, "extra_subscribers": 1}
@@ -83,7 +83,7 @@ def run_on_graph(
                 collector.destroy_node()
             rclpy.try_shutdown()
         if record:
-            from .bags.reader import bag_series, open_bag
+            from ..bags.reader import bag_series, open_bag
 
             if graph.exit_codes.get("bag_recorder") not in (0, None):
                 raise GraphError(f"bag_recorder exited with {graph.exit_codes['bag_recorder']}; see {log_dir}")

@@ -24,7 +24,7 @@ from typing import Any
 NODES = ("impedance_controller", "rbf_observer", "position_controller", "bench_simulator")
 DOMAIN_RANGE = range(40, 100)
 MAX_DOMAIN_ID = 232  # Fast DDS: the port of a higher ID overflows (ROS 2 docs, "The ROS_DOMAIN_ID")
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]  # the source tree (config/, the package on PYTHONPATH)
 
 
 class GraphError(RuntimeError):
@@ -117,7 +117,7 @@ def write_overrides(params: dict[str, Any], directory: Path) -> Path | None:
     tool hands the nodes its validated values without a per-value ``-p`` string round trip."""
     if not params:
         return None
-    from .paramsfile import params_yaml
+    from ..paramsfile import params_yaml
 
     path = directory / "overrides.yaml"
     path.write_text(params_yaml("/**", params))

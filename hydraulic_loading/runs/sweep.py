@@ -15,7 +15,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from .paramtypes import value_of
+from ..paramtypes import value_of
 
 METRICS = ("overshoot_pct", "settling_time_s", "steady_state_error_n", "max_error_n", "mean_error_n",
            "std_error_n", "peak_contact_overshoot_n")
@@ -44,8 +44,8 @@ def points(axes: list[tuple[str, list[Any]]], seeds: int) -> list[dict[str, Any]
 
 
 def _run(job: tuple[str, dict[str, Any]]) -> dict[str, Any]:
+    from ..scenarios import load_scenario
     from .offline import simulate
-    from .scenarios import load_scenario
 
     scenario, over = job
     config, _ = load_scenario(scenario, over)
@@ -59,7 +59,7 @@ def _run(job: tuple[str, dict[str, Any]]) -> dict[str, Any]:
 def sweep(scenario: str, runs: list[dict[str, Any]], jobs: int | None = None,
           progress: Callable[[float, float, str], None] | None = None) -> list[dict[str, Any]]:
     """Run every point (validated first, so a bad value fails before any run) on ``jobs`` processes."""
-    from .scenarios import load_scenario
+    from ..scenarios import load_scenario
 
     for over in runs[:1] + runs[-1:]:
         load_scenario(scenario, over)

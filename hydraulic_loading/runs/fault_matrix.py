@@ -1,7 +1,7 @@
 """The fault matrix: each injected fault and each limit, what detects it, the action, and measurements.
 
 One definition serves the tests (test/test_faults.py asserts every row) and the docs/safety.md table
-(``python -m hydraulic_loading.fault_cases`` prints it). Offline runner, default (scheduled) law.
+(``python -m hydraulic_loading.runs.fault_matrix`` prints it). Offline runner, default (scheduled) law.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from ..scenarios import load_scenario
 from .offline import simulate
-from .scenarios import load_scenario
 
 T0 = 1.0  # faults start here, in steady loading
 
