@@ -11,12 +11,11 @@ import time
 from pathlib import Path
 
 import pytest
+from ros.helpers import env_for
 
 from hydraulic_loading.runs.graph import run_on_graph
 from hydraulic_loading.runs.launch import GraphError, ros_env, start_graph, supervise
 from hydraulic_loading.scenarios import load_scenario
-
-from .helpers import env_for
 
 
 @pytest.mark.parametrize("victim_name", ["position_controller", "rbf_observer", "impedance_controller", "bench_simulator"])
@@ -84,7 +83,7 @@ def test_trip_recorded_and_reset(tmp_path):
 
 
 def test_refuses_to_start_on_an_invalid_feedback_signal(domain):
-    from .helpers import SCENARIOS, node_process, wait_until
+    from ros.helpers import SCENARIOS, node_process, wait_until
 
     args = ["--params-file", str(SCENARIOS / "constant_force.yaml"), "-p", "wait_for_graph:=false",
             "-p", "fault.kind:=nan_value", "-p", "fault.start:=0.0"]

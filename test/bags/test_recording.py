@@ -11,13 +11,12 @@ import time
 from pathlib import Path
 
 import pytest
+from ros.helpers import env_for
 
 from hydraulic_loading.bags.reader import bag_series, open_bag
 from hydraulic_loading.contract import SERIES_TOPICS
 from hydraulic_loading.runs.graph import run_on_graph
 from hydraulic_loading.scenarios import load_scenario
-
-from .helpers import env_for
 
 OVER = {"duration": 0.4, "outer.damping_mode": "variable", "safety.enforce": False}
 

@@ -9,12 +9,11 @@ import time
 
 import numpy as np
 import pytest
+from ros.helpers import env_for
 
 from hydraulic_loading.runs.graph import run_on_graph
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
-
-from .helpers import env_for
 
 OVERRIDES = {"duration": 0.6, "outer.damping_mode": "variable", "safety.enforce": False}
 

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import pytest
+from ros.helpers import SCENARIOS, node_process, wait_until
 
 from hydraulic_loading.ros.param_tool import ParamClient
-
-from .helpers import SCENARIOS, node_process, wait_until
 
 NODES = {
     # node: (a parameter it has, an invalid value and what the reason says, a valid value)

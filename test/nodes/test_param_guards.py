@@ -6,9 +6,9 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from hydraulic_loading.scenarios import load_scenario
+from ros.helpers import SCENARIOS, env_for, node_process
 
-from .helpers import SCENARIOS, env_for, node_process
+from hydraulic_loading.scenarios import load_scenario
 
 
 def test_a_node_started_alone_checks_its_full_configuration(domain):
