@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from .bags.finalize import BagError
+from .contract import PACING, Pacing
 from .core.estimator import EstimatorInputError
 from .core.inner import ControllerInputError
 from .core.observer import ObserverInputError
@@ -563,7 +564,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="run a scenario on the ROS 2 node graph (four nodes, isolated domain)")
     p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
-    p.add_argument("--pacing", choices=("lockstep", "realtime"), default="lockstep")
+    p.add_argument("--pacing", choices=PACING, default=Pacing.LOCKSTEP.value)
     p.add_argument("--composed", action="store_true", help="all four nodes in one process on one executor")
     p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID of the run (default: a free one in 40-99)")
     p.add_argument("--no-record", action="store_true", help="do not record a bag (metrics from a live collector)")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass
+from enum import StrEnum
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,17 @@ from typing import Any
 import yaml
 
 from .series import SERIES_FIELDS
+
+
+class Pacing(StrEnum):
+    """How the bench paces the graph: lockstep (each step waits for its inputs; deterministic) or realtime
+    (a wall-clock timer at T_s; a late command is not waited for)."""
+
+    LOCKSTEP = "lockstep"
+    REALTIME = "realtime"
+
+
+PACING = tuple(p.value for p in Pacing)
 
 GROUND_TRUTH_NAMES = ("position", "velocity", "acceleration", "load_pressure", "force", "stiffness", "contact_position")
 IMPEDANCE_NAMES = (

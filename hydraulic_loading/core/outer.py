@@ -34,7 +34,7 @@ from .contact import ContactDetector
 from .damping import VariableDamping, damping_law, rate_noise  # noqa: F401  (rate_noise: re-exported)
 from .estimator import make_estimator
 from .params import EstimatorParams, OuterParams
-from .safety import SafetyParams
+from .safety import SafetyAction, SafetyParams
 from .spectra import LoadSpectrum
 from .tare import LoadCellTare
 
@@ -83,7 +83,7 @@ class ImpedanceController:
         self._prev_error: float | None = None
         self.error_rate = 0.0
         self._command: float | None = None  # scheduled: the speed-limited raw command
-        self.action = "none"  # the safety action in force (core.safety)
+        self.action: str = SafetyAction.NONE  # the safety action in force (core.safety)
         self._held: OuterOutput | None = None
         self._last: OuterOutput | None = None
         self._unload_from: tuple[float, float] | None = None  # (time, reference) when unloading began
@@ -147,12 +147,12 @@ class ImpedanceController:
             return
         self.action = action
         self.unload_rate = unload_rate
-        held = self._last if action in ("hold", "stop") else None
+        held = self._last if action in (SafetyAction.HOLD, SafetyAction.STOP) else None
         self._held = None if held is None else replace(held, feedforward=(0.0, 0.0, 0.0))  # a hold does not move
-        if action == "unload" and self._last is not None:
+        if action == SafetyAction.UNLOAD and self._last is not None:
             self._unload_from = (t, self._last.force_reference)
             self._unload_cap = self._last.position_command  # unloading never pushes further in
-        if action == "none":
+        if action == SafetyAction.NONE:
             self._unload_from = None
             self._rebase = True  # resume bumplessly from the command in force
 
@@ -198,7 +198,7 @@ class ImpedanceController:
                 tare.step(dt, raw)  # a free-space reading: offset + noise
         self._in_contact = in_contact
         if self._held is not None:
-            if self.action == "hold":
+            if self.action == SafetyAction.HOLD:
                 self._back_off_overload(dt, force)
             held = self._held
             held.force, held.force_noise = force, sigma
@@ -210,7 +210,7 @@ class ImpedanceController:
                               out.force_error_rate, out.damping, out.stiffness, out.contact_position, out.in_contact)
         out.force, out.force_noise = force, sigma
         self._last = out
-        if self._unload_from is not None and out.force_reference <= 0.0 and self.action == "unload":
+        if self._unload_from is not None and out.force_reference <= 0.0 and self.action == SafetyAction.UNLOAD:
             self._held = out  # unloaded: hold there
         return out
 

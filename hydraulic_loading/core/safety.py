@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 from .schema import param
@@ -22,7 +23,19 @@ DIVERGED_VELOCITY = 100.0  # m/s: no estimate of this rig's piston velocity is e
 # a force limit is a one-sided test on the load cell: it trips above bound + 5 sigma_F, so a true force at the
 # bound trips with probability Q(5) = 2.9e-7 per sample (no false alarm in 10^6 samples)
 NOISE_SIGMAS = 5.0
-ACTIONS = ("none", "indicate", "hold", "unload", "stop")
+
+
+class SafetyAction(StrEnum):
+    """The supervisor's actions in rising severity (a str: equal to its name in parameters and JSON)."""
+
+    NONE = "none"
+    INDICATE = "indicate"
+    HOLD = "hold"  # hold the current position command
+    UNLOAD = "unload"  # ramp the force reference to zero at unload_rate, then hold
+    STOP = "stop"  # valve to null, controllers frozen, the run ends
+
+
+ACTIONS = tuple(a.value for a in SafetyAction)
 SEVERITY = {a: i for i, a in enumerate(ACTIONS)}
 ACTION_CHOICES = ACTIONS[1:]
 
@@ -132,7 +145,7 @@ class SafetySupervisor:
 
     params: SafetyParams = field(default_factory=SafetyParams)
     trips: list[Trip] = field(default_factory=list)
-    action: str = "none"
+    action: str = SafetyAction.NONE
     invalid_samples: int = 0
     cycle_counter: Any = None  # t -> completed load cycles (the spectrum's), reported with each trip
 
@@ -153,7 +166,7 @@ class SafetySupervisor:
 
     def reset(self) -> None:
         """Clear the latched action (the trips stay in the history)."""
-        self.action = "none"
+        self.action = SafetyAction.NONE
         self._tripped.clear()
         self._sat_time = 0.0
 
@@ -162,7 +175,7 @@ class SafetySupervisor:
             return
         self._tripped.add(source)
         if not self.params.enforce:
-            action = "indicate"
+            action = SafetyAction.INDICATE
         self.trips.append(Trip(t, source, value, bound, action, cycles, why))
         if SEVERITY[action] > SEVERITY[self.action]:
             self.action = action
@@ -223,7 +236,7 @@ class SafetySupervisor:
         p, t = self.params, s.time
         if not (abs(s.velocity) <= DIVERGED_VELOCITY and math.isfinite(s.stiffness_estimate)):
             # an estimate ran away (an unstable setting, a numerical failure): whatever else trips, stop
-            self.trip(t, "estimate diverged", s.velocity, DIVERGED_VELOCITY, "stop", self.cycles_at(t),
+            self.trip(t, "estimate diverged", s.velocity, DIVERGED_VELOCITY, SafetyAction.STOP, self.cycles_at(t),
                       f"state estimate diverged (velocity {s.velocity:.3g} m/s, K_m_hat {s.stiffness_estimate:.3g} N/m)")
         if s.in_contact and self._first_contact is None:
             self._first_contact = t
@@ -252,7 +265,7 @@ class SafetySupervisor:
             self._reached = True
         if self._reached and t - self._ref_jump >= p.force_error_delay:
             err = abs(ref - s.force)
-            if err > p.force_error_limit and self.action not in ("unload", "stop"):
+            if err > p.force_error_limit and self.action not in (SafetyAction.UNLOAD, SafetyAction.STOP):
                 self.trip(t, "force error", err, p.force_error_limit, p.force_error_action, self._c(t, c),
                           f"|F_r - F_1| = {err:.1f} N")
         if (self._first_contact is not None and t - self._first_contact <= 0.5 and ref > 0

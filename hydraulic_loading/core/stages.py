@@ -23,7 +23,7 @@ from .observer import RBFObserver, StateEstimate, load_flow_input
 from .outer import ImpedanceController, OuterOutput
 from .params import EstimatorParams, InnerParams, ObserverParams, OuterParams, PlantParams, SpectrumParams
 from .plant import BenchPlant, GroundTruth, SensorSample
-from .safety import SafetyParams, SafetySignals, SafetySupervisor
+from .safety import SafetyAction, SafetyParams, SafetySignals, SafetySupervisor
 from .sensors import SensorParams
 from .spectra import LoadSpectrum, build_spectrum
 from .valve import ValveParams
@@ -122,7 +122,7 @@ class OuterStage:
 
     @property
     def stopped(self) -> bool:
-        return self.supervisor.action == "stop"
+        return self.supervisor.action == SafetyAction.STOP
 
     def step(self, dt: float, t: float, sample: tuple[float, float, float, float] | None,
              feedback: Feedback) -> tuple[OuterOutput, tuple[float, float, float, float], bool]:
@@ -138,7 +138,7 @@ class OuterStage:
         used = self.last_valid if self.last_valid is not None else (sample or (0.0, 0.0, 0.0, 0.0))
         x, f, pa, pb = used
         out = self.law.step(dt, t, x, f)
-        run = sup.action != "stop"
+        run = sup.action != SafetyAction.STOP
         sig = SafetySignals(t, out.force, out.force_reference, x, feedback.velocity, pa, pb, feedback.valve_saturated,
                             out.stiffness, out.in_contact, force_noise=out.force_noise)
         action = sup.step(dt, sig)

@@ -11,7 +11,7 @@ from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
 from rclpy.task import Future
 
-from ..contract import sample_stamp_ns
+from ..contract import PACING, sample_stamp_ns
 from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param
 from ..core.ramp import ParameterRamp
 from .params import NodeParameters
@@ -25,7 +25,7 @@ class NodeParams:
     """Parameters every node of the rig has."""
 
     pacing: str = param("lockstep", "lockstep: every step waits for its inputs; realtime: paced by the wall clock",
-                        choices=("lockstep", "realtime"))
+                        choices=PACING)
     parameter_ramp_time: float = param(0.05, "accepted numeric changes ramp linearly over this time (0: at once)", "s", 0.0, 10.0)
     watchdog_periods: int = param(20, "realtime: an input missing this many control periods is stale", "", 1, 10**6)
     watchdog_timeout: float = param(5.0, "lockstep: an input missing this long (wall clock) is stale", "s", 0.01, 600.0)
