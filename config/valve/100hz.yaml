@@ -10,4 +10,4 @@
       valve_natural_frequency: 100.0
       valve_damping_ratio: 0.7
     outer:
-      approach_speed: 0.6  # valve headroom: |u| stays below 8 V (1 m/s needs ~8.3 V against B_p; 0.6 m/s 6.4 V measured)
+      approach_speed: 0.7  # valve headroom: |u| stays below 8 V (1 m/s needs ~8.3 V against B_p; 0.7 m/s peaks at 7.4 V)
