@@ -65,6 +65,12 @@ def run_table(summary: dict[str, Any]) -> str:
         f"observer: velocity RMS error {obs['velocity_rms_error_m_s']:.3g} m/s, "
         f"acceleration RMS error {obs['acceleration_rms_error_m_s2']:.3g} m/s^2"
     )
+    if "position_law" in summary:
+        valve = summary.get("valve_natural_frequency_hz")
+        valve_text = "static valve" if valve is None or valve == float("inf") else f"{valve:g} Hz servo valve"
+        v = summary.get("valve") or {}
+        lines.append(f"position law: {summary['position_law']} ({valve_text}); valve |u| max "
+                     f"{fmt(v.get('max_abs_voltage_v'))} V, HF RMS in steady contact {fmt(v.get('high_frequency_rms_v'))} V")
     return "\n".join(lines)
 
 

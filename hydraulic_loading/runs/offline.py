@@ -33,6 +33,8 @@ class RunResult:
         return {
             "scenario": run.scenario,
             "damping": self.config.outer.damping_mode,
+            "position_law": self.config.inner.resolved_law,
+            "valve_natural_frequency_hz": self.config.valve.natural_frequency,
             "control_period_s": run.control_period,
             "duration_s": run.duration,
             "wall_time_s": self.wall_time_s,
