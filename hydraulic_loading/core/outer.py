@@ -31,7 +31,7 @@ from dataclasses import dataclass, replace
 
 from .approach import ApproachGuard, ApproachLimits
 from .contact import ContactDetector
-from .damping import VariableDamping, damping_law, rate_noise  # noqa: F401  (rate_noise: re-exported)
+from .damping import damping_law
 from .estimator import make_estimator
 from .params import EstimatorParams, OuterParams
 from .safety import SafetyAction, SafetyParams
@@ -59,11 +59,6 @@ class OuterOutput:
     feedforward: tuple[float, float, float] = (0.0, 0.0, 0.0)  # r1, r2, r3: derivatives fed to the command filter
     force: float = 0.0  # the tared F_1 the loop used, N
     force_noise: float = 0.0  # sigma_F measured by the tare, N
-
-
-def variable_damping(p: OuterParams, force_error: float, force_error_rate: float, rate_threshold: float = 0.0) -> float:
-    """B_d(t) of eqs. (38)-(39) (core.damping.VariableDamping)."""
-    return VariableDamping().damping(p, force_error, force_error_rate, rate_threshold)
 
 
 class ImpedanceController:

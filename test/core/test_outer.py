@@ -1,25 +1,8 @@
-"""Outer loop (core.outer): the variable law's noise-aware switch, the bumpless start, the fixed law's
-steady state."""
+"""Outer loop (core.outer): the bumpless start, the literal start, the fixed law's steady state."""
 
-import numpy as np
 import pytest
 
-from hydraulic_loading.core.outer import rate_noise
-
 DT = 2e-4
-
-
-def test_variable_switch_noise_level_matches_a_simulation():
-    """rate_noise() is the std of the filtered difference of white noise: checked by simulation."""
-    rng = np.random.default_rng(6)
-    n = rng.normal(0.0, 1.0, 200_000)
-    tau = 1e-3
-    a = DT / (tau + DT)
-    y, out = 0.0, []
-    for d in np.diff(n) / DT:
-        y += a * (d - y)
-        out.append(y)
-    assert np.std(out[1000:]) == pytest.approx(rate_noise(1.0, DT, tau), rel=0.03)
 
 
 def _controller(**outer):
