@@ -1,0 +1,44 @@
+"""The per-step stages (core.stages): each stage's defined safe action, the same in both runtimes."""
+
+import math
+
+from hydraulic_loading.core.faults import FaultParams
+from hydraulic_loading.core.observer import StateEstimate
+from hydraulic_loading.core.params import EstimatorParams, InnerParams, OuterParams, PlantParams, SpectrumParams
+from hydraulic_loading.core.safety import SafetyParams
+from hydraulic_loading.core.sensors import SensorParams
+from hydraulic_loading.core.stages import BenchStage, Feedback, InnerStage, OuterStage
+from hydraulic_loading.core.valve import ValveParams
+
+DT = 2e-4
+
+
+def test_bench_nulls_a_non_finite_command_and_keeps_exact_sample_times():
+    bench = BenchStage(PlantParams(), SensorParams(), ValveParams(), FaultParams(), DT)
+    for k in range(3):
+        y, _, _ = bench.sample()
+        assert y.time == k * DT
+        assert bench.advance(math.nan if k == 1 else 1.0) == (0.0 if k == 1 else 1.0)
+    assert bench.invalid_commands == 1 and bench.k == 3
+
+
+def test_inner_stage_gives_valve_null_when_stopped_or_given_nan():
+    inner = InnerStage(InnerParams(), DT)
+    est = StateEstimate(0.0, 0.0, 0.0)
+    stopped = inner.step(DT, 0.0, est, 0.01, (0.0, 0.0, 0.0), False, 0.0)
+    assert stopped.voltage == 0.0 and inner.invalid_inputs == 0
+    bad = inner.step(DT, 0.0, StateEstimate(0.0, math.nan, 0.0), 0.01, (0.0, 0.0, 0.0), True, 0.0)
+    assert bad.voltage == 0.0 and inner.invalid_inputs == 1 and "non-finite" in inner.last_error
+    good = inner.step(DT, 0.0, est, 0.01, (0.0, 0.0, 0.0), True, 0.0)
+    assert good.voltage > 0.0  # a command ahead of the piston opens the valve
+
+
+def test_outer_stage_keeps_the_last_valid_sample_and_stops_on_repeated_invalid_ones():
+    outer = OuterStage(OuterParams(), EstimatorParams(), SpectrumParams(), SafetyParams())
+    _, used, run = outer.step(DT, 0.0, (0.01, 0.0, 5e6, 5e6), Feedback())
+    assert used == (0.01, 0.0, 5e6, 5e6) and run
+    _, used, _ = outer.step(DT, DT, (math.nan, 0.0, 5e6, 5e6), Feedback())
+    assert used == (0.01, 0.0, 5e6, 5e6)  # the invalid sample is not given to the law
+    assert outer.supervisor.invalid_samples == 1
+    runs = [outer.step(DT, (k + 2) * DT, None, Feedback())[2] for k in range(40)]  # a dropout: the watchdog
+    assert outer.stopped and runs[-1] is False
