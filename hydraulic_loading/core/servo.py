@@ -63,6 +63,9 @@ class ClassicalPositionController:
         self._fb = b1 / p1
         self._inertia = p.piston_mass / p.piston_area  # m_p / A_p
         self._drag = b2 * p.piston_mass / p.piston_area  # B_p / A_p, with B_p / m_p ~ beta_2
+        w = p.command_filter_bandwidth  # the 4th derivative of x_c from the filter's own equation
+        self._filter_gains = (w**4, 4 * w**3, 6 * w * w, 4 * w)
+        self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)  # the pressure low-pass, per period
 
     def set_params(self, params: InnerParams) -> None:
         """New gains at a step boundary; the integral and the filters keep their state (bumpless)."""
@@ -88,8 +91,8 @@ class ClassicalPositionController:
             self._first = False
         r1, r2, r3 = feedforward
         xc, xc1, xc2, xc3 = self.filter.step(dt, raw_command, r1, r2, r3)
-        w = self.filter.bandwidth
-        xc4 = w**4 * (raw_command - xc) + 4 * w**3 * (r1 - xc1) + 6 * w * w * (r2 - xc2) + 4 * w * (r3 - xc3)
+        g4, g3, g2, g1 = self._filter_gains
+        xc4 = g4 * (raw_command - xc) + g3 * (r1 - xc1) + g2 * (r2 - xc2) + g1 * (r3 - xc3)
         f = self._ff
         big_u = f[0] * xc1 + f[1] * xc2 + f[2] * xc3 + f[3] * xc4
         e = xc - position  # x_c at t_k+1: where the piston must be when u_k has acted
@@ -99,7 +102,7 @@ class ClassicalPositionController:
         # pressure feedback on what the command does not explain: the piston's own inertia and drag,
         # (m x_c'' + B x_c') / A, is fed forward, so the feedback damps deviations and does not fight the motion
         p_dev = load_pressure - self._inertia * xc2 - self._drag * xc1
-        self.pressure_lowpass += (1.0 - math.exp(-p.pressure_highpass * dt)) * (p_dev - self.pressure_lowpass)
+        self.pressure_lowpass += self._highpass * (p_dev - self.pressure_lowpass)
         u = load_flow_voltage(big_u, load_pressure, p.supply_pressure)
         u -= self.pressure_gain * (p_dev - self.pressure_lowpass)
         lim = p.valve_input_limit
