@@ -10,5 +10,6 @@
     inner:
       valve_natural_frequency: 150.0
       valve_damping_ratio: 0.7
+      command_filter_bandwidth: 600.0  # valve headroom: at 750 rad/s (the static valve's default) a 500 N step needs 8.7 V and overshoots 0.25 %
     outer:
       approach_speed: 0.7  # valve headroom: |u| stays below 8 V (1 m/s needs ~8.3 V against B_p; 0.7 m/s peaks at 7.4 V)

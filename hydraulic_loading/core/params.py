@@ -132,7 +132,7 @@ class InnerParams:
     supply_pressure: float = param(10e6, "P_s known to the controller", "Pa", 1e5, 1e8)
     valve_input_limit: float = param(10.0, "|u| limit of the valve command", "V", 0.1, 100.0)
     command_filter_bandwidth: float = param(
-        600.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
+        750.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
     )
     law: str = param(
         "auto", "position law: backstepping (the paper's, eqs. 18-25); classical (ours, core.servo: P+I with model and "
@@ -209,7 +209,7 @@ class EstimatorParams:
     rls_stiffness_prior: float = param(1e4, "RLS: prior standard deviation of K_m after a reset", "N/m", 1.0, 1e12)
     rls_force_prior: float = param(1e4, "RLS: prior standard deviation of the force at x_ref after a reset", "N",
                                    1e-3, 1e12)
-    rls_drift_limit: float = param(0.002, "RLS: forgetting stops while the std of K_m_hat exceeds this fraction of it "
+    rls_drift_limit: float = param(0.0003, "RLS: forgetting stops while the std of K_m_hat exceeds this fraction of it "
                                    "(bounded covariance)", "", 1e-6, 10.0)
     rls_noise_floor: float = param(0.1, "RLS: floor of the force noise sigma in its gain and confidence (the model "
                                    "error of an ideal bench)", "N", 1e-9, 1e3)

@@ -130,3 +130,25 @@ def test_rls_detects_a_stiffness_jump_on_noise():
         k_m = 23077.0 if k < 5000 else 25000.0
         est.step(DT, x, k_m * (x - 0.1) + rng.gauss(0.0, 1.0), True, 1.0)
     assert est.resets == 1
+
+
+def test_rls_keeps_what_the_loading_taught_under_a_static_load():
+    """A static load carries no information about K_m: 10 s of it (1 N, 2 um noise) after a 50 ms loading ramp
+    to 1000 N must not let noise walk K_m_hat away from where the ramp left it. Over 5 seeds the final error's
+    RMS stays within 1.3x the estimator's own std after the ramp (with forgetting bounded only at 0.2 % of
+    K_m it was 1.8x)."""
+    k_true, x_e, n_ramp = 23077.0, 0.1, 250
+    final, stds = [], []
+    for seed in range(5):
+        rng = random.Random(seed)
+        est = RLSEstimator(EstimatorParams(initial_stiffness=2e4, initial_contact_position=0.095))
+        x1 = x_e + 1000.0 / k_true
+        for k in range(n_ramp + 50_000):
+            xt = x_e + (x1 - x_e) * min(1.0, k / n_ramp)
+            est.step(DT, xt + rng.gauss(0.0, 2e-6), k_true * (xt - x_e) + rng.gauss(0.0, 1.0), True, 1.0)
+            if k == n_ramp + 500:
+                stds.append(est.confidence()[0] / k_true)
+        assert est.resets == 0
+        final.append(est.stiffness / k_true - 1.0)
+    rms = math.sqrt(sum(e * e for e in final) / len(final))
+    assert rms < 1.3 * max(stds), (final, stds)

@@ -16,7 +16,7 @@ from hydraulic_loading.core.valve import ValveParams
 DT = 2e-4
 FREE = PlantParams(disturbance_amplitude=0.0, initial_position=0.05, contact_position=0.9)
 VALVE = ValveParams(natural_frequency=150.0)
-INNER = InnerParams(valve_natural_frequency=150.0)
+INNER = InnerParams(valve_natural_frequency=150.0, command_filter_bandwidth=600.0)  # as config/valve/realistic.yaml
 
 
 def _run(controller, command, steps, plant_params=FREE, valve=VALVE):
