@@ -9,6 +9,6 @@
     inner:
       valve_natural_frequency: 100.0
       valve_damping_ratio: 0.7
-      command_filter_bandwidth: 600.0  # valve headroom: at 750 rad/s (the static valve's default) a 500 N step needs 8.7 V and overshoots 0.25 %
+      command_filter_bandwidth: 500.0  # the command within what a 100 Hz valve follows (R1, 4 seeds: 4.3 overshoot 0.30 % at 600 rad/s, 0.079 % at 500; 4.1 0.16 % -> 0.023 %)
     outer:
       approach_speed: 0.7  # valve headroom: |u| stays below 8 V (1 m/s needs ~8.3 V against B_p; 0.7 m/s peaks at 7.4 V)

@@ -73,7 +73,10 @@ class BenchSimulator(RigNode):
         self.p_pb = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_b"), FluidPressure())
         self.p_truth = NamedValuesPublisher(self.pub(JointState, "/rig/ground_truth"), GROUND_TRUTH_NAMES)
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.sub(JointState, "/rig/valve_command", self.on_valve)
+        # the valve command always comes over DDS, also from a composed position controller: each step then starts
+        # from the executor, so parameter services, timers and DDS callbacks are served between steps in arrival order
+        # (a composed process is otherwise never idle; measured: `param` calls starved with an in-process step)
+        self.sub(JointState, "/rig/valve_command", self.on_valve, in_process=False)
         self.sub(JointState, "/rig/recorder_status", self.on_recorder)
         self.create_subscription(DiagnosticStatus, "safety_status", self.on_safety, for_topic("/rig/safety_status"))
         self.safety_action = "none"
@@ -104,7 +107,7 @@ class BenchSimulator(RigNode):
                 continue
             full = ns + "/" + self.relative(t.name) if t.name.startswith("/rig/") else t.name
             need = len(t.subscribers) + (self.part("node").extra_subscribers if t.name in SERIES_TOPICS else 0)
-            if self.count_publishers(full) < 1 or self.count_subscribers(full) < need:
+            if self.count_publishers(full) < 1 or self.count_subscribers(full) + self.in_process_subscribers(t.name) < need:
                 return False
         return True
 
@@ -274,7 +277,8 @@ class BenchSimulator(RigNode):
         self._run_wall = time.monotonic() - self._t_first
         self.publish_diagnostics()
         self.get_logger().info(
-            f"run complete: {self.k} steps, {self.misses} deadline misses, {self.resends} resends"
+            f"run complete: {self.k} steps in {self._run_wall:.2f} s ({self.k / max(self._run_wall, 1e-9):.0f} steps/s), "
+            f"{self.misses} deadline misses, {self.resends} resends"
         )
         if self.part("node").exit_at_end:
             # a grace period lets in-flight answers to the last sample reach recorders before exit

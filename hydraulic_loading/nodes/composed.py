@@ -1,8 +1,11 @@
-"""All four rig nodes in one process on one executor (``hydraulic-loading run --composed``)."""
+"""All four rig nodes in one process on one executor (``hydraulic-loading run --composed``), their messages
+delivered in-process (``ros.inprocess``); DDS carries only what a subscriber outside the process takes."""
 
 from __future__ import annotations
 
 from ._main import run_nodes
+
+NODES = ("impedance_controller", "rbf_observer", "position_controller", "bench_simulator")
 
 
 def _nodes() -> list:
@@ -15,7 +18,13 @@ def _nodes() -> list:
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_nodes("composed", _nodes, args)
+    from ..ros import inprocess
+
+    inprocess.activate(NODES)  # the four nodes hand their messages to each other directly
+    try:
+        return run_nodes("composed", _nodes, args)
+    finally:
+        inprocess.deactivate()
 
 
 if __name__ == "__main__":

@@ -14,6 +14,8 @@ from rclpy.task import Future
 from ..contract import PACING, sample_stamp_ns
 from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param
 from ..core.ramp import ParameterRamp
+from . import inprocess
+from .inprocess import RigPublisher
 from .params import NodeParameters
 from .qos import for_topic
 
@@ -154,10 +156,24 @@ class RigNode(Node):
         return topic_name[len(prefix):] if topic_name.startswith(prefix) else topic_name
 
     def pub(self, msg_type: Any, topic_name: str) -> Any:
-        return self.create_publisher(msg_type, self.relative(topic_name), for_topic(topic_name))
+        """A publisher of a contract topic; in a composed process it also delivers in-process (ros.inprocess)."""
+        dds = self.create_publisher(msg_type, self.relative(topic_name), for_topic(topic_name))
+        bus = inprocess.current()
+        return RigPublisher(dds, topic_name, bus) if bus is not None and bus.local(topic_name) else dds
 
-    def sub(self, msg_type: Any, topic_name: str, callback: Any) -> Any:
+    def sub(self, msg_type: Any, topic_name: str, callback: Any, in_process: bool = True) -> Any:
+        """Subscribe to a contract topic: in-process if its publisher is in this process (and ``in_process``),
+        else over DDS."""
+        bus = inprocess.current()
+        if in_process and bus is not None and bus.local(topic_name):
+            bus.subscribe(topic_name, callback)
+            return None
         return self.create_subscription(msg_type, self.relative(topic_name), callback, for_topic(topic_name))
+
+    def in_process_subscribers(self, topic_name: str) -> int:
+        """Subscribers of ``topic_name`` in this process that the DDS graph does not show."""
+        bus = inprocess.current()
+        return bus.count(topic_name) if bus is not None else 0
 
     def stamp_ns(self, k: int) -> int:
         return sample_stamp_ns(k, self.period)

@@ -1,0 +1,110 @@
+"""In-process delivery between nodes composed in one process (what rclcpp's intra-process communication does).
+
+Nodes composed in one process hand each message of the contract to their subscribers in the same process
+directly: the same message object, in the order published. The queue is first-in first-out and drained by the
+outermost publish, so a callback that publishes does not recurse, and every delivery of a message happens
+before anything published later. DDS carries a message only while a subscriber outside the process is matched
+(a recorder, a tool, a node started elsewhere). A subscription to a topic whose publisher is in the process
+makes no DDS subscription (it would get every message twice); the simulator's graph check counts both kinds.
+
+Active only when the process declares which of the contract's publishers it holds (``activate``, done by the
+composed executable before it builds the nodes); a node started on its own uses DDS for everything.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable, Iterable
+from typing import Any
+
+
+class InProcessBus:
+    """Subscribers by canonical topic name (``/rig/joint_states``); ``publish`` queues and drains."""
+
+    def __init__(self, published: Iterable[str]) -> None:
+        self.published = frozenset(published)  # the topics with their publisher in this process
+        self.subscribers: dict[str, list[Callable[[Any], None]]] = {}
+        self.deliveries = 0
+        self._queue: deque[tuple[Callable[[Any], None], Any]] = deque()
+        self._draining = False
+
+    def local(self, topic: str) -> bool:
+        return topic in self.published
+
+    def subscribe(self, topic: str, callback: Callable[[Any], None]) -> None:
+        self.subscribers.setdefault(topic, []).append(callback)
+
+    def count(self, topic: str) -> int:
+        """In-process subscribers of ``topic`` (they do not show in the DDS graph)."""
+        return len(self.subscribers.get(topic, ()))
+
+    @property
+    def draining(self) -> bool:
+        """True inside a delivery: a callback that wants the executor back (the next step) defers to it."""
+        return self._draining
+
+    def publish(self, topic: str, msg: Any) -> None:
+        subs = self.subscribers.get(topic)
+        if not subs:
+            return
+        queue = self._queue
+        for cb in subs:
+            queue.append((cb, msg))
+        if self._draining:
+            return
+        self._draining = True
+        try:
+            while queue:
+                cb, m = queue.popleft()
+                self.deliveries += 1
+                cb(m)
+        except BaseException:
+            queue.clear()  # a callback raised: nothing stale is delivered later
+            raise
+        finally:
+            self._draining = False
+
+
+class RigPublisher:
+    """A DDS publisher plus the in-process subscribers of its topic: ``publish(msg)`` sends to DDS only while a
+    subscriber outside the process is matched (first, so the message cannot change under it), then delivers in
+    the process."""
+
+    __slots__ = ("bus", "dds", "topic")
+
+    def __init__(self, dds: Any, topic: str, bus: InProcessBus) -> None:
+        self.dds = dds
+        self.topic = topic
+        self.bus = bus
+
+    def publish(self, msg: Any) -> None:
+        if self.dds.get_subscription_count() > 0:
+            self.dds.publish(msg)
+        self.bus.publish(self.topic, msg)
+
+    def get_subscription_count(self) -> int:
+        return self.dds.get_subscription_count() + self.bus.count(self.topic)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.dds, name)
+
+
+_BUS: InProcessBus | None = None
+
+
+def activate(nodes: Iterable[str]) -> InProcessBus:
+    """This process holds ``nodes`` (contract publisher names): their topics are delivered in-process."""
+    from ..contract import published_by
+
+    global _BUS
+    _BUS = InProcessBus(t.name for n in nodes for t in published_by(n))
+    return _BUS
+
+
+def deactivate() -> None:
+    global _BUS
+    _BUS = None
+
+
+def current() -> InProcessBus | None:
+    return _BUS
