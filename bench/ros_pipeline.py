@@ -1,7 +1,8 @@
 """Node-graph throughput, side by side in one run: lockstep separate vs composed vs offline, and realtime pacing.
 
 - lockstep: steps per second of the graph (measured by the simulator from its first to its last
-  sample) with the run tool's recording collector attached, and the real-time factor at 0.2 ms;
+  sample) with the run tool's recording collector attached, and the real-time factor at 0.2 ms; then with
+  nothing outside the graph (composed: every message delivered in-process but the valve command);
 - offline runner on the same scenario for reference;
 - realtime: the fastest control rate with under 1 % deadline misses, with p50/p99 loop latency
   (sample published -> valve command back). Gains and observer bandwidth are scaled with the
@@ -35,10 +36,36 @@ def lockstep(duration: float) -> list[dict]:
         sps = r.extra["steps_per_second"]
         rows.append({"mode": "lockstep " + ("composed" if composed else "separate processes"),
                      "steps_per_s": sps, "rtf_at_0.2ms": sps * 2e-4})
+    for composed in (False, True):
+        sps = bare(path, duration, composed)
+        rows.append({"mode": ("lockstep composed" if composed else "lockstep separate") + ", nothing outside",
+                     "steps_per_s": sps, "rtf_at_0.2ms": sps * 2e-4})
     base = rows[0]["steps_per_s"]
     for row in rows:
         row["vs_offline"] = row["steps_per_s"] / base
     return rows
+
+
+def bare(path: Path, duration: float, composed: bool) -> float:
+    """Steps per second with no subscriber outside the graph's processes (no collector, no recorder): what the
+    transport costs the loop itself (composed: in-process delivery; only the valve command and /clock use DDS)."""
+    import re
+    import tempfile
+    import time
+
+    from hydraulic_loading.runs.launch import reserved_domain, ros_env, start_graph, supervise
+
+    with reserved_domain() as domain, tempfile.TemporaryDirectory() as tmp:
+        graph = start_graph(path, {"duration": duration, "use_sim_time": True}, ros_env(domain), Path(tmp), composed)
+        try:
+            supervise(graph, lambda: time.sleep(0.05), 300.0, "composed" if composed else "bench_simulator", lambda: None)
+        finally:
+            graph.stop()
+        for log in Path(tmp).glob("*.log"):
+            m = re.search(r"run complete: \d+ steps in [0-9.]+ s \((\d+) steps/s\)", log.read_text())
+            if m:
+                return float(m.group(1))
+    return float("nan")
 
 
 def realtime(periods: list[float], duration: float, composed: bool) -> list[dict]:
@@ -57,6 +84,7 @@ def realtime(periods: list[float], duration: float, composed: bool) -> list[dict
                          "latency_p50_ms": float("nan"), "latency_p99_ms": float("nan"), "error": str(exc).splitlines()[0]})
             continue
         rows.append({"control_period_ms": ts * 1e3, "rate_hz": 1 / ts, "composed": composed,
+                     "achieved_hz": r.extra["steps_per_second"],  # a late tick is no miss, but it slows the loop
                      "miss_pct": 100.0 * r.extra["deadline_misses"] / n,
                      "latency_p50_ms": r.extra["latency_p50_s"] * 1e3, "latency_p99_ms": r.extra["latency_p99_s"] * 1e3})
     return rows
@@ -69,7 +97,8 @@ def main() -> int:
     args = ap.parse_args()
     lock = lockstep(args.duration)
     rt = realtime([0.5e-3, 1e-3, 2e-3, 5e-3, 10e-3], 2.0, composed=False) + realtime([0.5e-3, 1e-3, 2e-3, 5e-3], 2.0, composed=True)
-    best = {c: min((r["control_period_ms"] for r in rt if r["composed"] == c and r["miss_pct"] < 1.0), default=None)
+    best = {c: min((r["control_period_ms"] for r in rt if r["composed"] == c and r["miss_pct"] < 1.0
+                    and r.get("achieved_hz", 0.0) >= 0.98 * r["rate_hz"]), default=None)
             for c in (False, True)}
     if args.json:
         print(json.dumps({"lockstep": lock, "realtime": rt, "fastest_realtime_ms": best}))
@@ -80,12 +109,13 @@ def main() -> int:
     for r in rt:
         if "error" in r:
             print(f"realtime {r['control_period_ms']} ms: {r['error']}")
-    print(f"\n{'realtime':<10} {'Ts ms':>6} {'rate Hz':>8} {'misses %':>9} {'p50 ms':>7} {'p99 ms':>7}")
+    print(f"\n{'realtime':<10} {'Ts ms':>6} {'rate Hz':>8} {'held Hz':>8} {'misses %':>9} {'p50 ms':>7} {'p99 ms':>7}")
     for r in rt:
         print(f"{'composed' if r['composed'] else 'separate':<10} {r['control_period_ms']:>6.2f} {r['rate_hz']:>8.0f} "
-              f"{r['miss_pct']:>9.2f} {r['latency_p50_ms']:>7.3f} {r['latency_p99_ms']:>7.3f}")
+              f"{r.get('achieved_hz', float('nan')):>8.0f} {r['miss_pct']:>9.2f} {r['latency_p50_ms']:>7.3f} "
+              f"{r['latency_p99_ms']:>7.3f}")
     for c, ms in best.items():
-        print(f"fastest realtime rate with < 1 % misses ({'composed' if c else 'separate'}): "
+        print(f"fastest realtime rate held (>= 98 %) with < 1 % misses ({'composed' if c else 'separate'}): "
               + (f"{1e3 / ms:.0f} Hz ({ms:g} ms)" if ms else "none of those tried"))
     return 0
 
