@@ -5,7 +5,9 @@ directly: the same message object, in the order published. The queue is first-in
 outermost publish, so a callback that publishes does not recurse, and every delivery of a message happens
 before anything published later. DDS carries a message only while a subscriber outside the process is matched
 (a recorder, a tool, a node started elsewhere). A subscription to a topic whose publisher is in the process
-makes no DDS subscription (it would get every message twice); the simulator's graph check counts both kinds.
+makes no DDS subscription (it would get every message twice); the simulator's graph check counts both kinds,
+while a DDS tool (``ros2 topic info``) sees only the subscribers outside the process. The simulator takes the
+valve command over DDS on purpose (``sub(..., in_process=False)``): every step then starts from the executor.
 
 Active only when the process declares which of the contract's publishers it holds (``activate``, done by the
 composed executable before it builds the nodes); a node started on its own uses DDS for everything.
@@ -40,7 +42,7 @@ class InProcessBus:
 
     @property
     def draining(self) -> bool:
-        """True inside a delivery: a callback that wants the executor back (the next step) defers to it."""
+        """True while the queue is being drained (inside an in-process callback)."""
         return self._draining
 
     def publish(self, topic: str, msg: Any) -> None:
