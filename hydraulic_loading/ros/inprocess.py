@@ -3,9 +3,10 @@
 Nodes composed in one process hand each message of the contract to their subscribers in the same process
 directly: the same message object, in the order published. The queue is first-in first-out and drained by the
 outermost publish, so a callback that publishes does not recurse, and every delivery of a message happens
-before anything published later. DDS carries a message only while a subscriber outside the process is matched
-(a recorder, a tool, a node started elsewhere). A subscription to a topic whose publisher is in the process
-makes no DDS subscription (it would get every message twice); the simulator's graph check counts both kinds,
+before anything published later. DDS carries a message only while a subscriber outside the process is
+matched (a recorder, a tool, a node started elsewhere), after the in-process delivery. A subscription to a
+topic whose publisher is in the process makes no DDS subscription (it would get every message twice); the
+simulator's graph check counts both kinds,
 while a DDS tool (``ros2 topic info``) sees only the subscribers outside the process. The simulator takes the
 valve command over DDS on purpose (``sub(..., in_process=False)``): every step then starts from the executor.
 
@@ -68,21 +69,30 @@ class InProcessBus:
 
 
 class RigPublisher:
-    """A DDS publisher plus the in-process subscribers of its topic: ``publish(msg)`` sends to DDS only while a
-    subscriber outside the process is matched (first, so the message cannot change under it), then delivers in
-    the process."""
+    """A DDS publisher plus the in-process subscribers of its topic: ``publish(msg)`` delivers in the process
+    first (the control path: the next stage runs at once), then sends to DDS while a subscriber outside the
+    process is matched. Publishers reuse their message object, so if a callback of that delivery published on
+    this publisher again, the object now holds the newer message (already sent to DDS); the older one is then
+    not sent a second time with the newer content but counted in ``overwritten`` (the rig's graph publishes
+    each topic once a step and its step cascade cannot re-enter a publisher: tested to stay 0)."""
 
-    __slots__ = ("bus", "dds", "topic")
+    __slots__ = ("bus", "dds", "overwritten", "sequence", "topic")
 
     def __init__(self, dds: Any, topic: str, bus: InProcessBus) -> None:
         self.dds = dds
         self.topic = topic
         self.bus = bus
+        self.sequence = 0
+        self.overwritten = 0
 
     def publish(self, msg: Any) -> None:
-        if self.dds.get_subscription_count() > 0:
-            self.dds.publish(msg)
+        self.sequence += 1
+        mine = self.sequence
         self.bus.publish(self.topic, msg)
+        if self.sequence != mine:
+            self.overwritten += 1
+        elif self.dds.get_subscription_count() > 0:
+            self.dds.publish(msg)
 
     def get_subscription_count(self) -> int:
         return self.dds.get_subscription_count() + self.bus.count(self.topic)

@@ -55,17 +55,31 @@ class _FakeDDS:
 
 @pytest.mark.parametrize("matched", [0, 1])
 def test_dds_carries_a_message_only_to_subscribers_outside_the_process(matched):
-    bus = InProcessBus(["/rig/a"])
+    bus = InProcessBus(["/rig/a", "/rig/b"])
     dds = _FakeDDS(matched)
+    pub = RigPublisher(dds, "/rig/a", bus)
+    order = []
+    bus.subscribe("/rig/a", lambda m: order.append(("in-process", dict(m))))
+    for k in range(3):
+        pub.publish({"k": k})
+    assert pub.get_subscription_count() == matched + 1
+    assert dds.sent == ([{"k": 0}, {"k": 1}, {"k": 2}] if matched else [])
+    assert [m for _, m in order] == [{"k": 0}, {"k": 1}, {"k": 2}] and pub.overwritten == 0
+
+
+def test_a_message_overwritten_during_its_own_delivery_is_counted_not_resent():
+    """A subscriber that makes the publisher reuse its message object for the next one: DDS gets each newer
+    content once, in order; the first one, overwritten before it could be sent, is counted, not sent twice."""
+    bus = InProcessBus(["/rig/a"])
+    dds = _FakeDDS(1)
     pub = RigPublisher(dds, "/rig/a", bus)
     msg = {"k": 0}
 
-    def step(m):  # an in-process subscriber that makes the publisher reuse its message for the next sample
+    def step(m):
         if m["k"] < 2:
             m["k"] += 1
             pub.publish(m)
 
     bus.subscribe("/rig/a", step)
     pub.publish(msg)
-    assert pub.get_subscription_count() == matched + 1
-    assert dds.sent == ([{"k": 0}, {"k": 1}, {"k": 2}] if matched else [])  # each sample as it was, in order
+    assert dds.sent == [{"k": 1}, {"k": 2}] and pub.overwritten == 1
