@@ -65,7 +65,7 @@ class BenchSimulator(RigNode):
         self._latest: tuple[int, float] | None = None
         self._waiting_since = time.monotonic()
         self.started = False
-        self.p_clock = self.create_publisher(ClockMsg, "/clock", for_topic("/clock"))  # the contract's depth
+        self.p_clock = self.pub(ClockMsg, "/clock")  # the contract's depth; composed: in-process to the time sources
         self._clock_msg = ClockMsg()
         self.p_joint = StampedPublisher(self.pub(JointState, "/rig/joint_states"), joint("piston", 0.0, 0))
         self.p_force = StampedPublisher(self.pub(WrenchStamped, "/rig/load_cell"), WrenchStamped())

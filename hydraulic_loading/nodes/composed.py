@@ -20,9 +20,15 @@ def _nodes() -> list:
 def main(args: list[str] | None = None) -> int:
     from ..ros import inprocess
 
-    inprocess.activate(NODES)  # the four nodes hand their messages to each other directly
+    bus = inprocess.activate(NODES)  # the four nodes hand their messages to each other directly
+
+    def build() -> list:
+        nodes = _nodes()
+        inprocess.route_clock(nodes, bus)  # and /clock to their time sources
+        return nodes
+
     try:
-        return run_nodes("composed", _nodes, args)
+        return run_nodes("composed", build, args)
     finally:
         inprocess.deactivate()
 

@@ -101,6 +101,23 @@ class RigPublisher:
         return getattr(self.dds, name)
 
 
+def route_clock(nodes: Iterable[Any], bus: InProcessBus) -> int:
+    """Sim time in-process too: each node's time source takes /clock from the bus instead of its own DDS
+    subscription (rclpy's TimeSource keeps the clock's override; its subscription is an internal one, so this
+    uses TimeSource's attributes, as rclpy 7 has them). Returns how many were moved."""
+    moved = 0
+    for node in nodes:
+        ts = getattr(node, "_time_source", None)
+        sub = getattr(ts, "_clock_sub", None)
+        if ts is None or sub is None:
+            continue
+        node.destroy_subscription(sub)
+        ts._clock_sub = None
+        bus.subscribe("/clock", ts.clock_callback)
+        moved += 1
+    return moved
+
+
 _BUS: InProcessBus | None = None
 
 
