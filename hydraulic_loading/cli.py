@@ -255,7 +255,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             print(f"the run ended early at t = {summary['ended_early_at_s']:.4f} s (a safety stop or a node "
                   "that left; see /diagnostics in the bag or the node logs)")
         print(f"graph: {'composed' if args.composed else 'separate processes'}, pacing {args.pacing}, "
-              f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses")
+              f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses"
+              + (f", {summary['overruns']} overruns (ticks more than a period late)" if args.pacing == "realtime" else ""))
     return _diverged(summary)
 
 

@@ -57,6 +57,7 @@ class BenchSimulator(RigNode):
         self.n_steps = self.part("run").steps
         self.held_voltage = 0.0
         self.misses = 0
+        self.overruns = 0  # realtime: ticks that came more than a period behind their schedule (the loop slowed)
         self.resends = 0
         self.latencies: list[float] = []
         self._sent_at = 0.0
@@ -260,6 +261,8 @@ class BenchSimulator(RigNode):
     def realtime_tick(self) -> None:
         if self.k >= self.n_steps:
             return
+        if time.monotonic() - (self._t_first + self.k * self.period) > self.period:
+            self.overruns += 1  # a late tick is no deadline miss (the command may be there) but the rate is not held
         if self._latest is not None and self._latest[0] == self.k:
             voltage = self._latest[1]
             self._stale_ticks = 0
@@ -278,7 +281,7 @@ class BenchSimulator(RigNode):
         self.publish_diagnostics()
         self.get_logger().info(
             f"run complete: {self.k} steps in {self._run_wall:.2f} s ({self.k / max(self._run_wall, 1e-9):.0f} steps/s), "
-            f"{self.misses} deadline misses, {self.resends} resends"
+            f"{self.misses} deadline misses, {self.overruns} overruns, {self.resends} resends"
         )
         if self.part("node").exit_at_end:
             # a grace period lets in-flight answers to the last sample reach recorders before exit
@@ -289,12 +292,13 @@ class BenchSimulator(RigNode):
         def pct(q: float) -> float:
             return lat[min(len(lat) - 1, int(q * len(lat)))] if lat else float("nan")
         st = DiagnosticStatus(
-            level=DiagnosticStatus.OK if self.misses == 0 else DiagnosticStatus.WARN,
+            level=DiagnosticStatus.OK if self.misses == 0 and self.overruns == 0 else DiagnosticStatus.WARN,
             name="bench_simulator: pacing", hardware_id="bench_simulator",
             message=f"{self.part('node').pacing}: step {self.k}/{self.n_steps}",
             values=[KeyValue(key=k, value=str(v)) for k, v in (
                 ("pacing", self.part("node").pacing), ("step", self.k), ("steps_total", self.n_steps),
-                ("deadline_misses", self.misses), ("resends", self.resends), ("stale_commands", self.stale_commands),
+                ("deadline_misses", self.misses), ("overruns", self.overruns), ("resends", self.resends),
+                ("stale_commands", self.stale_commands),
                 ("latency_p50_s", f"{pct(0.5):.6g}"), ("latency_p99_s", f"{pct(0.99):.6g}"),
                 ("run_wall_s", f"{self._run_wall:.6g}"),
             )],

@@ -110,6 +110,7 @@ def run_on_graph(
         "pacing": pacing, "composed": composed,
         "steps_per_second": n_steps / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else n_steps / wall,
         "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
+        "overruns": int(diagnostics.get("overruns", 0) or 0),  # realtime: ticks more than a period late
         "latency_p50_s": float(diagnostics.get("latency_p50_s", "nan")),
         "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),
         "bag": str(bag) if record and bag is not None else None,

@@ -112,3 +112,15 @@ def test_freqresp_force_loop_on_the_graph_equals_offline(tmp_path, capfd):
     assert np.allclose(graph["closed_db"], offline["closed_db"], atol=1e-6)
     assert np.allclose(graph["closed_deg"], offline["closed_deg"], atol=1e-5)
     assert any((tmp_path / "fr" / "bag").glob("*.mcap"))
+
+
+def test_realtime_pacing_reports_a_rate_it_does_not_hold():
+    """Realtime at 5 kHz with the collector attached: a tick that comes late is no deadline miss (the command
+    may be there) but the loop slows; then the run must report overruns (ticks more than a period late)."""
+    over = {"duration": 0.4, "safety.enforce": False}
+    config, path = load_scenario("constant_force", over)
+    r = run_on_graph(config, path, over, "realtime", True, None)
+    held = r.extra["steps_per_second"]
+    assert 0 <= r.extra["overruns"] <= config.run.steps
+    if held < 0.98 / config.run.control_period:
+        assert r.extra["overruns"] > 0, held
