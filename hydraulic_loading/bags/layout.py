@@ -102,6 +102,15 @@ class FixedLayout:
             buf[:, off:off + 8] = vals[:, j].copy().view(np.uint8).reshape(n, 8)
         return [row.tobytes() for row in buf]
 
+    def encode_one(self, sec: int, nsec: int, values: Sequence[float]) -> bytes:
+        """One serialised message (the in-process recorder's path: a few struct writes into the template)."""
+        buf = bytearray(self.template)
+        struct.pack_into("<I", buf, self.sec_offset, sec)
+        struct.pack_into("<I", buf, self.nsec_offset, nsec)
+        for off, v in zip(self.value_offsets, values, strict=True):
+            struct.pack_into("<d", buf, off, v)
+        return bytes(buf)
+
     def decode(self, raws: list[bytes]) -> tuple[np.ndarray, np.ndarray] | None:
         """(stamp_ns (n,), values (n, n_values)), or None if the messages do not all fit this layout."""
         if not raws or any(len(r) != self.length for r in raws):

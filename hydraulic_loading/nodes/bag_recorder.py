@@ -34,8 +34,9 @@ from std_msgs.msg import String
 from ..bags.finalize import recover
 from ..bags.journal import JOURNAL_NAME, JournalWriter
 from ..bags.manifest import build_manifest, jsonable
-from ..contract import RECORDER_NAMES, topics
+from ..contract import NAMED_VALUES, RECORDER_NAMES, SERIES_TOPICS, topics
 from ..core.params import param
+from ..ros import inprocess
 from ..ros.messages import NamedValuesPublisher, message_class
 from ..ros.params import NodeParameters
 from ..ros.qos import profile
@@ -62,8 +63,11 @@ class RecorderParams:
 
 
 class BagRecorder(Node):
-    def __init__(self) -> None:
-        super().__init__("bag_recorder", namespace="rig")
+    """``bag_path`` given: record there (the composed rig's recorder), else from the ``bag_path`` parameter."""
+
+    def __init__(self, bag_path: str | None = None) -> None:
+        overrides = [Parameter("bag_path", value=bag_path)] if bag_path else []
+        super().__init__("bag_recorder", namespace="rig", parameter_overrides=overrides)
         self.params = NodeParameters(self, {"node": ("", RecorderParams())})
         p = self.params.values["node"]
         if not p.bag_path:
@@ -105,7 +109,12 @@ class BagRecorder(Node):
     def _subscribe(self, name: str, msgtype: str, qos: QoSProfile, stamped: bool) -> None:
         cls = message_class(msgtype)
         self.counts[name] = 0
-        self.subs.append(self.create_subscription(cls, name, self._callback(name, msgtype, stamped), qos, raw=True))
+        cb = self._callback(name, msgtype, stamped)
+        bus = inprocess.current()
+        if bus is not None and bus.local(name) and name in FIXED:  # composed with the rig: encode once, here
+            bus.subscribe(name, _encoder(name, msgtype, cb))
+            return
+        self.subs.append(self.create_subscription(cls, name, cb, qos, raw=True))
 
     def _callback(self, name: str, msgtype: str, stamped: bool) -> Any:
         """Log time on the run's clock: the message's own sim-time stamp where its type starts with a Header
@@ -193,6 +202,33 @@ class BagRecorder(Node):
         result = recover(self.bag)
         print(f"bag_recorder: wrote {result.bag} ({result.messages} messages)", file=sys.stderr)
         return result.bag
+
+
+FIXED = (*SERIES_TOPICS, "/clock")  # the rig's topics with a fixed CDR layout (bags.layout)
+
+
+def _encoder(name: str, msgtype: str, cb: Any) -> Any:
+    """An in-process message -> its CDR bytes (the contract's fixed layout, probed once through rosbags) -> ``cb``.
+    A message that does not fit the layout (other names or length) is serialised by rosbags in full.
+    (rclpy's serialize_message is not used: for a JointState it returns 8 bytes more than DDS sends, which
+    rosbags refuses.)"""
+    from ..bags.layout import TYPESTORE, FixedLayout, build, stamp_of, values_of
+
+    names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
+    n = 0 if msgtype == "rosgraph_msgs/msg/Clock" else (len(names) if msgtype == "sensor_msgs/msg/JointState" else 1)
+    layout = FixedLayout.probe(msgtype, n, names)
+    joint = msgtype == "sensor_msgs/msg/JointState"
+
+    def encode(msg: Any) -> None:
+        sec, nsec = stamp_of(msgtype, msg)
+        values = values_of(msgtype, msg)
+        if len(values) == n and (not joint or list(msg.name) == list(names)):
+            cb(layout.encode_one(sec, nsec, values))
+        else:
+            full = build(msgtype, sec, nsec, values, list(msg.name) if joint else ())
+            cb(bytes(TYPESTORE.serialize_cdr(full, msgtype)))
+
+    return encode
 
 
 def has_stamp(msgtype: str) -> bool:

@@ -46,14 +46,15 @@ def run_on_graph(
             import sys
 
             params["recorder_window"] = RECORDER_WINDOW
-            extra.append(("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder", "--ros-args",
-                                           "-p", f"bag_path:={bag}"]))
+            if not composed:  # composed, the recorder runs in the rig's process (in-process delivery)
+                extra.append(("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder",
+                                               "--ros-args", "-p", f"bag_path:={bag}"]))
         rclpy.init(args=[])
         collector = None if record else Collector(config.run.control_period)
         ex = make_executor()
         if collector is not None:
             ex.add_node(collector)
-        graph = start_graph(scenario_path, params, env, log_dir, composed, extra)
+        graph = start_graph(scenario_path, params, env, log_dir, composed, extra, bag if record else None)
         if on_start is not None:
             on_start(domain)
         t0 = time.perf_counter()

@@ -106,9 +106,10 @@ class GraphRun:
         return [c for c in self.children if c.proc.poll() is not None]
 
 
-def node_command(module: str, scenario: Path, overrides: Path | None) -> list[str]:
-    """A node's command line: the scenario's params file, then the run's overrides file on top."""
-    cmd = [sys.executable, "-m", f"hydraulic_loading.nodes.{module}", "--ros-args", "--params-file", str(scenario)]
+def node_command(module: str, scenario: Path, overrides: Path | None, args: list[str] | None = None) -> list[str]:
+    """A node's command line: its own ``args``, the scenario's params file, then the run's overrides file on top."""
+    cmd = [sys.executable, "-m", f"hydraulic_loading.nodes.{module}", *(args or []), "--ros-args",
+           "--params-file", str(scenario)]
     return cmd + (["--params-file", str(overrides)] if overrides is not None else [])
 
 
@@ -126,14 +127,15 @@ def write_overrides(params: dict[str, Any], directory: Path) -> Path | None:
 
 def start_graph(
     scenario: Path, params: dict[str, Any], env: dict[str, str], log_dir: Path, composed: bool,
-    extra: list[tuple[str, list[str]]] | None = None,
+    extra: list[tuple[str, list[str]]] | None = None, record_to: Path | None = None,
 ) -> GraphRun:
     """Start the nodes (and ``extra`` (name, argv) children) with ``params`` on the scenario (a params file
-    written next to the logs)."""
+    written next to the logs); ``record_to`` (composed only): the bag recorder runs in the rig's process."""
     run = GraphRun()
     modules = ["composed"] if composed else list(NODES)
     overrides = write_overrides(params, log_dir)
-    specs = [(m, node_command(m, scenario, overrides)) for m in modules] + list(extra or [])
+    own = ["--record-to", str(record_to)] if composed and record_to is not None else None
+    specs = [(m, node_command(m, scenario, overrides, own)) for m in modules] + list(extra or [])
     for name, cmd in specs:
         log = log_dir / f"{name}.log"
         fh = log.open("w")

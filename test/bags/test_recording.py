@@ -21,12 +21,12 @@ from hydraulic_loading.scenarios import load_scenario
 OVER = {"duration": 0.4, "outer.damping_mode": "variable", "safety.enforce": False}
 
 
-@pytest.fixture(scope="module")
-def recorded(tmp_path_factory):
-    """One recorded lockstep run."""
+@pytest.fixture(scope="module", params=[False, True], ids=["separate", "composed"])
+def recorded(tmp_path_factory, request):
+    """One recorded lockstep run: the recorder a process of its own, or composed with the rig (in-process)."""
     out = tmp_path_factory.mktemp("rec")
     config, path = load_scenario("constant_force", OVER)
-    res = run_on_graph(config, path, OVER, "lockstep", False, out, record=True)
+    res = run_on_graph(config, path, OVER, "lockstep", request.param, out, record=True)
     return res, Path(res.extra["bag"]), {}
 
 

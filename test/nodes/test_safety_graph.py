@@ -60,16 +60,21 @@ def test_trip_recorded_and_reset(tmp_path):
     it and the run goes on to its target; the trip is in the bag."""
     from hydraulic_loading.bags.reader import open_bag
 
-    over = {"duration": 1.5, "fault.kind": "spike", "fault.signal": "force", "fault.start": 0.05,
+    over = {"duration": 4.0, "fault.kind": "spike", "fault.signal": "force", "fault.start": 0.05,
             "fault.magnitude": 500.0, "safety.implausible_action": "hold"}
     config, path = load_scenario("constant_force", over)
     result: dict[str, subprocess.CompletedProcess] = {}
 
     def resetter(domain: int) -> None:
-        def work() -> None:
-            time.sleep(4.0)
-            result["reset"] = subprocess.run([sys.executable, "-m", "hydraulic_loading", "reset"], env=env_for(domain),
-                                             capture_output=True, text=True, timeout=60)
+        def work() -> None:  # reset once the trip has latched (not after a fixed wait: the graph's speed varies)
+            deadline = time.monotonic() + 60.0
+            while time.monotonic() < deadline:
+                got = subprocess.run([sys.executable, "-m", "hydraulic_loading", "reset"], env=env_for(domain),
+                                     capture_output=True, text=True, timeout=60)
+                if got.returncode != 0 or "was hold" in got.stdout:
+                    result["reset"] = got
+                    return
+                time.sleep(0.2)
         threading.Thread(target=work, daemon=True).start()
 
     res = run_on_graph(config, path, over, "lockstep", True, tmp_path, on_start=resetter, record=True)
