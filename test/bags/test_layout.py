@@ -1,0 +1,19 @@
+"""The contract's fixed CDR layouts: one message encoded in place equals rosbags' own serialisation."""
+
+import pytest
+
+from hydraulic_loading.bags.layout import TYPESTORE, FixedLayout, build, values_of
+from hydraulic_loading.contract import NAMED_VALUES, SERIES_TOPICS, topic
+
+
+@pytest.mark.parametrize("name", [*SERIES_TOPICS, "/clock"])
+def test_encode_one_equals_rosbags_serialisation(name):
+    msgtype = "rosgraph_msgs/msg/Clock" if name == "/clock" else topic(name).type
+    names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
+    n = 0 if name == "/clock" else (len(names) if msgtype == "sensor_msgs/msg/JointState" else 1)
+    layout = FixedLayout.probe(msgtype, n, names)
+    values = [0.1 * (i + 1) - 3.7e5 * i for i in range(n)]
+    raw = layout.encode_one(12, 345_678_901, values)
+    assert raw == bytes(TYPESTORE.serialize_cdr(build(msgtype, 12, 345_678_901, values, names), msgtype))
+    msg = TYPESTORE.deserialize_cdr(raw, msgtype)
+    assert values_of(msgtype, msg) == values
