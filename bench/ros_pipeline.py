@@ -1,8 +1,9 @@
 """Node-graph throughput, side by side in one run: lockstep separate vs composed vs offline, and realtime pacing.
 
 - lockstep: steps per second of the graph (measured by the simulator from its first to its last
-  sample) with the run tool's recording collector attached, and the real-time factor at 0.2 ms; then with
-  nothing outside the graph (composed: every message delivered in-process but the valve command);
+  sample) with the run tool's recording collector attached, and the real-time factor at 0.2 ms; then
+  recorded into a bag as `run` records (composed: the recorder in the rig's process), then with nothing
+  outside the graph (composed: every message delivered in-process but the valve command);
 - offline runner on the same scenario for reference;
 - realtime: the fastest control rate with under 1 % deadline misses, with p50/p99 loop latency
   (sample published -> valve command back). Gains and observer bandwidth are scaled with the
@@ -36,6 +37,13 @@ def lockstep(duration: float) -> list[dict]:
         sps = r.extra["steps_per_second"]
         rows.append({"mode": "lockstep " + ("composed" if composed else "separate processes"),
                      "steps_per_s": sps, "rtf_at_0.2ms": sps * 2e-4})
+    for composed in (False, True):  # recorded as `run` records (composed: the recorder in the rig's process)
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            r = run_on_graph(config, path, over, "lockstep", composed, Path(tmp) / "run", record=True)
+        rows.append({"mode": "lockstep " + ("composed" if composed else "separate") + ", recorded",
+                     "steps_per_s": r.extra["steps_per_second"], "rtf_at_0.2ms": r.extra["steps_per_second"] * 2e-4})
     for composed in (False, True):
         sps = bare(path, duration, composed)
         rows.append({"mode": ("lockstep composed" if composed else "lockstep separate") + ", nothing outside",
