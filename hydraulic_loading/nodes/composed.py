@@ -47,9 +47,8 @@ def main(args: list[str] | None = None) -> int:
         return run_nodes("composed", build, argv)
     finally:
         inprocess.deactivate()
-        for node in built:
-            if hasattr(node, "close"):
-                node.close()  # the recorder: its journal becomes the rosbag2 directory
+        for node in built[len(NODES):]:  # the recorder: its journal becomes the rosbag2 directory
+            node.close()
 
 
 if __name__ == "__main__":
