@@ -485,14 +485,14 @@ def cmd_demo(args: argparse.Namespace) -> int:
     from .scenarios import sensor_profile
 
     for i, law in enumerate(DAMPING_CHOICES, start=2):
-        print(f"== {i}/4 constant_force ({args.duration:g} s) on the four-node graph, {law} damping, realistic "
-              "sensors (R1), default protections, recorded ==")
+        print(f"== {i}/4 constant_force ({args.duration:g} s) on the four-node graph (composed, the recorder in its "
+              f"process), {law} damping, realistic sensors (R1), default protections, recorded ==")
         over = {**sensor_profile("realistic"), "outer.damping_mode": law, "duration": args.duration}
         config, path = load_scenario("constant_force", over)
         run_dir = out / f"graph_{law}"
         run_dir.mkdir(parents=True)
         bar = Progress(f"run {law}")
-        res = run_on_graph(config, path, over, "lockstep", False, run_dir, bar.update, record=True)
+        res = run_on_graph(config, path, over, "lockstep", True, run_dir, bar.update, record=True)
         bar.close()
         bag = Path(res.extra["bag"])
         report = write_report(analyze_bag(bag), run_dir / "report")
