@@ -41,11 +41,6 @@ class InProcessBus:
         """In-process subscribers of ``topic`` (they do not show in the DDS graph)."""
         return len(self.subscribers.get(topic, ()))
 
-    @property
-    def draining(self) -> bool:
-        """True while the queue is being drained (inside an in-process callback)."""
-        return self._draining
-
     def publish(self, topic: str, msg: Any) -> None:
         subs = self.subscribers.get(topic)
         if not subs:

@@ -22,7 +22,7 @@ def test_delivery_is_first_in_first_out_and_does_not_recurse():
     bus.publish("/rig/a", 0)
     assert [(k, m) for k, m, _ in seen] == [("a", 0), ("b", 0), ("a", 1), ("b", 1), ("a", 2), ("b", 2), ("a", 3)]
     assert max(d for _, _, d in seen) == 1  # every callback ran at depth 1: no recursion
-    assert bus.deliveries == 7 and not bus.draining
+    assert bus.deliveries == 7
 
 
 def test_a_raising_callback_leaves_nothing_queued():
