@@ -1,8 +1,8 @@
 """bench_simulator: the rig's physics behind the topics a hardware driver would publish.
 
-Publishes /clock and the sensor samples stamped t_k = k T_s, integrates [t_k, t_k+1] with the
-valve command answering sample k. Pacing ``lockstep``: step k+1 only after command k arrived
-(deterministic); ``realtime``: a wall-clock timer at T_s, a late command is not waited for (the
+Publishes the sensor samples stamped t_k = k T_s (then the ground truth and /clock), integrates
+[t_k, t_k+1] with the valve command answering sample k. Pacing ``lockstep``: step k+1 only after
+command k arrived (deterministic); ``realtime``: a wall-clock timer at T_s, a late command is not waited for (the
 previous one is held and counted as a deadline miss), misses and latency go to /diagnostics.
 """
 
@@ -155,25 +155,27 @@ class BenchSimulator(RigNode):
         """Publish sample k; False if a dropout fault swallowed the sensor messages."""
         ns = self.stamp_ns(self.k)
         y, _, g = self.stage.sample()  # an injected sensor fault is what the rig's sensors would send
-        clock = self._clock_msg.clock
-        clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
-        self.p_clock.publish(self._clock_msg)
+        self._sent_at = time.monotonic()
+        self._waiting_since = self._sent_at
+        if y is not None:
+            # the critical path first, in the order the controllers need it (the impedance controller steps on
+            # joint_states + load_cell; the pressures reach the position controller before its command does);
+            # what only recorders and the nodes' clocks need comes after (bench/graph_hops.py measures the hops)
+            self.p_joint.msg.position = [y.position]
+            self.p_joint.publish_stamped(ns)
+            self.p_force.msg.wrench.force.x = y.force
+            self.p_force.publish_stamped(ns)
+            self.p_pa.msg.fluid_pressure = y.pressure_a
+            self.p_pa.publish_stamped(ns)
+            self.p_pb.msg.fluid_pressure = y.pressure_b
+            self.p_pb.publish_stamped(ns)
         self.p_truth.publish(
             (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
         )
-        self._sent_at = time.monotonic()
-        self._waiting_since = self._sent_at
-        if y is None:
-            return False  # sensor dropout: nothing on the sensor topics
-        self.p_joint.msg.position = [y.position]
-        self.p_joint.publish_stamped(ns)
-        self.p_force.msg.wrench.force.x = y.force
-        self.p_force.publish_stamped(ns)
-        self.p_pa.msg.fluid_pressure = y.pressure_a
-        self.p_pa.publish_stamped(ns)
-        self.p_pb.msg.fluid_pressure = y.pressure_b
-        self.p_pb.publish_stamped(ns)
-        return True
+        clock = self._clock_msg.clock
+        clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+        self.p_clock.publish(self._clock_msg)
+        return y is not None  # False: a sensor dropout, nothing on the sensor topics
 
     def on_safety(self, msg: DiagnosticStatus) -> None:
         values = {kv.key: kv.value for kv in msg.values}
