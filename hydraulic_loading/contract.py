@@ -34,7 +34,7 @@ IMPEDANCE_NAMES = (
     "reference_position", "in_contact",
 )
 ESTIMATE_NAMES = ("position", "velocity", "acceleration")
-VALVE_NAMES = ("voltage", "flow_input", "saturated", "position_command", "velocity_command")
+VALVE_NAMES = ("voltage", "flow_input", "saturated", "position_command", "velocity_command", "load_pressure")
 RECORDER_NAMES = ("last_sample",)
 COMMAND_NAMES = ("position", "velocity", "acceleration", "jerk", "valve_enable")
 NAMED_VALUES = {
@@ -118,6 +118,12 @@ def sample_index(ns: int, period: float) -> int:
 
 def sample_stamp_ns(k: int, period: float) -> int:
     return int(round(k * period * 1e9))
+
+
+def clock_tick(ns: int, frequency: float, last: int) -> int:
+    """The /clock tick a sample stamped ``ns`` falls in at ``frequency`` (Hz) of sim time: /clock is published when
+    it differs from ``last``, the tick published before. ``frequency`` 0 means every sample (and every resend)."""
+    return ns // max(1, round(1e9 / frequency)) if frequency > 0.0 else last + 1
 
 
 def named_values(msg: Any, names: tuple[str, ...]) -> tuple[float, ...]:

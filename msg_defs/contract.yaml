@@ -15,7 +15,7 @@ topics:
     publisher: bench_simulator
     subscribers: []
     qos: clock
-    fields: {clock: "sim time t_k = k T_s (s)"}
+    fields: {clock: "sim time t_k = k T_s (s) of the newest sample, at the simulator's clock_publish_frequency (1 kHz: every 5th sample of 0.2 ms)"}
   - name: /rig/joint_states
     type: sensor_msgs/msg/JointState
     publisher: bench_simulator
@@ -31,13 +31,13 @@ topics:
   - name: /rig/pressure_a
     type: sensor_msgs/msg/FluidPressure
     publisher: bench_simulator
-    subscribers: [rbf_observer, position_controller, impedance_controller]
+    subscribers: [position_controller, impedance_controller]
     qos: control
     fields: {header.stamp: "t_k", fluid_pressure: "P_A cap-side chamber (Pa)"}
   - name: /rig/pressure_b
     type: sensor_msgs/msg/FluidPressure
     publisher: bench_simulator
-    subscribers: [rbf_observer, position_controller, impedance_controller]
+    subscribers: [position_controller, impedance_controller]
     qos: control
     fields: {header.stamp: "t_k", fluid_pressure: "P_B rod-side chamber (Pa)"}
   - name: /rig/ground_truth
@@ -85,7 +85,7 @@ topics:
     qos: control
     fields:
       header.stamp: "t_k"
-      named values: "voltage u (V), flow_input U (V sqrt(Pa)), saturated (0/1), position_command x_c (m), velocity_command x_c' (m/s)"
+      named values: "voltage u (V), flow_input U (V sqrt(Pa)), saturated (0/1), position_command x_c (m), velocity_command x_c' (m/s), load_pressure P_L = P_A - P_B (Pa) the command was computed with (the observer's input for the next sample: it needs no pressure topic)"
   - name: /rig/recorder_status
     type: sensor_msgs/msg/JointState
     publisher: bag_recorder

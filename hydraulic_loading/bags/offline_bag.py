@@ -38,7 +38,7 @@ def _topic_values(series: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
                                      s["force_error"], s["force_error_rate"], s["reference_position"], s["in_contact"]]),
         "/rig/state_estimate": col([s["position_estimate"], s["velocity_estimate"], s["acceleration_estimate"]]),
         "/rig/valve_command": col([s["valve_voltage"], np.zeros_like(s["valve_voltage"]), s["valve_saturated"],
-                                   s["position_command"], s["velocity_command"]]),
+                                   s["position_command"], s["velocity_command"], s["pressure_a"] - s["pressure_b"]]),
     }
 
 

@@ -20,7 +20,17 @@ from rclpy.clock import Clock, ClockType
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, JointState
 
-from ..contract import GROUND_TRUTH_NAMES, RECORDER_NAMES, SERIES_TOPICS, VALVE_NAMES, named_values, sample_index, stamp_ns, topics
+from ..contract import (
+    GROUND_TRUTH_NAMES,
+    RECORDER_NAMES,
+    SERIES_TOPICS,
+    VALVE_NAMES,
+    clock_tick,
+    named_values,
+    sample_index,
+    stamp_ns,
+    topics,
+)
 from ..core.faults import FaultParams
 from ..core.params import PlantParams, param
 from ..core.sensors import SensorParams
@@ -42,6 +52,10 @@ class SimulatorParams(NodeParams):
     stale_periods: int = param(20, "realtime: a valve command stale this many periods means valve null", "", 1, 10**6)
     recorder_window: int = param(
         0, "lockstep: pause while a recorder lags more than this many samples behind (0: no flow control)", "", 0, 10**9
+    )
+    clock_publish_frequency: float = param(
+        1000.0, "publish /clock at this rate of sim time, at most once a step (0: every step); the sim-time clocks "
+        "of the nodes advance in these ticks, as with `ros2 bag play --clock`", "Hz", 0.0, 1e6,
     )
 
 
@@ -68,6 +82,7 @@ class BenchSimulator(RigNode):
         self.started = False
         self.p_clock = self.pub(ClockMsg, "/clock")  # the contract's depth; composed: in-process to the time sources
         self._clock_msg = ClockMsg()
+        self._clock_tick = -1  # the last /clock tick published (clock_publish_frequency)
         self.p_joint = StampedPublisher(self.pub(JointState, "/rig/joint_states"), joint("piston", 0.0, 0))
         self.p_force = StampedPublisher(self.pub(WrenchStamped, "/rig/load_cell"), WrenchStamped())
         self.p_pa = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_a"), FluidPressure())
@@ -172,9 +187,12 @@ class BenchSimulator(RigNode):
         self.p_truth.publish(
             (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
         )
-        clock = self._clock_msg.clock
-        clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
-        self.p_clock.publish(self._clock_msg)
+        tick = clock_tick(ns, self.part("node").clock_publish_frequency, self._clock_tick)
+        if tick != self._clock_tick:  # each /clock costs every sim-time node a callback (bench/graph_hops.py)
+            self._clock_tick = tick
+            clock = self._clock_msg.clock
+            clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+            self.p_clock.publish(self._clock_msg)
         return y is not None  # False: a sensor dropout, nothing on the sensor topics
 
     def on_safety(self, msg: DiagnosticStatus) -> None:

@@ -46,7 +46,7 @@ class PositionControllerNode(RigNode):
             return
         if self.stale_inputs and key == "pos":
             self.invalid_inputs += 1
-            self.p_valve.publish((0.0, 0.0, 0.0, value, 0.0), self.stamp_ns(k))
+            self.p_valve.publish((0.0, 0.0, 0.0, value, 0.0, 0.0), self.stamp_ns(k))  # u = 0: U = 0 whatever P_L
             self.next_k = k + 1
             self._buf.pop(k, None)
             return
@@ -63,12 +63,13 @@ class PositionControllerNode(RigNode):
         self.step_boundary(dt)
         cmd = s["cmd"]
         before = self.stage.invalid_inputs
-        out = self.stage.step(dt, s["pos"], StateEstimate(*s["est"]), cmd[0], cmd[1:4], cmd[4] >= 0.5, s["pa"] - s["pb"])
+        p_l = s["pa"] - s["pb"]
+        out = self.stage.step(dt, s["pos"], StateEstimate(*s["est"]), cmd[0], cmd[1:4], cmd[4] >= 0.5, p_l)
         if self.stage.invalid_inputs != before:  # the stage's defined safe action: valve null, counted and logged
             self.invalid_inputs += 1
             self.get_logger().error(f"sample {k}: {self.stage.last_error}; valve null", throttle_duration_sec=1.0)
         self.p_valve.publish((out.voltage, out.flow_input, float(out.saturated), out.position_command,
-                              out.velocity_command), self.stamp_ns(k))
+                              out.velocity_command, p_l), self.stamp_ns(k))
         self.next_k = k + 1
 
     def apply_params(self, part: str, obj: Any) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from sensor_msgs.msg import FluidPressure, JointState
+from sensor_msgs.msg import JointState
 
 from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
 from ..core.params import ObserverParams
@@ -16,7 +16,10 @@ from ._main import run_nodes
 
 
 class RBFObserverNode(RigNode):
-    """Sample k is estimated from x_p,k and U_{k-1} = f(u_{k-1}, P_L,k-1); in lockstep it waits for u_{k-1}."""
+    """Sample k is estimated from x_p,k and U_{k-1} = f(u_{k-1}, P_L,k-1); in lockstep it waits for u_{k-1}.
+
+    u_{k-1} and the P_L,k-1 it was computed with both come in the valve command, so the observer subscribes to no
+    pressure topic (two deliveries a step fewer: bench/graph_hops.py)."""
 
     def __init__(self) -> None:
         super().__init__("rbf_observer", {"observer": ("observer.", ObserverParams())})
@@ -24,13 +27,9 @@ class RBFObserverNode(RigNode):
         self.next_k = 0
         self.applied_k = -1  # index of the last valve command whose input U is known
         self._pos: dict[int, float] = {}
-        self._pa: dict[int, float] = {}
-        self._pb: dict[int, float] = {}
-        self._valve: dict[int, float] = {}
+        self._valve: dict[int, tuple[float, float]] = {}  # k -> (u_k, P_L,k)
         self.p_est = NamedValuesPublisher(self.pub(JointState, "/rig/state_estimate"), ESTIMATE_NAMES)
         self.sub(JointState, "/rig/joint_states", self.on_joint)
-        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.on_pressure(self._pa, m))
-        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.on_pressure(self._pb, m))
         self.sub(JointState, "/rig/valve_command", self.on_valve)
         self.start_watchdog(["joint_states"])
 
@@ -42,21 +41,18 @@ class RBFObserverNode(RigNode):
         self._pos[self._k(msg)] = msg.position[0]
         self.advance()
 
-    def on_pressure(self, buf: dict[int, float], msg: FluidPressure) -> None:
-        buf[self._k(msg)] = msg.fluid_pressure
-        self.advance()
-
     def on_valve(self, msg: JointState) -> None:
-        self._valve[self._k(msg)] = named_values(msg, VALVE_NAMES)[0]
+        v = named_values(msg, VALVE_NAMES)
+        self._valve[self._k(msg)] = (v[0], v[5])
         self.advance()
 
     def advance(self) -> None:
         lockstep = self.part("node").pacing == "lockstep"
         while True:
-            # take in the valve commands whose pressures are known, in order
+            # take in the valve commands, in order
             nxt = self.applied_k + 1
-            if nxt in self._valve and nxt in self._pa and nxt in self._pb:
-                self.stage.applied(self._valve.pop(nxt), self._pa.pop(nxt) - self._pb.pop(nxt))
+            if nxt in self._valve:
+                self.stage.applied(*self._valve.pop(nxt))
                 self.applied_k = nxt
                 continue
             k = self.next_k

@@ -63,7 +63,8 @@ def test_every_published_message_is_recorded(recorded):
         published = n + resends if t in ("/rig/joint_states", "/rig/load_cell", "/rig/pressure_a", "/rig/pressure_b",
                                           "/rig/ground_truth") else n
         assert len(contents.raw[t]) == published, t
-    assert len(contents.raw["/clock"]) == n + resends
+    # /clock at the simulator's clock_publish_frequency (1 kHz: every 5th sample of 0.2 ms), a resend no new tick
+    assert len(contents.raw["/clock"]) == len({k * 200_000 // 1_000_000 for k in range(n)}) == n // 5
     assert (bag / "metadata.yaml").is_file()
 
 
@@ -241,7 +242,9 @@ def test_recording_is_loss_free_from_sample_0_under_load(tmp_path):
                     stamps = sorted({TYPESTORE_STAMP(m) for m in contents.decoded(t)})
                     assert len(stamps) == n and stamps[0] == 0, (rep, t, len(stamps), stamps[:3])
                 clock = contents.decoded("/clock")
-                assert len(clock) == n + resends and clock[0].clock.sec == 0 and clock[0].clock.nanosec == 0, rep
+                # /clock at 1 kHz of sim time (every 5th sample), from t = 0; a resend is no new tick
+                ticks = [m.clock.sec * 10**9 + m.clock.nanosec for m in clock]
+                assert ticks == [k * 1_000_000 for k in range(n // 5)], (rep, resends, ticks[:3])
     finally:
         hog.kill()
         hog.wait()

@@ -56,3 +56,23 @@ def test_contract_is_complete_and_consistent():
         text = " ".join(next(t for t in topics() if t.name == topic_name).fields.values())
         for v in value_names:
             assert v in text, f"{topic_name}: named value {v} is not documented in the contract"
+
+
+def test_clock_ticks_at_the_publish_frequency():
+    from hydraulic_loading.contract import clock_tick, sample_stamp_ns
+
+    def published(n: int, period: float, frequency: float, resend: set[int] = frozenset()) -> list[int]:
+        out, last = [], -1
+        for k in range(n):
+            for _ in range(2 if k in resend else 1):
+                tick = clock_tick(sample_stamp_ns(k, period), frequency, last)
+                if tick != last:
+                    last = tick
+                    out.append(k)
+        return out
+
+    assert published(20, 2e-4, 1000.0) == [0, 5, 10, 15]  # 1 kHz of sim time at 0.2 ms: every 5th sample
+    assert published(20, 2e-4, 1000.0, resend={5, 6}) == [0, 5, 10, 15]  # a resent sample is no new tick
+    assert published(4, 2e-3, 1000.0) == [0, 1, 2, 3]  # slower samples than the rate: every sample
+    assert published(4, 2e-4, 0.0, resend={2}) == [0, 1, 2, 2, 3]  # 0: every sample, resends too
+    assert published(8, 1e-4, 3000.0) == [0, 4, 7]  # 333 333 ns ticks: the first samples at or after each
