@@ -36,6 +36,7 @@ from ..core.params import PlantParams, param
 from ..core.sensors import SensorParams
 from ..core.stages import BenchStage
 from ..core.valve import ValveParams
+from ..ros import inprocess
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
 from ..ros.node import NodeParams, RigNode
 from ..ros.qos import for_topic
@@ -89,10 +90,13 @@ class BenchSimulator(RigNode):
         self.p_pb = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_b"), FluidPressure())
         self.p_truth = NamedValuesPublisher(self.pub(JointState, "/rig/ground_truth"), GROUND_TRUTH_NAMES)
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        # the valve command always comes over DDS, also from a composed position controller: each step then starts
-        # from the executor, so parameter services, timers and DDS callbacks are served between steps in arrival order
-        # (a composed process is otherwise never idle; measured: `param` calls starved with an in-process step)
-        self.sub(JointState, "/rig/valve_command", self.on_valve, in_process=False)
+        # composed with the position controller, the valve command comes in-process, and the next step is a task of
+        # the executor: each step then starts from the executor, so parameter services, timers and DDS callbacks are
+        # served between steps in arrival order (stepping inside the delivery starved `param` calls: measured)
+        self._valve_in: tuple[int, float] | None = None
+        bus = inprocess.current()
+        self._valve_local = bus is not None and bus.local("/rig/valve_command")
+        self.sub(JointState, "/rig/valve_command", self.on_valve)
         self.sub(JointState, "/rig/recorder_status", self.on_recorder)
         self.create_subscription(DiagnosticStatus, "safety_status", self.on_safety, for_topic("/rig/safety_status"))
         self.safety_action = "none"
@@ -236,10 +240,23 @@ class BenchSimulator(RigNode):
             self.publish_sample()
 
     def on_valve(self, msg: JointState) -> None:
+        got = (sample_index(stamp_ns(msg), self.period), named_values(msg, VALVE_NAMES)[0])
+        ex = self.executor
+        if self._valve_local and ex is not None:
+            self._valve_in = got  # taken now: the publisher reuses its message object
+            ex.create_task(self._valve_task)
+        else:
+            self.valve_at(*got)
+
+    def _valve_task(self) -> None:
+        got, self._valve_in = self._valve_in, None
+        if got is not None:
+            self.valve_at(*got)
+
+    def valve_at(self, k: int, voltage: float) -> None:
+        """The valve command ``voltage`` answering sample ``k``."""
         if not self.started or self.k >= self.n_steps:
             return
-        k = sample_index(stamp_ns(msg), self.period)
-        voltage = named_values(msg, VALVE_NAMES)[0]
         if k == self.k:
             self.latencies.append(time.monotonic() - self._sent_at)
         if self.part("node").pacing == "realtime":

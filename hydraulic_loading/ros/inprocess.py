@@ -8,7 +8,9 @@ matched (a recorder, a tool, a node started elsewhere), after the in-process del
 topic whose publisher is in the process makes no DDS subscription (it would get every message twice); the
 simulator's graph check counts both kinds,
 while a DDS tool (``ros2 topic info``) sees only the subscribers outside the process. The simulator takes the
-valve command over DDS on purpose (``sub(..., in_process=False)``): every step then starts from the executor.
+valve command in-process too, but steps on it from a task of the executor (``create_task``), not inside the
+delivery: every step then starts from the executor, which serves parameter services, timers and DDS callbacks
+between steps (stepping inside the delivery starved ``param`` calls; measured).
 
 Active only when the process declares which of the contract's publishers it holds (``activate``, done by the
 composed executable before it builds the nodes); a node started on its own uses DDS for everything.

@@ -54,7 +54,8 @@ def _param_set(domain: int, node: str, name: str, value: str) -> subprocess.Comp
 
 def test_live_tuning_takes_effect_without_a_bump():
     """k_3 doubled mid-run: the response changes, the valve does not jump; an invalid value is refused."""
-    over = {"duration": 2.0, "outer.damping_mode": "variable", "safety.enforce": False}
+    # 4 s of sim time: the composed graph runs it in ~2-4 s wall, long enough for `param set` (itself 1-2 s) to land
+    over = {"duration": 4.0, "outer.damping_mode": "variable", "safety.enforce": False}
     config, path = load_scenario("constant_force", over)
     ref = simulate(config)
     results: dict[str, subprocess.CompletedProcess] = {}
