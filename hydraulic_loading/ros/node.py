@@ -161,11 +161,10 @@ class RigNode(Node):
         bus = inprocess.current()
         return RigPublisher(dds, topic_name, bus) if bus is not None and bus.local(topic_name) else dds
 
-    def sub(self, msg_type: Any, topic_name: str, callback: Any, in_process: bool = True) -> Any:
-        """Subscribe to a contract topic: in-process if its publisher is in this process (and ``in_process``),
-        else over DDS."""
+    def sub(self, msg_type: Any, topic_name: str, callback: Any) -> Any:
+        """Subscribe to a contract topic: in-process if its publisher is in this process, else over DDS."""
         bus = inprocess.current()
-        if in_process and bus is not None and bus.local(topic_name):
+        if bus is not None and bus.local(topic_name):
             bus.subscribe(topic_name, callback)
             return None
         return self.create_subscription(msg_type, self.relative(topic_name), callback, for_topic(topic_name))
