@@ -91,6 +91,26 @@ class FixedLayout:
         offsets = [find(struct.pack("<d", v)) for v in _F64[:n_values]]
         return cls(msgtype, len(data), data, find(struct.pack("<I", _SEC)), find(struct.pack("<I", _NSEC)), offsets)
 
+    def packer(self) -> Any:
+        """``pack(sec, nsec, values) -> bytes`` for one message: one struct write for the stamp and one for the values
+        where they are contiguous (a JointState's position array), else one per value (encode_one)."""
+        offs = self.value_offsets
+        stamp = struct.Struct("<II") if self.nsec_offset == self.sec_offset + 4 else None
+        contiguous = bool(offs) and offs == [offs[0] + 8 * i for i in range(len(offs))]
+        if stamp is None or not (contiguous or not offs):
+            return self.encode_one
+        template, at, vals = self.template, self.sec_offset, struct.Struct("<" + "d" * len(offs))
+        first = offs[0] if offs else 0
+
+        def pack(sec: int, nsec: int, values: Sequence[float]) -> bytes:
+            buf = bytearray(template)
+            stamp.pack_into(buf, at, sec, nsec)
+            if offs:
+                vals.pack_into(buf, first, *values)
+            return bytes(buf)
+
+        return pack
+
     def encode(self, sec: np.ndarray, nsec: np.ndarray, values: np.ndarray) -> list[bytes]:
         """One serialised message per row: stamps (n,), values (n, n_values)."""
         n = len(sec)

@@ -109,28 +109,31 @@ class BagRecorder(Node):
     def _subscribe(self, name: str, msgtype: str, qos: QoSProfile, stamped: bool) -> None:
         cls = message_class(msgtype)
         self.counts[name] = 0
-        cb = self._callback(name, msgtype, stamped)
+        cb, record = self._callback(name, msgtype, stamped)
         bus = inprocess.current()
         if bus is not None and bus.local(name) and name in FIXED:  # composed with the rig: encode once, here
-            bus.subscribe(name, _encoder(name, msgtype, cb))
+            bus.subscribe(name, _encoder(name, msgtype, record))
             return
         self.subs.append(self.create_subscription(cls, name, cb, qos, raw=True))
 
-    def _callback(self, name: str, msgtype: str, stamped: bool) -> Any:
-        """Log time on the run's clock: the message's own sim-time stamp where its type starts with a Header
-        or a Time and a rig node stamps it (the contract topics); else the newest /clock at reception
-        (/rosout, /parameter_events: rcl stamps those with wall time). The message itself is unchanged."""
+    def _callback(self, name: str, msgtype: str, stamped: bool) -> tuple[Any, Any]:
+        """(``cb(raw)``, ``record(log_time, raw)``). Log time on the run's clock: the message's own sim-time stamp
+        where its type starts with a Header or a Time and a rig node stamps it (the contract topics); else the newest
+        /clock at reception (/rosout, /parameter_events: rcl stamps those with wall time). The message itself is
+        unchanged. ``record`` takes the log time from the caller (the in-process encoder has the stamp at hand)."""
         add, is_clock, is_valve = self.journal.add, name == "/clock", name == "/rig/valve_command"
         period_ns = [0]
 
         def cb(raw: bytes) -> None:
             if stamped:
                 sec, nsec = _STAMP.unpack_from(raw, 4)  # the first field is a Time (after the CDR header)
-                t = sec * 1_000_000_000 + nsec
-                if is_clock:
-                    self._last_clock = t
+                record(sec * 1_000_000_000 + nsec, raw)
             else:
-                t = self._last_clock
+                record(self._last_clock, raw)
+
+        def record(t: int, raw: bytes) -> None:
+            if is_clock:
+                self._last_clock = t
             add(name, msgtype, t, raw)
             self.counts[name] += 1
             if is_valve:
@@ -144,7 +147,7 @@ class BagRecorder(Node):
                     self._since_status = 0
                     self.p_status.publish((float(self._last_sample),), t)
 
-        return cb
+        return cb, record
 
     def announce_ready(self) -> None:
         """Until /clock's first message arrives: once every recorded rig topic has a matched publisher, say so
@@ -207,28 +210,39 @@ class BagRecorder(Node):
 FIXED = (*SERIES_TOPICS, "/clock")  # the rig's topics with a fixed CDR layout (bags.layout)
 
 
-def _encoder(name: str, msgtype: str, cb: Any) -> Any:
-    """An in-process message -> its CDR bytes (the contract's fixed layout, probed once through rosbags) -> ``cb``.
-    A message that does not fit the layout (other names or length) is serialised by rosbags in full.
-    (rclpy's serialize_message is not used: for a JointState it returns 8 bytes more than DDS sends, which
-    rosbags refuses.)"""
+def _encoder(name: str, msgtype: str, record: Any) -> Any:
+    """An in-process message -> its CDR bytes (the contract's fixed layout, probed once through rosbags) ->
+    ``record(log_time, raw)``. A message that does not fit the layout (other names or length) is serialised by
+    rosbags in full. (rclpy's serialize_message is not used: for a JointState it returns 8 bytes more than DDS
+    sends, which rosbags refuses.)"""
     from ..bags.layout import TYPESTORE, FixedLayout, build, stamp_of, values_of
 
-    names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
+    names = list(NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ()))
     n = 0 if msgtype == "rosgraph_msgs/msg/Clock" else (len(names) if msgtype == "sensor_msgs/msg/JointState" else 1)
-    layout = FixedLayout.probe(msgtype, n, names)
+    pack = FixedLayout.probe(msgtype, n, names).packer()
     joint = msgtype == "sensor_msgs/msg/JointState"
 
-    def encode(msg: Any) -> None:
+    def full(msg: Any) -> None:
         sec, nsec = stamp_of(msgtype, msg)
         values = values_of(msgtype, msg)
-        if len(values) == n and (not joint or list(msg.name) == list(names)):
-            cb(layout.encode_one(sec, nsec, values))
+        if len(values) == n and (not joint or list(msg.name) == names):
+            record(sec * 1_000_000_000 + nsec, pack(sec, nsec, values))
         else:
-            full = build(msgtype, sec, nsec, values, list(msg.name) if joint else ())
-            cb(bytes(TYPESTORE.serialize_cdr(full, msgtype)))
+            raw = build(msgtype, sec, nsec, values, list(msg.name) if joint else ())
+            record(sec * 1_000_000_000 + nsec, bytes(TYPESTORE.serialize_cdr(raw, msgtype)))
 
-    return encode
+    if not joint:
+        return full
+
+    def encode_joint(msg: Any) -> None:  # the hot path: the named-values JointStates of the rig
+        st, values = msg.header.stamp, msg.position
+        if len(values) == n and msg.name == names:
+            sec, nsec = st.sec, st.nanosec
+            record(sec * 1_000_000_000 + nsec, pack(sec, nsec, values))
+        else:
+            full(msg)
+
+    return encode_joint
 
 
 def has_stamp(msgtype: str) -> bool:

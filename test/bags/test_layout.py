@@ -17,3 +17,13 @@ def test_encode_one_equals_rosbags_serialisation(name):
     assert raw == bytes(TYPESTORE.serialize_cdr(build(msgtype, 12, 345_678_901, values, names), msgtype))
     msg = TYPESTORE.deserialize_cdr(raw, msgtype)
     assert values_of(msgtype, msg) == values
+
+
+@pytest.mark.parametrize("name", [*SERIES_TOPICS, "/clock"])
+def test_the_fast_packer_writes_what_encode_one_writes(name):
+    msgtype = "rosgraph_msgs/msg/Clock" if name == "/clock" else topic(name).type
+    names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
+    n = 0 if name == "/clock" else (len(names) if msgtype == "sensor_msgs/msg/JointState" else 1)
+    layout = FixedLayout.probe(msgtype, n, names)
+    values = [0.5 * i - 3.25e-7 for i in range(n)]
+    assert layout.packer()(12, 345_678_901, values) == layout.encode_one(12, 345_678_901, values)
