@@ -61,3 +61,83 @@ class JournalWriter:
     def close(self) -> None:
         self._w.finish()
         self._fh.close()
+
+
+BATCH = 256  # messages a batch to the writer process (~20 steps of the rig: a crash of the rig loses at most that)
+
+
+class BackgroundJournal:
+    """JournalWriter's interface, the writing done in a child process (a core of its own): ``add`` only appends to a
+    batch, which goes to the child through a pipe every ``BATCH`` messages and at every ``flush`` (the pipe blocks
+    when the child falls behind: flow control, nothing is dropped). The child writes the same journal; if this
+    process dies, the child sees the pipe close and finishes the journal with what it got. Used by the recorder
+    composed with the rig, whose process runs the whole control loop on one core."""
+
+    def __init__(self, path: Path, qos: dict[str, str] | None = None) -> None:
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")  # a fresh interpreter: nothing of the parent's DDS threads
+        self.path = path
+        self._conn, child = ctx.Pipe()
+        self._proc = ctx.Process(target=_write_journal, args=(child, path, qos or {}), name="journal-writer",
+                                 daemon=True)
+        self._proc.start()
+        child.close()
+        self._batch: list[tuple[str, str, int, bytes]] = []
+        self.counts: dict[str, int] = {}
+        self._last_flush = time.monotonic()
+
+    def add(self, topic: str, msgtype: str, log_time: int, data: bytes) -> None:
+        batch = self._batch
+        batch.append((topic, msgtype, log_time, data))
+        if len(batch) >= BATCH:
+            self._send()
+
+    def _send(self) -> None:
+        batch, self._batch = self._batch, []
+        for topic, *_ in batch:
+            self.counts[topic] = self.counts.get(topic, 0) + 1
+        self._conn.send(("add", batch))
+
+    def flush(self) -> None:
+        self._send()
+        self._conn.send(("flush", None))
+        self._last_flush = time.monotonic()
+
+    def close(self, timeout: float = 60.0) -> None:
+        """Send what is left, let the child finish the journal, wait for it."""
+        if self._proc.is_alive():
+            self._send()
+            self._conn.send(("close", None))
+            self._conn.recv()  # the child's answer: the journal is closed
+        self._proc.join(timeout)
+        self._conn.close()
+        if self._proc.exitcode != 0:
+            raise RuntimeError(f"the journal writer process ended with code {self._proc.exitcode}: {self.path}")
+
+
+def _write_journal(conn, path: Path, qos: dict[str, str]) -> None:
+    """The child: write what arrives into a JournalWriter; at ``close`` or when the parent is gone, finish it."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the whole process group: the parent closes us
+    journal = JournalWriter(path, qos)
+    try:
+        while True:
+            try:
+                what, payload = conn.recv()
+            except EOFError:
+                break  # the parent died: keep what came
+            if what == "add":
+                for topic, msgtype, log_time, data in payload:
+                    journal.add(topic, msgtype, log_time, data)
+            elif what == "flush":
+                journal.flush()
+            elif what == "close":
+                break
+    finally:
+        journal.close()
+    try:
+        conn.send("closed")
+    except (BrokenPipeError, OSError):
+        pass

@@ -32,7 +32,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from ..bags.finalize import recover
-from ..bags.journal import JOURNAL_NAME, JournalWriter
+from ..bags.journal import JOURNAL_NAME, BackgroundJournal, JournalWriter
 from ..bags.manifest import build_manifest, jsonable
 from ..contract import NAMED_VALUES, RECORDER_NAMES, SERIES_TOPICS, topics
 from ..core.params import param
@@ -63,9 +63,10 @@ class RecorderParams:
 
 
 class BagRecorder(Node):
-    """``bag_path`` given: record there (the composed rig's recorder), else from the ``bag_path`` parameter."""
+    """``bag_path`` given: record there (the composed rig's recorder), else from the ``bag_path`` parameter;
+    ``background_writer``: the journal is written by a child process (bags.journal.BackgroundJournal)."""
 
-    def __init__(self, bag_path: str | None = None) -> None:
+    def __init__(self, bag_path: str | None = None, background_writer: bool = False) -> None:
         overrides = [Parameter("bag_path", value=bag_path)] if bag_path else []
         super().__init__("bag_recorder", namespace="rig", parameter_overrides=overrides)
         self.params = NodeParameters(self, {"node": ("", RecorderParams())})
@@ -78,7 +79,8 @@ class BagRecorder(Node):
         self.bag.mkdir(parents=True)
         qos_text = {t.name: json.dumps(profile_spec(t.qos)) for t in topics()}
         qos_text.update({name: json.dumps(spec) for name, spec in EXTRA_QOS.items()})
-        self.journal = JournalWriter(self.bag / JOURNAL_NAME, qos_text)
+        journal = BackgroundJournal if background_writer else JournalWriter
+        self.journal = journal(self.bag / JOURNAL_NAME, qos_text)
         self.counts: dict[str, int] = {}
         self._last_clock = 0
         self._last_sample = -1

@@ -18,7 +18,7 @@ def _nodes(bag_path: str | None = None) -> list:
     if bag_path:
         from .bag_recorder import BagRecorder
 
-        nodes.append(BagRecorder(bag_path))
+        nodes.append(BagRecorder(bag_path, background_writer=True))  # the journal written on the other core
     return nodes
 
 

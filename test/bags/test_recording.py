@@ -155,6 +155,50 @@ def test_sigkill_then_recover(tmp_path, domain):
     assert "of the planned 20 s" in out.stdout
 
 
+def test_sigkill_of_the_composed_rig_leaves_a_finished_journal(tmp_path, domain):
+    """Kill the composed rig (its recorder inside, the journal written by a child process) mid-run: the child sees
+    the pipe close and finishes the journal (MCAP footer) with everything it got, up to a batch before the kill;
+    `bag recover` makes the bag."""
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+
+    from hydraulic_loading.bags.journal import JOURNAL_NAME
+    from hydraulic_loading.runs.launch import ros_env, start_graph
+
+    config, path = load_scenario("constant_force", {"duration": 20.0})
+    bag = tmp_path / "bag"
+    params = {"duration": 20.0, "extra_subscribers": 1, "recorder_window": 2000}
+    graph = start_graph(path, params, ros_env(domain), tmp_path, True, record_to=bag)
+    rclpy.init(args=[])
+    node = rclpy.create_node("clock_watch")
+    seen: list[tuple[float, int]] = []
+    node.create_subscription(Clock, "/clock", lambda m: seen.append((time.monotonic(), m.clock.sec * 10**9 + m.clock.nanosec)), 10)
+    try:
+        deadline = time.monotonic() + 60
+        while (not seen or seen[-1][1] < 1.5e9) and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        assert seen and seen[-1][1] >= 1.5e9, "the run did not get going"
+        rig = graph.children[0]
+        t_kill = time.monotonic()
+        rig.proc.send_signal(signal.SIGKILL)
+        rig.proc.wait(10)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+        graph.stop()
+    journal = bag / JOURNAL_NAME
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and not journal.read_bytes().endswith(b"\x89MCAP0\r\n"):
+        time.sleep(0.1)
+    assert journal.read_bytes().endswith(b"\x89MCAP0\r\n"), "the writer did not finish the journal"
+    before = [ns for wall, ns in seen if wall <= t_kill - 0.5]
+    proc = subprocess.run([sys.executable, "-m", "hydraulic_loading", "bag", "recover", str(bag), "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    series, _ = bag_series(open_bag(bag), config.run.control_period)
+    assert series["time"][-1] * 1e9 >= (before[-1] if before else 0) - 1
+
+
 def test_offline_and_graph_bags_give_the_same_metrics(recorded, tmp_path):
     from hydraulic_loading.analysis.analyze import analyze_bag
     from hydraulic_loading.bags.offline_bag import write_run
