@@ -108,8 +108,9 @@ def main() -> int:
     best = {c: min((r["control_period_ms"] for r in rt if r["composed"] == c and r["miss_pct"] < 1.0
                     and r.get("achieved_hz", 0.0) >= 0.98 * r["rate_hz"]), default=None)
             for c in (False, True)}
+    goals = issue_goals(lock, rt)
     if args.json:
-        print(json.dumps({"lockstep": lock, "realtime": rt, "fastest_realtime_ms": best}))
+        print(json.dumps({"lockstep": lock, "realtime": rt, "fastest_realtime_ms": best, "goals": goals}))
         return 0
     print(f"{'lockstep mode':<30} {'steps/s':>9} {'RTF@0.2ms':>10} {'vs offline':>11}")
     for r in lock:
@@ -125,7 +126,28 @@ def main() -> int:
     for c, ms in best.items():
         print(f"fastest realtime rate held (>= 98 %) with < 1 % misses ({'composed' if c else 'separate'}): "
               + (f"{1e3 / ms:.0f} Hz ({ms:g} ms)" if ms else "none of those tried"))
+    print("\nissue 15 goals (this run):")
+    for g in goals:
+        print(f"  {g['goal']:<62} {g['measured']:<34} {'met' if g['met'] else 'NOT met'}")
     return 0
+
+
+def issue_goals(lock: list[dict], rt: list[dict]) -> list[dict]:
+    """The issue's graph goals next to this run's measurements."""
+    by = {r["mode"]: r["steps_per_s"] for r in lock}
+    rec, sep_rec, sep_bare = (by["lockstep composed, recorded"], by["lockstep separate, recorded"],
+                              by["lockstep separate, nothing outside"])
+    k = next((r for r in rt if r["composed"] and r["control_period_ms"] == 1.0), None)
+    held = k is not None and "error" not in k and k.get("achieved_hz", 0.0) >= 0.98 * k["rate_hz"]
+    rt_ok = held and k["miss_pct"] < 0.1 and k["latency_p99_ms"] < k["control_period_ms"]
+    rt_text = (f"{k.get('achieved_hz', float('nan')):.0f} Hz held, {k['miss_pct']:.2f} % misses, p99 "
+               f"{k['latency_p99_ms']:.2f} ms" if k is not None and "error" not in k else "no run")
+    return [
+        {"goal": "composed lockstep with recording >= 5 000 steps/s", "measured": f"{rec:.0f} steps/s", "met": rec >= 5000},
+        {"goal": "separate processes >= 1 500 steps/s (recorded / nothing outside)",
+         "measured": f"{sep_rec:.0f} / {sep_bare:.0f} steps/s", "met": sep_rec >= 1500},
+        {"goal": "composed realtime 1 kHz, < 0.1 % misses, p99 latency < 1 ms", "measured": rt_text, "met": rt_ok},
+    ]
 
 
 if __name__ == "__main__":

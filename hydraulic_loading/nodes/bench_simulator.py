@@ -242,11 +242,11 @@ class BenchSimulator(RigNode):
     def on_valve(self, msg: JointState) -> None:
         got = (sample_index(stamp_ns(msg), self.period), named_values(msg, VALVE_NAMES)[0])
         ex = self.executor
-        if self._valve_local and ex is not None:
+        if self._valve_local and ex is not None and self.part("node").pacing == "lockstep":
             self._valve_in = got  # taken now: the publisher reuses its message object
-            ex.create_task(self._valve_task)
+            ex.create_task(self._valve_task)  # the step that follows it: from the executor
         else:
-            self.valve_at(*got)
+            self.valve_at(*got)  # realtime: only kept for the next tick (and its latency measured now)
 
     def _valve_task(self) -> None:
         got, self._valve_in = self._valve_in, None
