@@ -40,6 +40,24 @@ def bare_loop(config, supervised: bool = True) -> float:
     return time.perf_counter() - t0
 
 
+def calls_per_step(config, steps: int = 2000) -> tuple[float, float]:
+    """Python function calls per step (cProfile's count, builtins included): (core, reference loop)."""
+    import cProfile
+    import pstats
+
+    def count(fn) -> float:
+        prof = cProfile.Profile()
+        prof.enable()
+        fn()
+        prof.disable()
+        return pstats.Stats(prof).total_calls / steps
+
+    loop = RigLoop(config)
+    core = count(lambda: [loop.step() for _ in range(steps)])
+    ref = count(lambda: reference_run(config, steps))
+    return core, ref
+
+
 def check_reference(config, steps: int = 5000) -> float:
     """Largest |F_1 reference - F_1 core| over ``steps`` samples (the reference must be the same step)."""
     ref, _ = reference_run(config, steps)
@@ -80,6 +98,7 @@ def main() -> int:
             "step_rate_vs_simulate_0.2ms": (best[("simulate", 2e-4)] / (args.duration / 2e-4)) / (wall / (args.duration / ts)),
         })
     sim, ref = best[("simulate", 2e-4)], best[("reference", 2e-4)]
+    core_calls, ref_calls = calls_per_step(ref_cfg)
     goals = [
         {"goal": "simulate >= 30x real time at 0.2 ms", "measured": args.duration / sim,
          "met": args.duration / sim >= 30.0},
@@ -87,13 +106,15 @@ def main() -> int:
         {"goal": "(the reference loop itself, real-time factor)", "measured": args.duration / ref, "met": None},
     ]
     if args.json:
-        print(json.dumps({"rows": rows, "goals": goals, "reference_mismatch_n": mismatch}))
+        print(json.dumps({"rows": rows, "goals": goals, "reference_mismatch_n": mismatch,
+                          "python_calls_per_step": {"core": core_calls, "reference": ref_calls}}))
         return 0
     print(f"{'what':<13} {'Ts ms':>6} {'wall/sim-s':>11} {'RTF':>7} {'us/step':>8} {'step rate vs simulate@0.2':>26}")
     for r in rows:
         print(f"{r['what']:<13} {r['control_period_ms']:>6.2f} {r['wall_per_sim_s']:>11.4f} {r['real_time_factor']:>7.1f} "
               f"{r['us_per_step']:>8.2f} {r['step_rate_vs_simulate_0.2ms']:>26.2f}")
     print(f"\nreference loop == core: largest force difference {mismatch:.3g} N over 5 000 samples")
+    print(f"Python calls per step (cProfile, builtins included): core {core_calls:.0f}, reference loop {ref_calls:.0f}")
     for g in goals:
         met = "" if g["met"] is None else ("  met" if g["met"] else "  NOT met")
         print(f"{g['goal']:<46} {g['measured']:6.2f}{met}")
