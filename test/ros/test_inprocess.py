@@ -68,8 +68,8 @@ def test_dds_carries_a_message_only_to_subscribers_outside_the_process(matched):
 
 
 def test_a_message_overwritten_during_its_own_delivery_is_counted_not_resent():
-    """A subscriber that makes the publisher reuse its message object for the next one: DDS gets each newer
-    content once, in order; the first one, overwritten before it could be sent, is counted, not sent twice."""
+    """A subscriber that makes the publisher reuse its message object for the next ones: DDS, which sends after
+    the cascade, gets the newest content once; the two overwritten before they could be sent are counted."""
     bus = InProcessBus(["/rig/a"])
     dds = _FakeDDS(1)
     pub = RigPublisher(dds, "/rig/a", bus)
@@ -82,4 +82,26 @@ def test_a_message_overwritten_during_its_own_delivery_is_counted_not_resent():
 
     bus.subscribe("/rig/a", step)
     pub.publish(msg)
-    assert dds.sent == [{"k": 1}, {"k": 2}] and pub.overwritten == 1
+    assert dds.sent == [{"k": 2}] and pub.overwritten == 2
+
+
+def test_dds_sends_wait_for_the_whole_in_process_cascade():
+    """Sample -> command -> valve in-process: the valve is computed before anything goes out of the process, and
+    then everything goes out in the order published."""
+    bus = InProcessBus(["/rig/sample", "/rig/command", "/rig/valve"])
+    events = []
+
+    class Tap(_FakeDDS):
+        def __init__(self, name):
+            super().__init__(1)
+            self.name = name
+
+        def publish(self, msg):
+            events.append(("dds", self.name))
+
+    pubs = {n: RigPublisher(Tap(n), f"/rig/{n}", bus) for n in ("sample", "command", "valve")}
+    bus.subscribe("/rig/sample", lambda m: pubs["command"].publish({}))
+    bus.subscribe("/rig/command", lambda m: pubs["valve"].publish({}))
+    bus.subscribe("/rig/valve", lambda m: events.append(("in-process", "valve")))
+    pubs["sample"].publish({})
+    assert events == [("in-process", "valve"), ("dds", "sample"), ("dds", "command"), ("dds", "valve")]
