@@ -19,9 +19,17 @@ from .manifest import build_manifest, jsonable
 BAG_NAME = "bag"
 
 
-def _topic_values(series: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+def flow_input(voltage: np.ndarray, load_pressure: np.ndarray, supply_pressure: float) -> np.ndarray:
+    """U = u sqrt(P_s - sign(u) P_L) of the applied u (core.observer.load_flow_input, vectorised)."""
+    arg = np.where(voltage >= 0.0, supply_pressure - load_pressure, supply_pressure + load_pressure)
+    return np.where(arg > 0.0, voltage * np.sqrt(np.maximum(arg, 0.0)), 0.0)
+
+
+def _topic_values(series: dict[str, np.ndarray], supply_pressure: float) -> dict[str, np.ndarray]:
+    """Each series topic's values by row; ``supply_pressure``: the position controller's P_s (for U)."""
     s = series
     col = np.column_stack
+    p_l = s["pressure_a"] - s["pressure_b"]
     return {
         "/rig/joint_states": col([s["measured_position"]]),
         "/rig/load_cell": col([s["force"]]),
@@ -37,8 +45,8 @@ def _topic_values(series: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         "/rig/impedance_state": col([s["stiffness_estimate"], s["contact_position_estimate"], s["damping"],
                                      s["force_error"], s["force_error_rate"], s["reference_position"], s["in_contact"]]),
         "/rig/state_estimate": col([s["position_estimate"], s["velocity_estimate"], s["acceleration_estimate"]]),
-        "/rig/valve_command": col([s["valve_voltage"], np.zeros_like(s["valve_voltage"]), s["valve_saturated"],
-                                   s["position_command"], s["velocity_command"], s["pressure_a"] - s["pressure_b"]]),
+        "/rig/valve_command": col([s["valve_voltage"], flow_input(s["valve_voltage"], p_l, supply_pressure),
+                                   s["valve_saturated"], s["position_command"], s["velocity_command"], p_l]),
     }
 
 
@@ -67,7 +75,7 @@ def write_bag(result: Any, bag: Path) -> Path:
         clock = w.add_connection("/clock", "rosgraph_msgs/msg/Clock", typestore=TYPESTORE,
                                  offered_qos_profiles=topic_qos("/clock"))
         clock_raw = FixedLayout.probe("rosgraph_msgs/msg/Clock", 0).encode(sec, nsec, np.zeros((len(ns), 0)))
-        values = _topic_values(s)
+        values = _topic_values(s, result.config.inner.supply_pressure)
         per_topic = []
         for name in SERIES_TOPICS:
             msgtype = topic(name).type

@@ -214,6 +214,12 @@ def test_offline_and_graph_bags_give_the_same_metrics(recorded, tmp_path):
             assert other is None, key
         else:
             assert other == pytest.approx(value, abs=1e-6, rel=1e-6), key
+    # and the messages themselves: the valve command's every named value (U, P_L included) as the graph sent it
+    import numpy as np
+
+    off, graph = (np.array([list(m.position) for m in open_bag(x).decoded("/rig/valve_command")])
+                  for x in (off_bag, graph_bag))
+    assert off.shape == graph.shape and np.allclose(off, graph, rtol=1e-9, atol=1e-9)
 
 
 def _log_times(bag: Path) -> dict[str, list[int]]:
