@@ -6,12 +6,17 @@ from hydraulic_loading.bags.layout import TYPESTORE, FixedLayout, build, values_
 from hydraulic_loading.contract import NAMED_VALUES, SERIES_TOPICS, topic
 
 
-@pytest.mark.parametrize("name", [*SERIES_TOPICS, "/clock"])
-def test_encode_one_equals_rosbags_serialisation(name):
+def _layout(name: str) -> tuple[str, tuple[str, ...], int, FixedLayout]:
+    """(type, names, number of values, layout) of a contract topic with a fixed layout."""
     msgtype = "rosgraph_msgs/msg/Clock" if name == "/clock" else topic(name).type
     names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
     n = 0 if name == "/clock" else (len(names) if msgtype == "sensor_msgs/msg/JointState" else 1)
-    layout = FixedLayout.probe(msgtype, n, names)
+    return msgtype, names, n, FixedLayout.probe(msgtype, n, names)
+
+
+@pytest.mark.parametrize("name", [*SERIES_TOPICS, "/clock"])
+def test_encode_one_equals_rosbags_serialisation(name):
+    msgtype, names, n, layout = _layout(name)
     values = [0.1 * (i + 1) - 3.7e5 * i for i in range(n)]
     raw = layout.encode_one(12, 345_678_901, values)
     assert raw == bytes(TYPESTORE.serialize_cdr(build(msgtype, 12, 345_678_901, values, names), msgtype))
@@ -21,9 +26,6 @@ def test_encode_one_equals_rosbags_serialisation(name):
 
 @pytest.mark.parametrize("name", [*SERIES_TOPICS, "/clock"])
 def test_the_fast_packer_writes_what_encode_one_writes(name):
-    msgtype = "rosgraph_msgs/msg/Clock" if name == "/clock" else topic(name).type
-    names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
-    n = 0 if name == "/clock" else (len(names) if msgtype == "sensor_msgs/msg/JointState" else 1)
-    layout = FixedLayout.probe(msgtype, n, names)
+    _, _, n, layout = _layout(name)
     values = [0.5 * i - 3.25e-7 for i in range(n)]
     assert layout.packer()(12, 345_678_901, values) == layout.encode_one(12, 345_678_901, values)

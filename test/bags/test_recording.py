@@ -106,18 +106,12 @@ def test_parameter_change_is_recorded_with_its_time(recorded_with_change):
     assert 0.0 <= hit[0]["time_s"] <= 1.0
 
 
-def test_sigkill_then_recover(tmp_path, domain):
-    """Kill the recorder mid-run: `bag recover` gives a bag with everything up to <= 0.5 s before the kill."""
+def _kill_at_1_5_s(graph, victim: str) -> tuple[float, list[tuple[float, int]]]:
+    """Watch /clock until sim time 1.5 s, then SIGKILL the child ``victim``; (wall time of the kill, the /clock
+    seen as (wall, sim ns))."""
     import rclpy
     from rosgraph_msgs.msg import Clock
 
-    from hydraulic_loading.runs.launch import ros_env, start_graph
-
-    config, path = load_scenario("constant_force", {"duration": 20.0})
-    bag = tmp_path / "bag"
-    params = {"duration": 20.0, "extra_subscribers": 1, "recorder_window": 2000}
-    rec = ("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder", "--ros-args", "-p", f"bag_path:={bag}"])
-    graph = start_graph(path, params, ros_env(domain), tmp_path, True, [rec])
     rclpy.init(args=[])
     node = rclpy.create_node("clock_watch")
     seen: list[tuple[float, int]] = []
@@ -127,19 +121,37 @@ def test_sigkill_then_recover(tmp_path, domain):
         while (not seen or seen[-1][1] < 1.5e9) and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.05)
         assert seen and seen[-1][1] >= 1.5e9, "the run did not get going"
-        recorder = next(c for c in graph.children if c.name == "bag_recorder")
+        child = next(c for c in graph.children if c.name == victim)
         t_kill = time.monotonic()
-        recorder.proc.send_signal(signal.SIGKILL)
-        recorder.proc.wait(10)
+        child.proc.send_signal(signal.SIGKILL)
+        child.proc.wait(10)
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
         graph.stop()
-    assert recorder.proc.returncode == -signal.SIGKILL
+    assert child.proc.returncode == -signal.SIGKILL
+    return t_kill, seen
+
+
+def _sim_time_before(seen: list[tuple[float, int]], wall: float) -> int:
+    before = [ns for w, ns in seen if w <= wall]
+    return before[-1] if before else 0
+
+
+KILL_RUN = {"duration": 20.0, "extra_subscribers": 1, "recorder_window": 2000}
+
+
+def test_sigkill_then_recover(tmp_path, domain):
+    """Kill the recorder mid-run: `bag recover` gives a bag with everything up to <= 0.5 s before the kill."""
+    from hydraulic_loading.runs.launch import ros_env, start_graph
+
+    config, path = load_scenario("constant_force", {"duration": 20.0})
+    bag = tmp_path / "bag"
+    rec = ("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder", "--ros-args", "-p", f"bag_path:={bag}"])
+    graph = start_graph(path, KILL_RUN, ros_env(domain), tmp_path, True, [rec])
+    t_kill, seen = _kill_at_1_5_s(graph, "bag_recorder")
     assert not (bag / "metadata.yaml").exists()
-    # sim time that was current 0.5 s (wall) before the kill
-    before = [ns for wall, ns in seen if wall <= t_kill - 0.5]
-    required_ns = before[-1] if before else 0
+    required_ns = _sim_time_before(seen, t_kill - 0.5)  # sim time that was current 0.5 s (wall) before the kill
     proc = subprocess.run([sys.executable, "-m", "hydraulic_loading", "bag", "recover", str(bag), "--json"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
@@ -159,44 +171,23 @@ def test_sigkill_of_the_composed_rig_leaves_a_finished_journal(tmp_path, domain)
     """Kill the composed rig (its recorder inside, the journal written by a child process) mid-run: the child sees
     the pipe close and finishes the journal (MCAP footer) with everything it got, up to a batch before the kill;
     `bag recover` makes the bag."""
-    import rclpy
-    from rosgraph_msgs.msg import Clock
-
     from hydraulic_loading.bags.journal import JOURNAL_NAME
     from hydraulic_loading.runs.launch import ros_env, start_graph
 
     config, path = load_scenario("constant_force", {"duration": 20.0})
     bag = tmp_path / "bag"
-    params = {"duration": 20.0, "extra_subscribers": 1, "recorder_window": 2000}
-    graph = start_graph(path, params, ros_env(domain), tmp_path, True, record_to=bag)
-    rclpy.init(args=[])
-    node = rclpy.create_node("clock_watch")
-    seen: list[tuple[float, int]] = []
-    node.create_subscription(Clock, "/clock", lambda m: seen.append((time.monotonic(), m.clock.sec * 10**9 + m.clock.nanosec)), 10)
-    try:
-        deadline = time.monotonic() + 60
-        while (not seen or seen[-1][1] < 1.5e9) and time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.05)
-        assert seen and seen[-1][1] >= 1.5e9, "the run did not get going"
-        rig = graph.children[0]
-        t_kill = time.monotonic()
-        rig.proc.send_signal(signal.SIGKILL)
-        rig.proc.wait(10)
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-        graph.stop()
+    graph = start_graph(path, KILL_RUN, ros_env(domain), tmp_path, True, record_to=bag)
+    t_kill, seen = _kill_at_1_5_s(graph, "composed")
     journal = bag / JOURNAL_NAME
     deadline = time.monotonic() + 20
     while time.monotonic() < deadline and not journal.read_bytes().endswith(b"\x89MCAP0\r\n"):
         time.sleep(0.1)
     assert journal.read_bytes().endswith(b"\x89MCAP0\r\n"), "the writer did not finish the journal"
-    before = [ns for wall, ns in seen if wall <= t_kill - 0.5]
     proc = subprocess.run([sys.executable, "-m", "hydraulic_loading", "bag", "recover", str(bag), "--json"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     series, _ = bag_series(open_bag(bag), config.run.control_period)
-    assert series["time"][-1] * 1e9 >= (before[-1] if before else 0) - 1
+    assert series["time"][-1] * 1e9 >= _sim_time_before(seen, t_kill - 0.5) - 1
 
 
 def test_offline_and_graph_bags_give_the_same_metrics(recorded, tmp_path):
