@@ -283,7 +283,9 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         beta_2 = b2lo if nb < b2lo else (b2hi if nb > b2hi else nb)
         delta_1 += dt * lam1 * z3
         last_u, last_pl = u, p_l
-        # 5. plant: RK4 over [t, t + dt] with u held
+        # 5. plant: RK4 over [t, t + dt] with u held; the four derivative evaluations are written out on purpose
+        # (a call per stage is the cost this loop exists to leave out), as the stages above repeat the core's
+        # arithmetic on purpose (test/core/test_reference_loop.py holds them equal)
         uu = u_lim_plant if u > u_lim_plant else (-u_lim_plant if u < -u_lim_plant else u)
         tt = t
         q0 = q_amp * sin(w_d * tt)
