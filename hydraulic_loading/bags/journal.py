@@ -97,19 +97,27 @@ class BackgroundJournal:
         batch, self._batch = self._batch, []
         for topic, *_ in batch:
             self.counts[topic] = self.counts.get(topic, 0) + 1
-        self._conn.send(("add", batch))
+        self._post("add", batch)
+
+    def _post(self, what: str, payload: object) -> None:
+        try:
+            self._conn.send((what, payload))
+        except OSError:  # BrokenPipeError included
+            raise RuntimeError(f"the journal writer process ended (exit code {self._proc.exitcode}): the recording "
+                               f"into {self.path} cannot go on; what it wrote is recoverable with `bag recover`") from None
 
     def flush(self) -> None:
         self._send()
-        self._conn.send(("flush", None))
+        self._post("flush", None)
         self._last_flush = time.monotonic()
 
     def close(self, timeout: float = 60.0) -> None:
-        """Send what is left, let the child finish the journal, wait for it."""
+        """Send what is left, let the child finish the journal, wait for it (at most ``timeout``)."""
         if self._proc.is_alive():
             self._send()
-            self._conn.send(("close", None))
-            self._conn.recv()  # the child's answer: the journal is closed
+            self._post("close", None)
+            if self._conn.poll(timeout):
+                self._conn.recv()  # the child's answer: the journal is closed
         self._proc.join(timeout)
         self._conn.close()
         if self._proc.exitcode != 0:
