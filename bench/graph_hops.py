@@ -6,7 +6,7 @@ machine-wide monotonic clock, when each contract message is published (entry and
 each subscription callback starts, with the sample index of the message's stamp. From those it rebuilds every
 step k of the critical path
 
-    valve_command k-1 reaches the simulator -> physics -> joint_states k published ... pressure_b k published
+    valve_command k-1 reaches the simulator -> physics -> joint_states k published ... load_cell k published
     -> load_cell k reaches impedance_controller -> position_command k published
     -> position_command k reaches position_controller (its last input) -> valve_command k published
     -> valve_command k reaches the simulator
@@ -68,8 +68,8 @@ if _out:
 '''
 
 SEGMENTS = (
-    ("simulator: valve_command in -> joint_states out (physics, truth, /clock)", "valve@sim", "joint@pub0"),
-    ("simulator: publishing the four samples", "joint@pub0", "pb@pub1"),
+    ("simulator: valve_command in -> first sample out (physics)", "valve@sim", "joint@pub0"),
+    ("simulator: publishing the four samples", "joint@pub0", "force@pub1"),
     ("load_cell: published -> impedance_controller callback", "force@pub1", "force@outer"),
     ("impedance_controller: load_cell in -> position_command out", "force@outer", "cmd@pub1"),
     ("position_command: published -> position_controller callback", "cmd@pub1", "cmd@inner"),
@@ -119,7 +119,7 @@ def analyse(events: list[list], steps: int) -> tuple[list[dict], dict[str, float
     at: dict[tuple[str, int], int] = {}
     inner_last: dict[int, int] = defaultdict(int)
     deliveries: dict[str, int] = defaultdict(int)
-    names = {"/rig/joint_states": "joint", "/rig/load_cell": "force", "/rig/pressure_b": "pb",
+    names = {"/rig/joint_states": "joint", "/rig/load_cell": "force", "/rig/pressure_a": "pa", "/rig/pressure_b": "pb",
              "/rig/position_command": "cmd", "/rig/valve_command": "valve"}
     for kind, topic, k, t0, t1, _cpu in events:
         short = names.get(topic if topic.startswith("/") else "/rig/" + topic)

@@ -177,17 +177,18 @@ class BenchSimulator(RigNode):
         self._sent_at = time.monotonic()
         self._waiting_since = self._sent_at
         if y is not None:
-            # the critical path first, in the order the controllers need it (the impedance controller steps on
-            # joint_states + load_cell; the pressures reach the position controller before its command does);
-            # what only recorders and the nodes' clocks need comes after (bench/graph_hops.py measures the hops)
+            # the critical path first, in the order the controllers need it: x_p (the observer steps on it), the
+            # pressures (the impedance and the position controller wait for them), then F_1 (the impedance
+            # controller's last input); what only recorders and the nodes' clocks need comes after
+            # (bench/graph_hops.py measures the hops)
             self.p_joint.msg.position = [y.position]
             self.p_joint.publish_stamped(ns)
-            self.p_force.msg.wrench.force.x = y.force
-            self.p_force.publish_stamped(ns)
             self.p_pa.msg.fluid_pressure = y.pressure_a
             self.p_pa.publish_stamped(ns)
             self.p_pb.msg.fluid_pressure = y.pressure_b
             self.p_pb.publish_stamped(ns)
+            self.p_force.msg.wrench.force.x = y.force
+            self.p_force.publish_stamped(ns)
         self.p_truth.publish(
             (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
         )

@@ -32,24 +32,28 @@ class ImpedanceControllerNode(RigNode):
         self.stage = OuterStage(self.part("outer"), self.part("estimator"), self.part("spectrum"), self.part("safety"))
         self.supervisor = self.stage.supervisor
         self.core = self.stage.law
-        self._latest: dict[str, Any] = {"velocity": 0.0, "pa": 0.0, "pb": 0.0, "saturated": False}
+        self._latest: dict[str, Any] = {"velocity": 0.0, "saturated": False}
         self._n_trips = 0
         self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(Trigger, "~/reset", self.on_reset)
         self.sub(JointState, "/rig/state_estimate", lambda m: self._set("velocity", named_values(m, ESTIMATE_NAMES)[1]))
-        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self._set("pa", m.fluid_pressure))
-        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self._set("pb", m.fluid_pressure))
         self.sub(JointState, "/rig/valve_command", lambda m: self._set("saturated", named_values(m, VALVE_NAMES)[2] > 0.5))
         self.next_k = 0
+        # sample k's four sensors: the step waits for all of them (the supervisor checks the pressures of the
+        # sample it steps on, as offline; the simulator sends the pressures first, so this costs no wait)
         self._pos: dict[int, float] = {}
         self._force: dict[int, float] = {}
+        self._pa: dict[int, float] = {}
+        self._pb: dict[int, float] = {}
+        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.on_pressure("pressure_a", self._pa, m))
+        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.on_pressure("pressure_b", self._pb, m))
         self.p_cmd = NamedValuesPublisher(self.pub(JointState, "/rig/position_command"), COMMAND_NAMES)
         self.p_ref = StampedPublisher(self.pub(WrenchStamped, "/rig/force_reference"), WrenchStamped())
         self.p_state = NamedValuesPublisher(self.pub(JointState, "/rig/impedance_state"), IMPEDANCE_NAMES)
         self.sub(JointState, "/rig/joint_states", self.on_joint)
         self.sub(WrenchStamped, "/rig/load_cell", self.on_force)
-        self.start_watchdog(["joint_states", "load_cell"])
+        self.start_watchdog(["joint_states", "load_cell", "pressure_a", "pressure_b"])
 
     def on_stale(self, names: list[str]) -> None:
         """Stale sensor inputs: the outer loop holds its command (a latched trip, cleared by reset)."""
@@ -70,11 +74,17 @@ class ImpedanceControllerNode(RigNode):
         self._force[sample_index(stamp_ns(msg), self.period)] = msg.wrench.force.x
         self.try_step()
 
+    def on_pressure(self, name: str, buf: dict[int, float], msg: FluidPressure) -> None:
+        self.input_seen(name)
+        buf[sample_index(stamp_ns(msg), self.period)] = msg.fluid_pressure
+        self.try_step()
+
     def try_step(self) -> None:
-        ready = sorted(k for k in self._pos if k in self._force and k >= self.next_k)
+        pos, force, pa, pb = self._pos, self._force, self._pa, self._pb
+        ready = sorted(k for k in force if k in pos and k in pa and k in pb and k >= self.next_k)
         for k in ready:
-            self.step(k, self._pos.pop(k), self._force.pop(k))
-        for buf in (self._pos, self._force):
+            self.step(k, (pos.pop(k), force.pop(k), pa.pop(k), pb.pop(k)))
+        for buf in (pos, force, pa, pb):
             for k in [k for k in buf if k < self.next_k]:
                 del buf[k]
 
@@ -88,12 +98,12 @@ class ImpedanceControllerNode(RigNode):
     def _set(self, key: str, value: Any) -> None:
         self._latest[key] = value
 
-    def step(self, k: int, position: float, force: float) -> None:
+    def step(self, k: int, sample: tuple[float, float, float, float]) -> None:
+        """Sample k = (x_p, F_1, P_A, P_B) with the previous sample's estimate and valve state."""
         dt = self.period
         self.step_boundary(dt)
-        lat = self._latest  # the pressures as they arrived; the previous sample's estimate and valve state
-        out, _, run = self.stage.step(dt, k * dt, (position, force, lat["pa"], lat["pb"]),
-                                      Feedback(lat["velocity"], lat["saturated"]))
+        lat = self._latest
+        out, _, run = self.stage.step(dt, k * dt, sample, Feedback(lat["velocity"], lat["saturated"]))
         ns = self.stamp_ns(k)
         self.p_cmd.publish((out.position_command, *out.feedforward, 1.0 if run else 0.0), ns)
         self.p_ref.msg.wrench.force.x = out.force_reference

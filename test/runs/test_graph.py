@@ -125,3 +125,18 @@ def test_realtime_pacing_reports_a_rate_it_does_not_hold():
     assert 0 <= r.extra["overruns"] <= config.run.steps
     if held < 0.98 / config.run.control_period:
         assert r.extra["overruns"] > 0, held
+
+
+@pytest.mark.parametrize("composed", [False, True], ids=["separate", "composed"])
+def test_a_pressure_fault_trips_on_the_graph_at_the_sample_it_trips_offline(composed):
+    """The supervisor sees the pressures of the sample it steps on (the simulator sends them first and the
+    impedance controller waits for all four sensors): a NaN on P_A trips at the same time on the graph as
+    offline, the same trip."""
+    over = {"duration": 0.2, "fault.kind": "nan_value", "fault.signal": "pressure_a", "fault.start": 0.05,
+            "fault.duration": 0.01, "safety.validity_action": "hold"}
+    config, path = load_scenario("constant_force", over)
+    ref = simulate(config)
+    run = run_on_graph(config, path, over, "lockstep", composed, None)
+    first = [(tr["source"], round(tr["time"], 6)) for tr in ref.extra["trips"]][:1]
+    assert first and first[0][0] == "invalid pressure_a"
+    assert [(tr["source"], round(float(tr["time"]), 6)) for tr in run.extra["trips"]][:1] == first
