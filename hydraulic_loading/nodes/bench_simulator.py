@@ -247,7 +247,7 @@ class BenchSimulator(RigNode):
             self._valve_in = got  # taken now: the publisher reuses its message object
             ex.create_task(self._valve_task)  # the step that follows it: from the executor
         else:
-            self.valve_at(*got)  # realtime: only kept for the next tick (and its latency measured now)
+            self.valve_at(*got)  # over DDS (already from the executor), or realtime: only kept for the next tick
 
     def _valve_task(self) -> None:
         got, self._valve_in = self._valve_in, None
