@@ -157,7 +157,8 @@ class RLSEstimator:
             d = post - self._last_post
             self._last_post = post
             self.noise_var += (max(0.5 * d * d, p.rls_noise_floor**2) - self.noise_var) * min(1.0, dt / 0.02)
-            if not all(math.isfinite(v) for v in (*self.p, self.k_fit, self.b)):
+            p00, p01, p10, p11 = self.p
+            if not math.isfinite(p00 + p01 + p10 + p11 + self.k_fit + self.b):  # a NaN or inf anywhere (one test)
                 self.k_fit, self.b = self.stiffness, force - self.stiffness * phi0  # numerical failure: restart
                 self.p = list(p0)
             self.confident = math.sqrt(max(self.p[0], 0.0)) <= p.rls_confidence * self.k_fit

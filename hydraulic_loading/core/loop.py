@@ -92,6 +92,7 @@ class RigLoop:
         valve = self.inner_stage.step(dt, x, est, out.position_command, out.feedforward, run, p_l)
         self.stopped = not run
         self.observer.applied(valve.voltage, p_l)
-        self.feedback = Feedback(est.velocity, valve.saturated)
+        fb = self.feedback  # what the supervisor of the next sample knows (updated in place: no allocation)
+        fb.velocity, fb.valve_saturated = est.velocity, valve.saturated
         self.bench.advance(valve.voltage)
         return StepRecord(raw, truth, out, est, valve)

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from operator import mul
 
 from .params import ObserverParams
 
@@ -102,7 +103,7 @@ class RBFObserver:
         e = position - self.x1
         h = self.basis(self.x2, self.x3)
         w = self.weights
-        nn = sum([wi * hi for wi, hi in zip(w, h, strict=True)])
+        nn = sum(map(mul, w, h))  # len(w) == len(h) == nodes_per_axis^2 by construction
         f = nn - p.nominal_beta_1 * self.x2 - p.nominal_beta_2 * self.x3
         x1 = self.x1 + dt * (self.x2 + self._g1 * e)
         x2 = self.x2 + dt * (self.x3 + self._g2 * e)
