@@ -84,8 +84,6 @@ class BackgroundJournal:
         self._proc.start()
         child.close()
         self._batch: list[tuple[str, str, int, bytes]] = []
-        self.counts: dict[str, int] = {}
-        self._last_flush = time.monotonic()
 
     def add(self, topic: str, msgtype: str, log_time: int, data: bytes) -> None:
         batch = self._batch
@@ -95,8 +93,6 @@ class BackgroundJournal:
 
     def _send(self) -> None:
         batch, self._batch = self._batch, []
-        for topic, *_ in batch:
-            self.counts[topic] = self.counts.get(topic, 0) + 1
         self._post("add", batch)
 
     def _post(self, what: str, payload: object) -> None:
@@ -109,7 +105,6 @@ class BackgroundJournal:
     def flush(self) -> None:
         self._send()
         self._post("flush", None)
-        self._last_flush = time.monotonic()
 
     def close(self, timeout: float = 60.0) -> None:
         """Send what is left, let the child finish the journal, wait for it (at most ``timeout``)."""

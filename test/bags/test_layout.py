@@ -32,8 +32,8 @@ def test_the_fast_packer_writes_what_encode_one_writes(name):
 
 
 def test_background_journal_writes_what_a_journal_writes(tmp_path):
-    """The journal written by the child process holds every message in order, as JournalWriter writes them; a
-    writer that is gone is a clear error, not a silent loss."""
+    """The journal written by the child process holds every message in order (three full batches and a partial
+    one); a writer that is gone is a clear error, not a silent loss."""
     from mcap.reader import make_reader
 
     from hydraulic_loading.bags.journal import BATCH, BackgroundJournal
@@ -46,7 +46,7 @@ def test_background_journal_writes_what_a_journal_writes(tmp_path):
     j.close()
     with (tmp_path / "a.mcap").open("rb") as fh:
         got = [(m.log_time, m.data) for _, _, m in make_reader(fh).iter_messages()]
-    assert got == [(i * 200_000, bytes([i % 256]) * 8) for i in range(n)] and j.counts["/rig/load_cell"] == n
+    assert got == [(i * 200_000, bytes([i % 256]) * 8) for i in range(n)]
 
     gone = BackgroundJournal(tmp_path / "b.mcap")
     gone._proc.kill()
