@@ -149,6 +149,7 @@ class SeriesAssembler:
         self.period = period
         self._parts: dict[int, dict[str, Any]] = {}
         self.rows: dict[int, tuple[float, ...]] = {}
+        self.contiguous = 0  # rows 0..contiguous-1 are all complete
 
     def add(self, topic_name: str, msg: Any) -> None:
         if topic_name not in SERIES_TOPICS:
@@ -161,6 +162,8 @@ class SeriesAssembler:
         if len(parts) == len(SERIES_TOPICS):
             self.rows[k] = self._row(k, parts)
             del self._parts[k]
+            while self.contiguous in self.rows:
+                self.contiguous += 1
 
     def _row(self, k: int, m: dict[str, Any]) -> tuple[float, ...]:
         gt = named_values(m["/rig/ground_truth"], GROUND_TRUTH_NAMES)
@@ -189,12 +192,7 @@ class SeriesAssembler:
 
     def complete_rows(self) -> list[tuple[float, ...]]:
         """Rows 0..n-1 with no gap (stops at the first missing sample)."""
-        out = []
-        k = 0
-        while k in self.rows:
-            out.append(self.rows[k])
-            k += 1
-        return out
+        return [self.rows[k] for k in range(self.contiguous)]
 
     def missing(self) -> int:
         """Samples seen partially but never completed."""

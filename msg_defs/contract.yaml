@@ -94,6 +94,7 @@ topics:
     optional: true
     fields:
       header.stamp: "t_k of the newest sample recorded"
+      header.frame_id: "the reporting node (bag_recorder, or the run tool's collector): the simulator waits for the slowest"
       named values: "last_sample k (flow control: lockstep waits when the recorder falls behind)"
   - name: /rig/safety_status
     type: diagnostic_msgs/msg/DiagnosticStatus

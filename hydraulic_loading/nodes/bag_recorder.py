@@ -96,6 +96,7 @@ class BagRecorder(Node):
         self.p_status = NamedValuesPublisher(
             self.create_publisher(JointState, "recorder_status", profile("control")), RECORDER_NAMES
         )
+        self.p_status.msg.header.frame_id = self.get_fully_qualified_name()  # the simulator waits for the slowest
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.5, self.journal.flush, clock=steady)
         self._manifest_done = False

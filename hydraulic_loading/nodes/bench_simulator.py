@@ -101,6 +101,7 @@ class BenchSimulator(RigNode):
         self.create_subscription(DiagnosticStatus, "safety_status", self.on_safety, for_topic("/rig/safety_status"))
         self.safety_action = "none"
         self.recorded = -1
+        self._recorded_by: dict[str, int] = {}
         self.recorder_ready = False  # a recorder confirmed every recorded topic is matched (recorder_status)
         self._paused = False
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -235,7 +236,10 @@ class BenchSimulator(RigNode):
 
     def on_recorder(self, msg: JointState) -> None:
         self.recorder_ready = True  # its first status (last_sample -1) says: every recorded topic is matched
-        self.recorded = max(self.recorded, int(named_values(msg, RECORDER_NAMES)[0]))
+        # each recorder (bag recorder, run collector) names itself in frame_id: the slowest one governs
+        src = msg.header.frame_id
+        self._recorded_by[src] = max(self._recorded_by.get(src, -1), int(named_values(msg, RECORDER_NAMES)[0]))
+        self.recorded = min(self._recorded_by.values())
         if self._paused and self.k - self.recorded <= self.part("node").recorder_window // 2:
             self._paused = False
             self.publish_sample()

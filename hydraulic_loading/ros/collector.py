@@ -1,15 +1,23 @@
-"""A node that collects every sample of the contract's topics into series rows (for `run`)."""
+"""A node that collects every sample of the contract's topics into series rows (for `run`).
+
+Like the bag recorder it reports how far it got on /rig/recorder_status, so a lockstep simulator with a
+``recorder_window`` waits for it instead of outrunning the topics' history (KEEP_LAST 1000): a collector
+that falls behind (a busy machine) loses no sample."""
 
 from __future__ import annotations
 
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from sensor_msgs.msg import JointState
 
-from ..contract import SERIES_TOPICS, SeriesAssembler, topic, trip_of
-from .messages import message_class
+from ..contract import RECORDER_NAMES, SERIES_TOPICS, SeriesAssembler, topic, trip_of
+from .messages import NamedValuesPublisher, message_class
 from .qos import for_topic
+
+STATUS_EVERY = 100  # samples between two /rig/recorder_status messages (as the bag recorder's default)
 
 
 class Collector(Node):
@@ -23,11 +31,34 @@ class Collector(Node):
             cls = message_class(topic(name).type)
             self.subs.append(self.create_subscription(cls, name, self._cb(name), for_topic(name)))
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
+        self.p_status = NamedValuesPublisher(
+            self.create_publisher(JointState, "recorder_status", for_topic("/rig/recorder_status")), RECORDER_NAMES
+        )
+        self.p_status.msg.header.frame_id = self.get_fully_qualified_name()  # the simulator waits for the slowest
+        self._reported = -1
+        self._ready = self.create_timer(0.1, self._announce_ready, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def _cb(self, name: str) -> Any:
+        assembler = self.assembler
+
         def cb(msg: Any) -> None:
-            self.assembler.add(name, msg)
+            assembler.add(name, msg)
+            if assembler.contiguous - 1 - self._reported >= STATUS_EVERY:
+                self._report()
         return cb
+
+    def _report(self) -> None:
+        self._reported = last = self.assembler.contiguous - 1
+        self.p_status.publish((float(last),), int(round(last * self.assembler.period * 1e9)))
+
+    def _announce_ready(self) -> None:
+        """Until the first sample: once every series topic has a matched publisher, say so (last_sample -1);
+        a simulator with a recorder_window publishes sample 0 only after that."""
+        if self.assembler.rows or self.assembler.missing():
+            self._ready.cancel()
+            return
+        if all(sub.get_publisher_count() > 0 for sub in self.subs):
+            self.p_status.publish((-1.0,), 0)
 
     def _on_diag(self, msg: DiagnosticArray) -> None:
         for st in msg.status:

@@ -16,7 +16,9 @@ from ..series import to_series
 from .launch import GraphError, reserved_domain, ros_env, start_graph, supervise
 from .offline import RunResult
 
-RECORDER_WINDOW = 2000
+# lockstep flow control: the simulator pauses while the recorder or the collector is this many samples behind
+# (resumes at half). Below the topics' KEEP_LAST depth (1000): a reader's history cannot overflow before the pause
+RECORDER_WINDOW = 500
 
 
 def run_on_graph(
@@ -32,7 +34,9 @@ def run_on_graph(
     from ..ros.spin import make_executor
 
     n_steps = config.run.steps
-    params = {"use_sim_time": True, **overrides, "pacing": pacing, "extra_subscribers": 1}
+    # the recorder or the collector reports its progress (recorder_status): lockstep waits for it, loss-free
+    params = {"use_sim_time": True, **overrides, "pacing": pacing, "extra_subscribers": 1,
+              "recorder_window": RECORDER_WINDOW}
     with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-run-") as tmp:
         base = out if out is not None else Path(tmp)
         log_dir = base / "logs"
@@ -45,7 +49,6 @@ def run_on_graph(
         if record:
             import sys
 
-            params["recorder_window"] = RECORDER_WINDOW
             if not composed:  # composed, the recorder runs in the rig's process (in-process delivery)
                 extra.append(("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder",
                                                "--ros-args", "-p", f"bag_path:={bag}"]))
@@ -72,10 +75,12 @@ def run_on_graph(
 
             supervise(graph, spin_once, 120.0 + n_steps / 100.0, "composed" if composed else "bench_simulator", tick)
             wall = time.perf_counter() - t0
-            if collector is not None:
-                end = time.monotonic() + 1.0
-                while len(collector.assembler.rows) < n_steps and time.monotonic() < end:
+            if collector is not None:  # drain what is in flight: until complete or 2 s without a new row
+                seen, quiet_since = -1, time.monotonic()
+                while len(collector.assembler.rows) < n_steps and time.monotonic() - quiet_since < 2.0:
                     ex.spin_once(timeout_sec=0.01)
+                    if len(collector.assembler.rows) != seen:
+                        seen, quiet_since = len(collector.assembler.rows), time.monotonic()
                 diagnostics = dict(collector.diagnostics)
         finally:
             graph.stop(timeout=60.0)

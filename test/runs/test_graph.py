@@ -45,6 +45,26 @@ def test_repeat_runs_are_identical(offline):
         assert np.array_equal(a.series[name], b.series[name]), name
 
 
+def test_a_slow_collector_loses_no_sample(monkeypatch):
+    """The run tool's collector made ~4x slower than the rig: lockstep waits for it (recorder_status) instead of
+    outrunning the topics' history (KEEP_LAST 1000), so every sample arrives complete and equals offline."""
+    from hydraulic_loading.contract import SeriesAssembler
+
+    add = SeriesAssembler.add
+
+    def slow_add(self, topic_name, msg):
+        time.sleep(1e-4)
+        add(self, topic_name, msg)
+
+    monkeypatch.setattr(SeriesAssembler, "add", slow_add)
+    over = {**OVERRIDES, "duration": 0.8}  # 4000 samples: four times the history depth
+    config, path = load_scenario("constant_force", over)
+    ref = simulate(config)
+    a = run_on_graph(config, path, over, "lockstep", True, None)
+    assert a.extra["samples_lost"] == 0 and len(a.series["time"]) == config.run.steps
+    assert np.max(np.abs(a.series["force"] - ref.series["force"])) <= 1e-6
+
+
 def _param_set(domain: int, node: str, name: str, value: str) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "-m", "hydraulic_loading", "param", "set", node, name, value],
