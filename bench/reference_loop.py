@@ -49,6 +49,8 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     n_steps = config.run.steps if steps is None else steps
     spectrum = build_spectrum(config.spectrum)
     derivs = spectrum.derivatives
+    cyclic, gamma, n_harm = spectrum.cyclic, config.outer.harmonic_gain, config.outer.harmonics
+    cyc_key, h_cos, h_sin = None, [0.0] * n_harm, [0.0] * n_harm
     sqrt, exp, sin, ceil = math.sqrt, math.exp, math.sin, math.ceil
 
     # plant constants and state
@@ -208,9 +210,42 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         m_d, b_d = kk / (w * w), 2.0 * op.scheduled_damping_ratio * kk / w
         if command is None:
             command = x
-        if in_contact and abs(f_e) < max(op.integral_band, 4.0 * sigma):
-            i_pos += dt * op.integral_bandwidth * scale * scale * f_e / kk
-        target = x_r + e + i_pos
+        integrating = in_contact and abs(f_e) < max(op.integral_band, 4.0 * sigma)
+        w_int = op.integral_bandwidth * scale * scale
+        if integrating:
+            i_pos += dt * w_int * f_e / kk
+        # cyclic compensation (core.harmonic; ideal sensors: F_r seen as it is)
+        cyc = cyclic(t)
+        x_c = i_pos
+        if cyc is None or n_harm == 0:
+            cyc_key, h_cos, h_sin = None, [0.0] * n_harm, [0.0] * n_harm
+        else:
+            om, ph, amp = cyc
+            if cyc_key != (om, amp):
+                cyc_key, h_cos, h_sin = (om, amp), [0.0] * n_harm, [0.0] * n_harm
+            g = dt * gamma * f_e if integrating else 0.0
+            c0 = c1 = c2 = c3 = 0.0
+            for i in range(n_harm):
+                hw = (i + 1) * om
+                cs, sn = math.cos((i + 1) * ph), math.sin((i + 1) * ph)
+                if g:
+                    ea, eb = g * cs, g * sn
+                    if w_int > 0.0:
+                        q = w_int / hw
+                        ea, eb = ea - q * eb, eb + q * ea
+                    h_cos[i] += ea
+                    h_sin[i] += eb
+                v = h_cos[i] * cs + h_sin[i] * sn
+                d = hw * (h_sin[i] * cs - h_cos[i] * sn)
+                c0 += v
+                c1 += d
+                c2 -= hw * hw * v
+                c3 -= hw * hw * d
+            x_c = i_pos + c0 / kk
+            fr1 += c1
+            fr2 += c2
+            fr3 += c3
+        target = x_r + e + x_c
         if not in_contact and f_r > (c_thr if c_thr > c_sig * sigma else c_sig * sigma):
             target = max(target, command + brake)
         smooth = fr1 / kk + e_dot
@@ -224,7 +259,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
             e_dot = (e_dot + dt * f_model / m_d) / (1.0 + dt * b_d / m_d)
             e += dt * e_dot
             e_ddot = (f_model - b_d * e_dot) / m_d
-            target = x_r + e + i_pos
+            target = x_r + e + x_c
             smooth = fr1 / kk + e_dot
             pred = command + smooth * dt
             delta = target - pred

@@ -62,3 +62,37 @@ def test_paper_laws_with_their_documented_fixes_on_r1(law):
     assert r.extra["trips"] == []
     assert r.metrics["contact"]["peak_contact_overshoot_n"] <= 20.0  # 2 % of 1000 N
     assert r.metrics["detections"]["false_contact_samples"] == 0
+
+
+def _fundamental_of_true_error(r, since: float) -> float:
+    """Amplitude of the 1 Hz component of F_r - F_true from ``since`` on (the sine programme's fundamental)."""
+    import numpy as np
+
+    from hydraulic_loading.core.metrics import true_force
+
+    s = r.series
+    keep = s["time"] >= since
+    e, t = (s["force_reference"] - true_force(s))[keep], s["time"][keep]
+    return float(np.hypot(2 * np.mean(e * np.cos(2 * np.pi * t)), 2 * np.mean(e * np.sin(2 * np.pi * t))))
+
+
+def test_cyclic_compensation_removes_the_sine_s_periodic_error():
+    """4.4 for 4 s: the cyclic compensation (core.harmonic) takes the 1 Hz error of the true force in the 4th
+    second from 0.012 N to < 10 % of that on the ideal bench; at R1 (3 seeds) it at least halves it (what is
+    left there is the coefficients' own noise, sigma_F sqrt(gamma dt / 2) = 0.02 N each)."""
+    def fundamental(profile: str, gain: float, seed: int) -> float:
+        return _fundamental_of_true_error(
+            _run("sine", profile, **{"duration": 4.0, "outer.harmonic_gain": gain, "plant.seed": seed}), 3.0)
+
+    off, on = fundamental("ideal", 0.0, 0), fundamental("ideal", 5.0, 0)
+    assert off > 0.005 and on < 0.1 * off
+    jobs = [(g, s) for g in (0.0, 5.0) for s in range(3)]
+    with ProcessPoolExecutor(2) as pool:
+        values = list(pool.map(_fundamental_r1, jobs))
+    assert sum(values[3:]) < 0.5 * sum(values[:3])
+
+
+def _fundamental_r1(job):
+    gain, seed = job
+    return _fundamental_of_true_error(
+        _run("sine", "realistic", **{"duration": 4.0, "outer.harmonic_gain": gain, "plant.seed": seed}), 3.0)

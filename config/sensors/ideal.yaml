@@ -13,3 +13,5 @@
       pressure_noise_std: 0.0
       pressure_bits: 0
       pressure_bandwidth: .inf
+    outer:
+      force_sensor_bandwidth: .inf

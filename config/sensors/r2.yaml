@@ -21,3 +21,5 @@
       pressure_range_low: 0.0
       pressure_range_high: 2.1e+7
       pressure_bandwidth: 2000.0
+    outer:
+      force_sensor_bandwidth: 2000.0  # the controller's model of its load cell (data sheet)

@@ -33,6 +33,7 @@ from .approach import ApproachGuard, ApproachLimits
 from .contact import ContactDetector
 from .damping import damping_law
 from .estimator import make_estimator
+from .harmonic import HarmonicCompensator
 from .params import EstimatorParams, OuterParams
 from .safety import SafetyAction, SafetyParams
 from .spectra import LoadSpectrum
@@ -85,6 +86,8 @@ class ImpedanceController:
         self._unload_cap = math.inf
         self.unload_rate = 5000.0
         self.i_pos = 0.0  # scheduled: integral correction of the command, m
+        self.cyclic = HarmonicCompensator(params.harmonics, params.harmonic_gain)  # scheduled: sine programmes
+        self._reference_seen: float | None = None  # F_r through the load cell's modelled bandwidth
         self._x_r_prev: float | None = None  # fixed/variable: x_r at the previous sample (None: not started)
         self._rebase = False  # fixed/variable: re-initialise e from the last command at the next step (reset)
         self.guard: ApproachGuard | None = None  # approach protection of the paper's laws (set_protection)
@@ -114,6 +117,7 @@ class ImpedanceController:
         which starts from the current estimates."""
         old = self.law
         self.params = params
+        self.cyclic.set_params(params.harmonics, params.harmonic_gain)
         self.law = damping_law(params.damping_mode)
         est_params = self.estimator.params
         if est_params.method == "auto" and old.estimator != self.law.estimator:
@@ -280,15 +284,28 @@ class ImpedanceController:
         m_d, b_d = k / (w * w), 2.0 * zeta * k / w
         if self._command is None:
             self._command = position
-        if est.in_contact and abs(f_e) < max(p.integral_band, 4.0 * self.tare.sigma):
+        integrating = est.in_contact and abs(f_e) < max(p.integral_band, 4.0 * self.tare.sigma)
+        w_int = p.integral_bandwidth * scale * scale
+        if integrating:
             # slow integral of F_E (conditional: only once the force is near its reference) removes
             # what the model error term cannot see: the position loop's own steady error
-            self.i_pos += dt * p.integral_bandwidth * scale * scale * f_e / k
-        target = x_r + self.e + self.i_pos
+            self.i_pos += dt * w_int * f_e / k
+        # cyclic compensation (a sine programme): the force the periodic error needs, learnt at its harmonics
+        cyc = self.spectrum.cyclic(t) if self._unload_from is None else None
+        seen = f_r if self._reference_seen is None or not math.isfinite(p.force_sensor_bandwidth) else \
+            self._reference_seen + (1.0 - math.exp(-2.0 * math.pi * p.force_sensor_bandwidth * dt)) * (
+                f_r - self._reference_seen)
+        self._reference_seen = seen  # the reading a perfect F_r would give: the same lag as F_1's
+        c0, c1, c2, c3 = self.cyclic.step(dt, cyc, seen - force, integrating, w_int if integrating else 0.0)
+        x_c = self.i_pos + c0 / k  # the corrections on top of the model's x_r and the impedance's e
+        target = x_r + self.e + x_c
         if not est.in_contact and f_r > self.contact.on_level(self.tare.sigma):
             # no contact yet where the estimate put it: keep approaching (beyond the braking distance)
             target = max(target, self._command + p.approach_speed**2 / (2.0 * p.approach_deceleration)
                          + p.approach_speed * dt)
+        f1 += c1
+        f2 += c2
+        f3 += c3
         smooth = f1 / k + self.e_dot  # velocity of the target's smooth part (fed forward)
         pred = self._command + smooth * dt
         delta = target - pred
@@ -304,7 +321,7 @@ class ImpedanceController:
             self.e_dot = (self.e_dot + dt * f_model / m_d) / (1.0 + dt * b_d / m_d)
             self.e += dt * self.e_dot
             e_ddot = (f_model - b_d * self.e_dot) / m_d
-            target = x_r + self.e + self.i_pos
+            target = x_r + self.e + x_c
             smooth = f1 / k + self.e_dot
             pred = self._command + smooth * dt
             delta = target - pred

@@ -261,6 +261,15 @@ class OuterParams:
         0.27, "scheduled: above this measured load-cell noise sigma_F the impedance bandwidth falls as "
         "noise_reference / sigma_F and the integral bandwidth as its square (inf: never)", "N", 1e-6, math.inf)
     integral_band: float = param(2.0, "scheduled: the integral runs only while |F_E| is below this", "N", 0.0, 1e6)
+    harmonic_gain: float = param(
+        5.0, "scheduled: gamma, learning rate of the cyclic compensation of a sine programme (adaptive feed-forward "
+        "cancellation of F_E at its harmonics, core.harmonic; 0: off)", "1/s", 0.0, 100.0)
+    force_sensor_bandwidth: float = param(
+        math.inf, "scheduled: the controller's model of its load cell's -3 dB bandwidth (data sheet; first order; inf: "
+        "none): the cyclic compensation compares F_1 with F_r through it, so it zeroes the error of the true force, "
+        "not of its lagged reading", "Hz", 1.0, math.inf)
+    harmonics: int = param(1, "scheduled: harmonics of the sine the cyclic compensation learns (1: the fundamental; "
+                           "each more passes as much noise again)", "", 0, 10)
     reference_feedforward: bool = param(
         True, "scheduled: feed the load programme's derivatives forward (false: a reference streamed live)"
     )

@@ -34,6 +34,11 @@ class LoadSpectrum:
         """Times of discontinuities (steps) up to ``duration``, for the metrics."""
         return []
 
+    def cyclic(self, t: float) -> tuple[float, float, float] | None:
+        """(omega rad/s, phase rad, amplitude N) while F_r is a sine at t, else None: what a cyclic
+        compensator (core.harmonic) locks to. The phase is that of the programme's own sin()."""
+        return None
+
 
 @dataclass(frozen=True)
 class Constant(LoadSpectrum):
@@ -88,6 +93,12 @@ class Sine(LoadSpectrum):
     def cycles(self, t: float) -> float:
         n = math.floor(self.frequency * max(t, 0.0))
         return float(min(n, self.cycle_limit) if self.cycle_limit else n)
+
+    def cyclic(self, t: float) -> tuple[float, float, float] | None:
+        if self.amplitude == 0.0 or self.frequency <= 0.0 or (self.cycle_limit and self.frequency * t >= self.cycle_limit):
+            return None
+        w = 2.0 * math.pi * self.frequency
+        return w, w * t, self.amplitude
 
     def derivatives(self, t: float) -> tuple[float, float, float, float]:
         if self.cycle_limit and self.frequency * t >= self.cycle_limit:
@@ -157,6 +168,16 @@ class BlockProgram(LoadSpectrum):
             a = seg.amplitude
             return seg.level + a * sn, a * w * cs, -a * w * w * sn, -a * w**3 * cs
         return seg.level, 0.0, 0.0, 0.0
+
+    def cyclic(self, t: float) -> tuple[float, float, float] | None:
+        i = bisect.bisect_right(self._starts, t) - 1
+        if i < 0 or t >= self.total_duration:
+            return None
+        seg = self._items[i][0]
+        if seg.kind != "sine" or seg.amplitude == 0.0 or seg.frequency <= 0.0:
+            return None
+        w = 2.0 * math.pi * seg.frequency
+        return w, w * (t - self._starts[i]), seg.amplitude
 
     def cycles(self, t: float) -> float:
         if t >= self.total_duration:
