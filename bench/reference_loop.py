@@ -187,8 +187,13 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
             gk, gb = pp0 / den, pp1 / den
             k_fit = min(max(k_fit + gk * err, k_min), k_max)
             b += gb * err
-            p00, p01, p10, p11 = (p00 - gk * pp0) / lam, (p01 - gk * pp1) / lam, (p10 - gb * pp0) / lam, \
-                (p11 - gb * pp1) / lam
+            a00, a10, a11 = 1.0 - gk * phi0, -gb * phi0, 1.0 - gb  # Joseph form (core.estimator)
+            j00, j01 = a00 * p00 - gk * p10, a00 * p01 - gk * p11
+            j10, j11 = a10 * p00 + a11 * p10, a10 * p01 + a11 * p11
+            rr = lam * rs * rs
+            q01 = (0.5 * (j00 * a10 + j01 * a11 + j10 * a00 - j11 * gk) + rr * gk * gb) / lam
+            p00, p01, p10, p11 = (j00 * a00 - j01 * gk + rr * gk * gk) / lam, q01, q01, \
+                (j10 * a10 + j11 * a11 + rr * gb * gb) / lam
             post = force - (k_fit * phi0 + b)
             d = post - last_post
             last_post = post

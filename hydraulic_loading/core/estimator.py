@@ -152,7 +152,19 @@ class RLSEstimator:
             g0, g1 = pp0 / den, pp1 / den
             self.k_fit = min(max(self.k_fit + g0 * err, p.stiffness_min), p.stiffness_max)
             self.b += g1 * err
-            self.p = [(p00 - g0 * pp0) / lam, (p01 - g0 * pp1) / lam, (p10 - g1 * pp0) / lam, (p11 - g1 * pp1) / lam]
+            # covariance in Joseph form, P+ = [(I - g phi') P (I - g phi')' + lam sigma^2 g g'] / lam: the same as
+            # (P - g phi' P) / lam in exact arithmetic, but a sum of positive semi-definite terms, so rounding cannot
+            # make it indefinite (the short form did, K_m_hat and b being strongly correlated: p00 < 0 at R0.5 in a
+            # sine, the gain's sign flipped and K_m_hat ran away until the change detection fired)
+            a00, a10 = 1.0 - g0 * phi0, -g1 * phi0
+            a11 = 1.0 - g1
+            m00, m01 = a00 * p00 - g0 * p10, a00 * p01 - g0 * p11
+            m10, m11 = a10 * p00 + a11 * p10, a10 * p01 + a11 * p11
+            r = lam * sigma * sigma
+            q00 = m00 * a00 - m01 * g0 + r * g0 * g0
+            q01 = 0.5 * (m00 * a10 + m01 * a11 + m10 * a00 - m11 * g0) + r * g0 * g1
+            q11 = m10 * a10 + m11 * a11 + r * g1 * g1
+            self.p = [q00 / lam, q01 / lam, q01 / lam, q11 / lam]
             post = force - (self.k_fit * phi0 + self.b)
             d = post - self._last_post
             self._last_post = post

@@ -152,3 +152,20 @@ def test_rls_keeps_what_the_loading_taught_under_a_static_load():
         final.append(est.stiffness / k_true - 1.0)
     rms = math.sqrt(sum(e * e for e in final) / len(final))
     assert rms < 1.3 * max(stds), (final, stds)
+
+
+def test_rls_covariance_stays_positive_definite_through_a_long_noisy_sine():
+    """10 s of the 4.4 load (1 Hz, 21.7 mm around 0.143 m, K_m and b strongly correlated) with R0.5 noise and
+    forgetting: the covariance must stay symmetric positive definite (the short update form lost it by rounding
+    after ~7 s: p00 < 0, the gain's sign flipped, K_m_hat ran away and a false change detection fired)."""
+    rng = random.Random(8)
+    est = RLSEstimator(EstimatorParams(method="rls", initial_stiffness=2e4, initial_contact_position=0.095))
+    worst, asymmetric = math.inf, 0
+    for k in range(50_000):
+        xt = 0.1 + 0.0433 + 0.0217 * math.sin(2 * math.pi * k * DT)
+        est.step(DT, xt + rng.gauss(0.0, 1e-6), 23077.0 * (xt - 0.1) + rng.gauss(0.0, 0.5), True, 0.5)
+        p00, p01, p10, p11 = est.p
+        asymmetric += p01 != p10
+        worst = min(worst, p00, p11, (p00 * p11 - p01 * p01) / (p00 * p11) if p00 > 0 and p11 > 0 else -1.0)
+    assert worst > 0.0 and asymmetric == 0
+    assert est.resets == 0 and est.stiffness == pytest.approx(23077.0, rel=1e-3)
