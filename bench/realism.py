@@ -38,6 +38,8 @@ METRICS = {  # metric -> where it lives in the summary
 def one(job: tuple[str, str, str, int]) -> dict[str, Any]:
     case, law, profile, seed = job
     over = {**sensor_profile(profile), "outer.damping_mode": law, "plant.seed": seed}
+    if law != "scheduled":
+        over["inner.law"] = "backstepping"  # the paper's laws with the paper's inner loop: its scheme as a whole
     config, _ = load_scenario(case, over)
     res = simulate(config)
     m = res.metrics

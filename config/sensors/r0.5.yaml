@@ -21,5 +21,9 @@
       pressure_range_low: 0.0
       pressure_range_high: 2.1e+7
       pressure_bandwidth: 2000.0
+    inner:  # the controller for such sensors: the paper's backstepping differentiates the LVDT through the
+      # observer (R1: 0.285 V of valve chatter); the classical law needs neither x2_hat nor x3_hat (0.009 V)
+      law: classical
+      command_filter_bandwidth: 600.0  # R1, 6 seeds: 4.3 overshoot 0.13 % at 750 rad/s, 0.064 % at 600
     outer:
       force_sensor_bandwidth: 2000.0  # the controller's model of its load cell (data sheet)
