@@ -38,8 +38,10 @@ METRICS = {  # metric -> where it lives in the summary
 def one(job: tuple[str, str, str, int]) -> dict[str, Any]:
     case, law, profile, seed = job
     over = {**sensor_profile(profile), "outer.damping_mode": law, "plant.seed": seed}
-    if law != "scheduled":
-        over["inner.law"] = "backstepping"  # the paper's laws with the paper's inner loop: its scheme as a whole
+    if law != "scheduled":  # the paper's laws with the paper's inner loop and its filter, as on the ideal bench:
+        # its scheme as a whole (the realistic profiles set ours: the classical law, 600 rad/s, with which the fixed
+        # law's sine error grows from 12.8 to 16.1 N and it trips in 4 of 20 seeds at R1)
+        over.update({"inner.law": "backstepping", "inner.command_filter_bandwidth": 750.0})
     config, _ = load_scenario(case, over)
     res = simulate(config)
     m = res.metrics

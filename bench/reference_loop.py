@@ -220,7 +220,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         if integrating:
             i_pos += dt * w_int * f_e / kk
         # cyclic compensation (core.harmonic; ideal sensors: F_r seen as it is)
-        cyc = cyclic(t)
+        cyc = cyclic(t) if ffwd else None
         x_c = i_pos
         if cyc is None or n_harm == 0:
             cyc_key, h_cos, h_sin = None, [0.0] * n_harm, [0.0] * n_harm

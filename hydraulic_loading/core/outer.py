@@ -291,7 +291,8 @@ class ImpedanceController:
             # what the model error term cannot see: the position loop's own steady error
             self.i_pos += dt * w_int * f_e / k
         # cyclic compensation (a sine programme): the force the periodic error needs, learnt at its harmonics
-        cyc = self.spectrum.cyclic(t) if self._unload_from is None else None
+        # (only with the programme known: a reference streamed live has no phase to lock to)
+        cyc = self.spectrum.cyclic(t) if self._unload_from is None and p.reference_feedforward else None
         seen = f_r if self._reference_seen is None or not math.isfinite(p.force_sensor_bandwidth) else \
             self._reference_seen + (1.0 - math.exp(-2.0 * math.pi * p.force_sensor_bandwidth * dt)) * (
                 f_r - self._reference_seen)
