@@ -29,6 +29,11 @@ class CliError(Exception):
     """A user error: printed as one line, exit code 2."""
 
 
+def _num(value: float | None) -> str:
+    """A metric for a person: 4 significant digits, '-' when there is none (never settled)."""
+    return "-" if value is None else f"{value:.4g}"
+
+
 def _overrides(args: argparse.Namespace, sources: dict[str, str] | None = None) -> dict[str, Any]:
     """The command line's parameter overrides; ``sources`` gets where each came from (for errors)."""
     from .paramtypes import ValueTypeError, value_of
@@ -499,7 +504,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
         bags.append(bag)
         h = res.metrics["headline"]
         print(f"   {res.extra['steps_per_second']:.0f} steps/s; overshoot {h['overshoot_pct']:.2f} %, "
-              f"settling {h['settling_time_s']} s; report: {report}")
+              f"settling {_num(h['settling_time_s'])} s; report: {report}")
     cmp = compare_bags(bags)
     cmp_report = write_comparison(cmp, out / "compare_damping_laws")
     print("== fixed vs variable vs scheduled on the graph ==")

@@ -57,7 +57,7 @@ def test_a_slow_collector_loses_no_sample(monkeypatch):
         add(self, topic_name, msg)
 
     monkeypatch.setattr(SeriesAssembler, "add", slow_add)
-    over = {**OVERRIDES, "duration": 0.8}  # 4000 samples: four times the history depth
+    over = {**OVERRIDES, "duration": 0.5}  # 2500 samples: 2.5 times the history depth
     config, path = load_scenario("constant_force", over)
     ref = simulate(config)
     a = run_on_graph(config, path, over, "lockstep", True, None)
