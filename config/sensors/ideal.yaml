@@ -18,3 +18,4 @@
       command_filter_bandwidth: 750.0
     outer:
       force_sensor_bandwidth: .inf
+      noise_reference: 0.27  # the default (no effect with a noiseless load cell)

@@ -27,3 +27,5 @@
       command_filter_bandwidth: 600.0  # R1, 6 seeds: 4.3 overshoot 0.13 % at 750 rad/s, 0.064 % at 600
     outer:
       force_sensor_bandwidth: 2000.0  # the controller's model of its load cell (data sheet)
+      noise_reference: 0.1  # the classical law's position integral rejects the flow disturbance on the LVDT, so the
+      # force loop can pass less load-cell noise (R1, 6 seeds, 150 Hz valve: 4.4 0.375/0.083/0.093 N -> 0.24/0.057/0.060 N)

@@ -151,10 +151,13 @@ class InnerParams:
     feedforward_adaptation: float = param(
         1e4, "classical: gamma_ff, adaptation rate of the feed-forward corrections theta (0: fixed feed-forward)",
         "1/(m s)", 0.0, 5e4)
-    position_integral: float = param(0.0, "classical: w_i, integral corner of the position loop (0: none; the outer "
-                                     "loop's force integral removes the static error, a position integral winds up "
-                                     "in the approach)",
+    position_integral: float = param(10.0, "classical: w_i, integral corner of the position loop: rejects the slow "
+                                     "flow disturbance on the LVDT, which is far less noisy in force units than the "
+                                     "load cell (0: none; the outer loop's force integral then does it)",
                                      "rad/s", 0.0, 1e3)
+    integral_speed_limit: float = param(
+        0.5, "classical: the position integral holds while the command moves faster than this (travel such as "
+        "the approach, which the velocity feed-forward and theta_v carry; inf: never holds)", "m/s", 0.0, math.inf)
     pressure_feedback: float = param(-1.0, "classical: k_p, high-passed load-pressure feedback (hydraulic damping; "
                                      "< 0: designed with position_gain from the loop model, core.loop_model)",
                                      "V/Pa", -1.0, 1e-4)

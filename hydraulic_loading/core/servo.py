@@ -19,8 +19,12 @@ valve allows (margins in core.loop_model; ``position_gain = 0`` and ``pressure_f
 pair with the largest K_x at 12 dB / 65 deg modelled margins). The high-passed load-pressure feedback
 adds hydraulic damping (it acts as leakage at the resonance, zero static stiffness loss); fed the
 pressure the commanded acceleration needs, it no longer fights the motion (measured: first-contact
-overshoot 0.22 % -> 0.024 %, a force step's 0.54 % -> 0.038 %). The integral stops while the valve
-saturates (no wind-up). The observer's estimates are not used: the law needs only x_p and P_L, which
+overshoot 0.22 % -> 0.024 %, a force step's 0.54 % -> 0.038 %). The integral (w_i) rejects the slow flow
+disturbance on the LVDT, which is some twenty times less noisy in force units than the load cell, so the
+outer force loop can be slow and pass less load-cell noise; it stops while the valve saturates and while the
+shaped command travels faster than ``integral_speed_limit`` (the approach, whose lag it would otherwise
+wind up into the first contact: R1, 150 Hz valve, 4 seeds, first-contact overshoot 0.086 % -> 0.016 %).
+The observer's estimates are not used: the law needs only x_p and P_L, which
 makes it robust to the valve lag the observer's model does not know."""
 
 from __future__ import annotations
@@ -110,7 +114,8 @@ class ClassicalPositionController:
         if saturated:
             u = lim if u > 0 else -lim
         if not saturated or (e > 0.0) != (u > 0.0):  # conditional integration: no wind-up
-            self.integral += dt * self.gain * p.position_integral * e
+            if abs(xc1) <= p.integral_speed_limit:  # not in travel (the approach): no wind-up on its lag
+                self.integral += dt * self.gain * p.position_integral * e
             g = dt * p.feedforward_adaptation * e
             self.theta_velocity = min(0.5, max(-0.5, self.theta_velocity + g * xc1))
             self.theta_pressure = min(0.5, max(-0.5, self.theta_pressure + g * load_pressure / ps))

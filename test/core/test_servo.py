@@ -95,6 +95,45 @@ def test_adaptation_learns_a_flow_gain_error():
     assert _tracking_error(rows) < 0.5 * _tracking_error(rows_fixed)  # measured 2.9e-5 against 9.7e-5 m
 
 
+def test_position_integral_rejects_the_flow_disturbance():
+    """A held command against the bench's flow disturbance (eq. 40, at 0.5 Hz here to be quick): the P loop
+    alone leaves the disturbance's velocity over K_x as position error; the integral (w_i 10 rad/s, the
+    default) cuts it by about |s / (s + w_i)| = 0.3 (measured over the last second: 15 um against 50 um)."""
+    disturbed = replace(FREE, disturbance_amplitude=PlantParams().disturbance_amplitude, disturbance_frequency=0.5)
+
+    def worst(params):
+        _, rows = _run(ClassicalPositionController(params, DT), lambda t: 0.052, 10000, plant_params=disturbed)
+        return max(abs(r[1] - r[2]) for r in rows[-5000:])
+
+    assert worst(INNER) < 0.4 * worst(replace(INNER, position_integral=0.0))
+
+
+def test_position_integral_holds_during_travel():
+    """A 0.7 m/s traverse (the approach): the integral does not move while the shaped command is faster than
+    ``integral_speed_limit``, so the traverse's lag is not wound up; once slow again it integrates."""
+    ctrl = ClassicalPositionController(INNER, DT)
+    plant = BenchPlant(FREE, valve=VALVE)
+    observer = ObserverStage(ObserverParams())
+    fast_changes, slow_changes, last = 0, 0, ctrl.integral
+
+    def command(t):
+        return 0.05 + 0.7 * min(max(t - 0.02, 0.0), 0.05)  # 35 mm at 0.7 m/s, then held
+
+    for k in range(1500):
+        y = plant.measure()
+        est = observer.step(DT, y.position)
+        out = ctrl.step(DT, y.position, est, command(k * DT), y.load_pressure)
+        observer.applied(out.voltage, y.load_pressure)
+        plant.step(DT, out.voltage)
+        moved = ctrl.integral != last
+        last = ctrl.integral
+        if abs(out.velocity_command) > INNER.integral_speed_limit:
+            fast_changes += moved
+        else:
+            slow_changes += moved
+    assert fast_changes == 0 and slow_changes > 100
+
+
 def test_set_params_is_bumpless_and_keeps_the_adapted_state():
     ctrl = ClassicalPositionController(INNER, DT)
     _, rows = _run(ctrl, lambda t: 0.052, 2000)
