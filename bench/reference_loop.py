@@ -102,6 +102,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     command: float | None = None
     tau_r = op.error_rate_time_constant
     v_app, a_app = op.approach_speed, op.approach_deceleration
+    v_load = min(v_app, op.loading_speed)  # in contact
     brake = v_app * v_app / (2.0 * a_app) + v_app * dt
     ffwd = op.reference_feedforward
 
@@ -256,7 +257,8 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         smooth = fr1 / kk + e_dot
         pred = command + smooth * dt
         delta = target - pred
-        v_lim = min(v_app - min(abs(smooth), v_app), sqrt(2.0 * a_app * abs(delta)))
+        top = v_load if in_contact else v_app
+        v_lim = min(top - min(abs(smooth), top), sqrt(2.0 * a_app * abs(delta)))
         limited = abs(delta) > v_lim * dt
         e_ddot = 0.0
         if in_contact:

@@ -11,4 +11,5 @@
       valve_damping_ratio: 0.7
       command_filter_bandwidth: 500.0  # the command within what a 100 Hz valve follows (R1, 4 seeds: 4.3 overshoot 0.30 % at 600 rad/s, 0.079 % at 500; 4.1 0.16 % -> 0.023 %)
     outer:
-      approach_speed: 0.7  # valve headroom: |u| stays below 8 V (1 m/s needs ~8.3 V against B_p; 0.7 m/s peaks at 7.4 V)
+      approach_speed: 0.8  # valve headroom in free space: the 4.1 approach peaks at 6.6 V (1 m/s needs ~8.3 V against B_p)
+      loading_speed: 0.7  # in contact the load pressure leaves less pressure drop: a 500 N step at 0.8 m/s needs 9.4 V, at 0.7 7.4 V

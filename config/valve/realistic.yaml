@@ -12,4 +12,5 @@
       valve_damping_ratio: 0.7
       command_filter_bandwidth: 600.0  # valve headroom: at 750 rad/s (the static valve's default) a 500 N step needs 8.7 V and overshoots 0.25 %
     outer:
-      approach_speed: 0.7  # valve headroom: |u| stays below 8 V (1 m/s needs ~8.3 V against B_p; 0.7 m/s peaks at 7.4 V)
+      approach_speed: 0.8  # valve headroom in free space: the 4.1 approach peaks at 6.6 V (1 m/s needs ~8.3 V against B_p)
+      loading_speed: 0.7  # in contact the load pressure leaves less pressure drop: a 500 N step at 0.8 m/s needs 9.4 V, at 0.7 7.4 V

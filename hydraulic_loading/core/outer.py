@@ -17,7 +17,8 @@ B_d = 2 zeta K_m_hat / w_i, and it acts on the force error the environment model
 F1_hat(x_p) - F_1 - K_m_hat e (in contact only): whatever the estimate, the steady state has
 F_1 = F_r, and a force error that only reflects the position loop catching up (the approach, a
 step) is not integrated, so nothing winds up. The error dynamics s^2 + 2 zeta w_i s + w_i^2 are the
-same on every specimen. The command moves no faster than ``approach_speed`` and brakes at
+same on every specimen. The command moves no faster than ``approach_speed`` (``loading_speed`` in
+contact, where the load pressure leaves the valve less pressure drop) and brakes at
 ``approach_deceleration`` near its target (a trapezoidal profile whose corners the command filter
 rounds, so the first contact does not overshoot); a load asked for but no contact yet where the
 estimate expected it keeps the command approaching; and when the load programme is known, x_r's
@@ -311,7 +312,8 @@ class ImpedanceController:
         pred = self._command + smooth * dt
         delta = target - pred
         # approach-speed shaping: trapezoidal profile, at most approach_speed, braking at approach_deceleration
-        v_lim = min(p.approach_speed - min(abs(smooth), p.approach_speed),
+        top = p.approach_speed if not est.in_contact else min(p.approach_speed, p.loading_speed)
+        v_lim = min(top - min(abs(smooth), top),
                     math.sqrt(2.0 * p.approach_deceleration * abs(delta)))
         limited = abs(delta) > v_lim * dt
         e_ddot = 0.0

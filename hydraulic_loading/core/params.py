@@ -253,6 +253,10 @@ class OuterParams:
     approach_speed: float = param(
         1.0, "scheduled: the position command moves no faster than this (valve top speed ~1.15 m/s)", "m/s", 1e-4, 10.0
     )
+    loading_speed: float = param(
+        math.inf, "scheduled: in contact the position command moves no faster than this either (a loaded valve has "
+        "less pressure drop, so the same speed needs more voltage; inf: approach_speed alone)", "m/s", 1e-4,
+        math.inf)
     approach_deceleration: float = param(
         40.0, "scheduled: the command brakes at most this hard where it nears its target", "m/s^2", 1e-3, 1e5
     )

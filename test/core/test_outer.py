@@ -36,3 +36,23 @@ def test_fixed_law_settles_on_a_spring_with_the_impedance_error():
         f = k_m * (x - x_e) if x > x_e else 0.0
         x = c.step(DT, k * DT, x, f).position_command  # the position loop follows the command exactly
     assert k_m * (x - x_e) == pytest.approx(1000.0, rel=0.01)
+
+
+def test_loading_speed_limits_the_command_in_contact_only():
+    """Scheduled law, 4.3's first step (500 -> 1000 N at 2.5 s, 21.7 mm of command): with ``loading_speed``
+    0.4 m/s below ``approach_speed`` 0.8 m/s the approach still reaches 0.8 m/s and the step's command
+    moves no faster than 0.4 m/s (the profile's bound; the command filter only rounds it)."""
+    import numpy as np
+
+    from hydraulic_loading.runs.offline import simulate
+    from hydraulic_loading.scenarios import load_scenario
+
+    config, _ = load_scenario("step_spectrum", {"duration": 2.7, "outer.approach_speed": 0.8,
+                                                "outer.loading_speed": 0.4})
+    s = simulate(config).series
+    speed = np.abs(np.diff(s["raw_position_command"])) / config.run.control_period
+    contact = s["in_contact"][1:] > 0.5
+    assert speed[~contact].max() == pytest.approx(0.8, rel=0.02)
+    assert speed[contact].max() <= 0.4 * 1.001
+    step = contact & (s["time"][1:] > 2.5)
+    assert speed[step].max() >= 0.4 * 0.98  # the step is loading-speed limited, not slower
