@@ -136,19 +136,33 @@ def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback
 
 def automatic_design(inner: InnerParams, period: float) -> tuple[float, float]:
     """(K_x, k_p): ``inner.position_gain`` and ``inner.pressure_feedback`` where set (> 0), else the pair with the
-    largest K_x that keeps TARGET modelled margins (k_p from PRESSURE_FEEDBACK_GRID; the largest k_p on a tie)."""
+    largest K_x that keeps TARGET modelled margins (k_p from PRESSURE_FEEDBACK_GRID; the largest k_p on a tie).
+    Where no K_x keeps them, K_x falls back to 10 1/s (``design_meets_targets`` says so; the stability check
+    refuses such a setting)."""
+    kx, kp, _ = _design(inner, period)
+    return kx, kp
+
+
+def design_meets_targets(inner: InnerParams, period: float) -> bool:
+    """False when the automatic design found no K_x that keeps the TARGET and ROBUST margins (it then falls back
+    to 10 1/s, which is not a design: e.g. a position integral too fast for the valve)."""
+    return _design(inner, period)[2]
+
+
+def _design(inner: InnerParams, period: float) -> tuple[float, float, bool]:
     if inner.position_gain > 0.0 and inner.pressure_feedback >= 0.0:
-        return inner.position_gain, inner.pressure_feedback
+        return inner.position_gain, inner.pressure_feedback, True
     if inner.pressure_feedback >= 0.0:
-        return max(10.0, automatic_position_gain(inner, period)), inner.pressure_feedback
+        kx = automatic_position_gain(inner, period)
+        return max(10.0, kx), inner.pressure_feedback, kx > 0.0
     if inner.position_gain > 0.0:  # K_x given: the k_p with the largest modelled gain margin
         w = frequencies(period, 300)
         kps = PRESSURE_FEEDBACK_GRID
         gm = [margins(w, loop_response(inner, period, w, inner.position_gain, kp)).gain_margin_db for kp in kps]
-        return inner.position_gain, kps[int(np.argmax(gm))]
+        return inner.position_gain, kps[int(np.argmax(gm))], True
     best = (0.0, 0.0)
     for kp in PRESSURE_FEEDBACK_GRID:
         kx = automatic_position_gain(inner, period, kp)
         if kx >= best[0] * 0.98:
             best = (kx, kp)
-    return max(10.0, best[0]), best[1]
+    return max(10.0, best[0]), best[1], best[0] > 0.0

@@ -84,11 +84,31 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
         return
     from dataclasses import replace
 
-    from .loop_model import MIN_GAIN_MARGIN_DB, MIN_PHASE_MARGIN_DEG, automatic_design, classical_margins
+    from .loop_model import (
+        MIN_GAIN_MARGIN_DB,
+        MIN_PHASE_MARGIN_DEG,
+        ROBUST_GAIN_MARGIN_DB,
+        ROBUST_PHASE_MARGIN_DEG,
+        TARGET_GAIN_MARGIN_DB,
+        TARGET_PHASE_MARGIN_DEG,
+        _design,
+        classical_margins,
+    )
 
     model = inner if valve_frequency == inner.valve_natural_frequency else replace(
         inner, valve_natural_frequency=valve_frequency)
-    gain, kp = automatic_design(inner, period)
+    gain, kp, met = _design(inner, period)
+    if not met:
+        valve = "a static valve" if math.isinf(inner.valve_natural_frequency) else \
+            f"the modelled {inner.valve_natural_frequency:g} Hz valve"
+        raise ParameterError(
+            "inner.position_integral",
+            f"the automatic design finds no position gain that keeps {TARGET_GAIN_MARGIN_DB:g} dB / "
+            f"{TARGET_PHASE_MARGIN_DEG:g} deg (and {ROBUST_GAIN_MARGIN_DB:g} dB / {ROBUST_PHASE_MARGIN_DEG:g} deg on the "
+            f"mismatched plants) with inner.position_integral {inner.position_integral:g} rad/s, "
+            f"inner.pressure_highpass {inner.pressure_highpass:g} rad/s and {valve} at T_s {period * 1e3:g} ms "
+            "(a fast integral costs phase at the crossover); lower inner.position_integral, or set "
+            "inner.position_gain and inner.pressure_feedback yourself")
     m = classical_margins(model, period, gain, kp)
     if m.gain_margin_db < MIN_GAIN_MARGIN_DB or m.phase_margin_deg < MIN_PHASE_MARGIN_DEG:
         raise ParameterError(

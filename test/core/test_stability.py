@@ -44,3 +44,29 @@ def test_checks_refuse_with_what_to_change():
     check_valve(2e-4, obs, inner, math.inf)  # the static valve: nothing to check
     with pytest.raises(ParameterError, match="raise it"):
         check_damping(OuterParams(damping_mode="fixed", impedance_damping=10.0), 2e4)
+
+
+def test_an_integral_too_fast_for_the_valve_is_refused_not_designed_around():
+    """At 100 Hz the automatic design keeps its margins up to w_i ~ 15 rad/s; past that no K_x does (the
+    integral's phase lag at the crossover), and the 10 1/s fallback rings (modelled 9.7 dB / 35 deg): refused."""
+    from dataclasses import replace
+
+    from hydraulic_loading.core.loop_model import (
+        TARGET_PHASE_MARGIN_DEG,
+        automatic_design,
+        classical_margins,
+        design_meets_targets,
+    )
+
+    obs = ObserverParams()
+    inner = InnerParams(law="classical", valve_natural_frequency=100.0, valve_damping_ratio=0.7,
+                        command_filter_bandwidth=600.0)
+    check_valve(2e-4, obs, inner, 100.0)  # the default w_i = 10 rad/s
+    check_valve(2e-4, obs, replace(inner, position_integral=15.0), 100.0)
+    fast = replace(inner, position_integral=20.0)
+    assert not design_meets_targets(fast, 2e-4)
+    kx, kp = automatic_design(fast, 2e-4)
+    assert classical_margins(fast, 2e-4, kx, kp).phase_margin_deg < TARGET_PHASE_MARGIN_DEG - 20.0
+    with pytest.raises(ParameterError, match=r"lower inner\.position_integral"):
+        check_valve(2e-4, obs, fast, 100.0)
+    check_valve(2e-4, obs, replace(fast, valve_natural_frequency=150.0), 150.0)  # a faster valve allows it
