@@ -17,7 +17,13 @@ P(s) = -s / (s + w_i), whose phase at h omega (90 deg - atan(h omega / w_i)) nea
 plain update stops converging (measured: with ideal sensors, w_i = 100 rad/s, the 1 Hz error's phasor turned
 instead of shrinking). The update is therefore taken through the inverse of that model (phase and gain), so
 the coefficients converge at gamma / 2 whatever w_i is; what the position loop adds at these frequencies is a
-few degrees. The coefficients belong to one (omega, amplitude): a new sine starts from zero."""
+few degrees. The coefficients belong to one (omega, amplitude): a new sine starts from zero.
+
+Learning rate: gamma at the start, then the running mean's 2 / tau (tau: the time it has adapted), floored at the
+tracking gain gamma_t. Each coefficient's noise is sigma_F sqrt(gamma dt / 2), and a large gamma also narrows the
+force loop's phase margin around the harmonic (R1 + 150 Hz valve, sine, 4 seeds: gamma 5 -> 1 takes the
+1.5-5 Hz band of the true-force error from 0.032 to 0.025 N), so once the coefficients have converged a small
+gain averages the noise out, and gamma_t keeps tracking slow changes (a specimen softening)."""
 
 from __future__ import annotations
 
@@ -27,16 +33,20 @@ import math
 class HarmonicCompensator:
     """``step(dt, cyclic, force_error, adapt)`` -> (F_c, F_c', F_c'', F_c''') in N, N/s, ..."""
 
-    def __init__(self, harmonics: int, gain: float) -> None:
+    def __init__(self, harmonics: int, gain: float, tracking_gain: float = math.inf) -> None:
         self.harmonics = harmonics  # n
         self.gain = gain  # gamma, 1/s (0: off)
+        self.tracking_gain = tracking_gain  # gamma_t, 1/s: the floor of the running-mean gain 2 / tau
+        self.age = 0.0  # tau, s: how long these coefficients have adapted
         self.cos_coefficients = [0.0] * harmonics  # a_h, N
         self.sin_coefficients = [0.0] * harmonics  # b_h, N
         self._key: tuple[float, float] | None = None
 
-    def set_params(self, harmonics: int, gain: float) -> None:
-        """New gain (the learned coefficients kept) or harmonic count (the removed harmonics' dropped)."""
+    def set_params(self, harmonics: int, gain: float, tracking_gain: float = math.inf) -> None:
+        """New gains (the learned coefficients and their age kept) or harmonic count (the removed harmonics'
+        dropped)."""
         self.gain = gain
+        self.tracking_gain = tracking_gain
         if harmonics != self.harmonics:
             keep = min(harmonics, self.harmonics)
             self.cos_coefficients = self.cos_coefficients[:keep] + [0.0] * (harmonics - keep)
@@ -47,6 +57,13 @@ class HarmonicCompensator:
         self.cos_coefficients = [0.0] * self.harmonics
         self.sin_coefficients = [0.0] * self.harmonics
         self._key = None
+        self.age = 0.0
+
+    def learning_rate(self) -> float:
+        """gamma now: min(gamma, max(gamma_t, 2 / tau)), 1/s."""
+        if self.age <= 0.0:
+            return self.gain
+        return min(self.gain, max(self.tracking_gain, 2.0 / self.age))
 
     def step(self, dt: float, cyclic: tuple[float, float, float] | None, force_error: float,
              adapt: bool, integral_bandwidth: float = 0.0) -> tuple[float, float, float, float]:
@@ -61,7 +78,10 @@ class HarmonicCompensator:
             self.reset()
             self._key = (omega, amplitude)
         a, b = self.cos_coefficients, self.sin_coefficients
-        g = dt * self.gain * force_error if adapt else 0.0
+        g = 0.0
+        if adapt:
+            self.age += dt
+            g = dt * self.learning_rate() * force_error
         f0 = f1 = f2 = f3 = 0.0
         for i in range(self.harmonics):
             h = i + 1

@@ -87,7 +87,8 @@ class ImpedanceController:
         self._unload_cap = math.inf
         self.unload_rate = 5000.0
         self.i_pos = 0.0  # scheduled: integral correction of the command, m
-        self.cyclic = HarmonicCompensator(params.harmonics, params.harmonic_gain)  # scheduled: sine programmes
+        self.cyclic = HarmonicCompensator(params.harmonics, params.harmonic_gain,
+                                          params.harmonic_tracking_gain)  # scheduled: sine programmes
         self._reference_seen: float | None = None  # F_r through the load cell's modelled bandwidth
         self._x_r_prev: float | None = None  # fixed/variable: x_r at the previous sample (None: not started)
         self._rebase = False  # fixed/variable: re-initialise e from the last command at the next step (reset)
@@ -118,7 +119,7 @@ class ImpedanceController:
         which starts from the current estimates."""
         old = self.law
         self.params = params
-        self.cyclic.set_params(params.harmonics, params.harmonic_gain)
+        self.cyclic.set_params(params.harmonics, params.harmonic_gain, params.harmonic_tracking_gain)
         self.law = damping_law(params.damping_mode)
         est_params = self.estimator.params
         if est_params.method == "auto" and old.estimator != self.law.estimator:

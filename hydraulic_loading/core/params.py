@@ -271,6 +271,10 @@ class OuterParams:
     harmonic_gain: float = param(
         5.0, "scheduled: gamma, learning rate of the cyclic compensation of a sine programme (adaptive feed-forward "
         "cancellation of F_E at its harmonics, core.harmonic; 0: off)", "1/s", 0.0, 100.0)
+    harmonic_tracking_gain: float = param(
+        math.inf, "scheduled: gamma_t, the cyclic compensation's learning rate falls from gamma as the running mean's "
+        "2 / (time adapted) down to this (averages the load-cell noise out once converged; inf: gamma throughout)",
+        "1/s", 0.0, math.inf)
     force_sensor_bandwidth: float = param(
         math.inf, "scheduled: the controller's model of its load cell's -3 dB bandwidth (data sheet; first order; inf: "
         "none): the cyclic compensation compares F_1 with F_r through it, so it zeroes the error of the true force, "

@@ -108,3 +108,22 @@ def test_spectra_say_when_they_are_a_sine():
     assert block.cyclic(0.5) is None
     w, phase, amp = block.cyclic(1.1)
     assert w == 10 * math.pi and phase == pytest.approx(math.pi) and amp == 300.0
+
+
+def test_the_learning_rate_falls_as_the_running_mean_s_to_its_tracking_gain():
+    """gamma until 2 / tau is smaller, then 2 / tau, floored at gamma_t: converged, it passes the noise of gamma_t."""
+    comp = HarmonicCompensator(1, 5.0, tracking_gain=1.0)
+    assert comp.learning_rate() == 5.0
+    rates = {}
+    for k in range(int(4.0 / DT)):
+        comp.step(DT, (W, W * k * DT, 500.0), 0.0, True)
+        rates[round((k + 1) * DT, 6)] = comp.learning_rate()
+    assert rates[0.2] == 5.0 and rates[1.0] == pytest.approx(2.0, rel=1e-3) and rates[4.0] == 1.0
+    # noise only, the loop closed: the correction wanders as for a fixed gain of gamma_t once 2 / tau is below it
+    tails = [np.std(_loop(HarmonicCompensator(1, 5.0, tracking_gain=1.0), 12.0, 1.0, seed, 0.0)[int(4.0 / DT):])
+             for seed in range(8)]
+    assert float(np.mean(tails)) == pytest.approx(math.sqrt(1.0 * DT / 2.0), rel=0.25)
+    assert float(np.mean(tails)) < 0.6 * math.sqrt(5.0 * DT / 2.0)  # well below what gamma = 5 passes
+    # a new sine restarts at gamma
+    comp.step(DT, (2 * W, 0.0, 500.0), 0.0, True)
+    assert comp.learning_rate() == 5.0
