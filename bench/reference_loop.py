@@ -37,6 +37,8 @@ def check_supported(config: RigConfig) -> None:
         why.append("the inner law is not backstepping")
     if config.plant.disturbance_amplitude and config.plant.disturbance_frequency <= 0.0:
         why.append("a constant disturbance is not modelled here")
+    if config.outer.harmonic_tracking_gain < config.outer.harmonic_gain:
+        why.append("the cyclic compensation's falling learning rate (outer.harmonic_tracking_gain) is not modelled here")
     if why:
         raise ValueError("reference loop: unsupported configuration (" + ", ".join(why) + ")")
 

@@ -29,3 +29,9 @@
       force_sensor_bandwidth: 2000.0  # the controller's model of its load cell (data sheet)
       noise_reference: 0.1  # the classical law's position integral rejects the flow disturbance on the LVDT, so the
       # force loop can pass less load-cell noise (R1, 6 seeds, 150 Hz valve: 4.4 0.375/0.083/0.093 N -> 0.24/0.057/0.060 N)
+      harmonic_tracking_gain: 2.0  # the cyclic compensation learns at 5 1/s, then averages the load-cell noise at 2 1/s
+      # (R1 + 150 Hz valve, 4 seeds, 4.4 std: 0.051 -> 0.047 N; its 1.5-5 Hz band 0.032 -> 0.027 N)
+    estimator:
+      rls_memory: 5.0  # the RLS's force prediction passes sigma_F sqrt(dt / 2 T) of noise (0.5 s: 0.014 N at 1 N); a static
+      # load pauses the forgetting anyway and a change resets it (R1 + 150 Hz valve, 10 seeds, with the line above:
+      # 4.4 0.241/0.064/0.061 -> 0.214/0.060/0.055 N)
