@@ -9,8 +9,11 @@ What industrial test controllers do, written on the controller's nominal model (
     U_fb   = (beta_1 / p_1) K_x (e + w_i int e)         velocity demand as flow (beta_1/p_1 ~ A_p/k_t)
     U_ad   = (beta_1 / p_1) (theta_v x_c' + theta_p P_L / P_s)     adapted feed-forward corrections
     theta' = gamma_ff [x_c', P_L / P_s] e,  |theta_i| <= 0.5          (gradient, projection; slow)
-    u      = (U_ff + U_fb + U_ad) / sqrt(P_s - sign P_L) - k_p HP(P_L - (m_p x_c'' + B_p x_c') / A_p)
-             HP = s / (s + w_hp): the pressure feedback acts on what the commanded motion does not explain
+    u      = (U_ff + U_fb + U_ad - k_p sqrt(P_s) HP(P_L - (m_p x_c'' + B_p x_c') / A_p)) / sqrt(P_s - sign P_L)
+             HP = s / (s + w_hp): the pressure feedback acts on what the commanded motion does not explain;
+             it is a flow demand like the rest (k_p in V/Pa at P_L = 0), so the root's branch is the one the
+             valve takes (added after the inversion it flipped u's sign near the reversals under load and got
+             the other branch's gain: ideal bench, 4.4 max 0.0045 -> 0.001 N, 4.3 0.105 -> 0.083 %)
 
 The feed-forward makes x_p follow x_c through the hydraulics and the spool lag; the adapted terms learn
 what the nominal model misses in proportion to velocity (a flow-gain error, the spring's compression
@@ -69,7 +72,8 @@ class ClassicalPositionController:
         self._drag = b2 * p.piston_mass / p.piston_area  # B_p / A_p, with B_p / m_p ~ beta_2
         w = p.command_filter_bandwidth  # the 4th derivative of x_c from the filter's own equation
         self._filter_gains = (w**4, 4 * w**3, 6 * w * w, 4 * w)
-        self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)  # the pressure low-pass, per period
+        self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)
+        self._root_supply = math.sqrt(p.supply_pressure)  # the pressure low-pass, per period
 
     def set_params(self, params: InnerParams) -> None:
         """New gains at a step boundary; the integral and the filters keep their state (bumpless)."""
@@ -107,8 +111,8 @@ class ClassicalPositionController:
         # (m x_c'' + B x_c') / A, is fed forward, so the feedback damps deviations and does not fight the motion
         p_dev = load_pressure - self._inertia * xc2 - self._drag * xc1
         self.pressure_lowpass += self._highpass * (p_dev - self.pressure_lowpass)
+        big_u -= self.pressure_gain * (p_dev - self.pressure_lowpass) * self._root_supply
         u = load_flow_voltage(big_u, load_pressure, p.supply_pressure)
-        u -= self.pressure_gain * (p_dev - self.pressure_lowpass)
         lim = p.valve_input_limit
         saturated = abs(u) > lim
         if saturated:

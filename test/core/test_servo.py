@@ -149,3 +149,25 @@ def test_non_finite_input_is_refused():
     ctrl = ClassicalPositionController(INNER, DT)
     with pytest.raises(ControllerInputError, match="non-finite"):
         ctrl.step(DT, math.nan, None, 0.05, 0.0)
+
+
+def test_the_pressure_feedback_is_a_flow_demand_on_the_valve_branch_it_drives():
+    """Near u = 0 under load the pressure feedback can flip the valve's sign; it is added to the flow demand
+    before the square-root inversion, so the flow delivered, u sqrt(P_s - sign(u) P_L), stays linear in it
+    across the flip (added as a voltage after the inversion it took the other branch's gain, 1.6x at 3 MPa:
+    the ideal-bench sine's 4.4 max was 0.0045 N at each reversal, now 0.001 N)."""
+    import copy
+
+    from hydraulic_loading.core.observer import load_flow_input
+
+    p_l, ps = 3.0e6, INNER.supply_pressure
+    base = ClassicalPositionController(INNER, DT)
+    base.step(DT, 0.05, None, 0.05, p_l)  # at rest under load: the demand is ~0, the high-pass state at p_l
+    flows = []
+    for dp in (-2e4, 0.0, 2e4):  # a pressure excursion: the high-passed feedback answers it at once
+        c = copy.deepcopy(base)
+        out = c.step(DT, 0.05, None, 0.05 + 2e-8, p_l + dp)  # a demand too small to outweigh the feedback
+        flows.append(load_flow_input(out.voltage, p_l + dp, ps))
+    low, mid, high = flows
+    assert (low > 0.0) != (high > 0.0)  # the feedback flipped the valve's sign: the two branches are used
+    assert abs(low + high - 2.0 * mid) < 1e-3 * abs(high - low)
