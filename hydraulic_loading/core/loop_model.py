@@ -137,19 +137,15 @@ def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback
 def automatic_design(inner: InnerParams, period: float) -> tuple[float, float]:
     """(K_x, k_p): ``inner.position_gain`` and ``inner.pressure_feedback`` where set (> 0), else the pair with the
     largest K_x that keeps TARGET modelled margins (k_p from PRESSURE_FEEDBACK_GRID; the largest k_p on a tie).
-    Where no K_x keeps them, K_x falls back to 10 1/s (``design_meets_targets`` says so; the stability check
+    Where no K_x keeps them, K_x falls back to 10 1/s (``automatic_design_status`` says so; the stability check
     refuses such a setting)."""
-    kx, kp, _ = _design(inner, period)
+    kx, kp, _ = automatic_design_status(inner, period)
     return kx, kp
 
 
-def design_meets_targets(inner: InnerParams, period: float) -> bool:
-    """False when the automatic design found no K_x that keeps the TARGET and ROBUST margins (it then falls back
-    to 10 1/s, which is not a design: e.g. a position integral too fast for the valve)."""
-    return _design(inner, period)[2]
-
-
-def _design(inner: InnerParams, period: float) -> tuple[float, float, bool]:
+def automatic_design_status(inner: InnerParams, period: float) -> tuple[float, float, bool]:
+    """``automatic_design`` and whether it met its targets: False when no K_x keeps the TARGET and ROBUST margins
+    (the 10 1/s fallback is not a design: e.g. a position integral too fast for the valve)."""
     if inner.position_gain > 0.0 and inner.pressure_feedback >= 0.0:
         return inner.position_gain, inner.pressure_feedback, True
     if inner.pressure_feedback >= 0.0:

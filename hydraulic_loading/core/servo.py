@@ -72,8 +72,8 @@ class ClassicalPositionController:
         self._drag = b2 * p.piston_mass / p.piston_area  # B_p / A_p, with B_p / m_p ~ beta_2
         w = p.command_filter_bandwidth  # the 4th derivative of x_c from the filter's own equation
         self._filter_gains = (w**4, 4 * w**3, 6 * w * w, 4 * w)
-        self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)
-        self._root_supply = math.sqrt(p.supply_pressure)  # the pressure low-pass, per period
+        self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)  # the pressure low-pass, per period
+        self._root_supply = math.sqrt(p.supply_pressure)  # k_p (V/Pa at P_L = 0) as a flow demand
 
     def set_params(self, params: InnerParams) -> None:
         """New gains at a step boundary; the integral and the filters keep their state (bumpless)."""

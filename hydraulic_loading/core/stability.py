@@ -91,13 +91,13 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
         ROBUST_PHASE_MARGIN_DEG,
         TARGET_GAIN_MARGIN_DB,
         TARGET_PHASE_MARGIN_DEG,
-        _design,
+        automatic_design_status,
         classical_margins,
     )
 
     model = inner if valve_frequency == inner.valve_natural_frequency else replace(
         inner, valve_natural_frequency=valve_frequency)
-    gain, kp, met = _design(inner, period)
+    gain, kp, met = automatic_design_status(inner, period)
     if not met:
         valve = "a static valve" if math.isinf(inner.valve_natural_frequency) else \
             f"the modelled {inner.valve_natural_frequency:g} Hz valve"

@@ -54,8 +54,8 @@ def test_an_integral_too_fast_for_the_valve_is_refused_not_designed_around():
     from hydraulic_loading.core.loop_model import (
         TARGET_PHASE_MARGIN_DEG,
         automatic_design,
+        automatic_design_status,
         classical_margins,
-        design_meets_targets,
     )
 
     obs = ObserverParams()
@@ -64,7 +64,7 @@ def test_an_integral_too_fast_for_the_valve_is_refused_not_designed_around():
     check_valve(2e-4, obs, inner, 100.0)  # the default w_i = 10 rad/s
     check_valve(2e-4, obs, replace(inner, position_integral=15.0), 100.0)
     fast = replace(inner, position_integral=20.0)
-    assert not design_meets_targets(fast, 2e-4)
+    assert not automatic_design_status(fast, 2e-4)[2]
     kx, kp = automatic_design(fast, 2e-4)
     assert classical_margins(fast, 2e-4, kx, kp).phase_margin_deg < TARGET_PHASE_MARGIN_DEG - 20.0
     with pytest.raises(ParameterError, match=r"lower inner\.position_integral"):
