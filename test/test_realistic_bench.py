@@ -96,3 +96,31 @@ def _fundamental_r1(job):
     gain, seed = job
     return _fundamental_of_true_error(
         _run("sine", "realistic", **{"duration": 4.0, "outer.harmonic_gain": gain, "plant.seed": seed}), 3.0)
+
+
+def _band_rms_of_true_error(job) -> float:
+    """RMS of F_r - F_true between 1.5 and 5 Hz from t = 1 s on (constant force, R1, static valve)."""
+    import numpy as np
+
+    from hydraulic_loading.core.metrics import true_force
+
+    bandwidth, seed = job
+    s = _run("constant_force", "realistic", **{"duration": 5.0, "plant.seed": seed,
+                                               "outer.scheduled_bandwidth": bandwidth}).series
+    keep = s["time"] >= 1.0
+    e = (s["force_reference"] - true_force(s))[keep]
+    spectrum = np.fft.rfft(e - e.mean())
+    f = np.fft.rfftfreq(e.size, float(s["time"][1] - s["time"][0]))
+    band = (f >= 1.5) & (f < 5.0)
+    return float(np.sqrt(2.0 * np.sum(np.abs(spectrum[band]) ** 2)) / e.size)
+
+
+def test_the_impedance_passes_load_cell_noise_in_its_bandwidth():
+    """In contact the impedance e answers only the force the model K_m_hat (x_p - x_e_hat) does not explain, i.e.
+    the load cell's noise: at R1 (sigma_F 1 N, bandwidth scale 0.1) the profile's 30 rad/s (3 rad/s) passes
+    far less of it between 1.5 and 5 Hz than 150 rad/s (15 rad/s) did (measured 4x over 6 seeds; a first-order
+    loop would give (15/3)^(1/2) ~ 2.2x at least), 2 seeds."""
+    jobs = [(b, s) for b in (150.0, 30.0) for s in (0, 1)]
+    with ProcessPoolExecutor(2) as pool:
+        wide_0, wide_1, narrow_0, narrow_1 = pool.map(_band_rms_of_true_error, jobs)
+    assert narrow_0 + narrow_1 < 0.5 * (wide_0 + wide_1), (wide_0, wide_1, narrow_0, narrow_1)

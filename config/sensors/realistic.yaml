@@ -31,6 +31,11 @@
       # force loop can pass less load-cell noise (R1, 6 seeds, 150 Hz valve: 4.4 0.375/0.083/0.093 N -> 0.24/0.057/0.060 N)
       harmonic_tracking_gain: 2.0  # the cyclic compensation learns at 5 1/s, then averages the load-cell noise at 2 1/s
       # (R1 + 150 Hz valve, 4 seeds, 4.4 std: 0.051 -> 0.047 N; its 1.5-5 Hz band 0.032 -> 0.027 N)
+      scheduled_bandwidth: 30.0  # the impedance e answers only the force the model k_hat (x_p - x_e_hat) does not explain,
+      # which the RLS holds to a few mN, so at sigma_F 1 N it runs at 3 rad/s (was 15): less load-cell noise 0.5-5 Hz
+      integral_bandwidth: 200.0  # ... and the integral on F_E, which rejects the position loop's own error (the 0.1 Hz
+      # disturbance), at 2 rad/s (was 1) (R1 + 150 Hz valve, 10 seeds, both lines: 4.4 0.191/0.056/0.051 ->
+      # 0.161/0.057/0.040 N, 4.1 overshoot 0.0199 -> 0.018 %, 4.3 0.036 -> 0.027 %; static valve R1 4.4 0.234/0.067/0.050 -> 0.178/0.071/0.039 N)
     estimator:
       rls_memory: 5.0  # the RLS's force prediction passes sigma_F sqrt(dt / 2 T) of noise (0.5 s: 0.014 N at 1 N); a static
       # load pauses the forgetting anyway and a change resets it (R1 + 150 Hz valve, 10 seeds, with the line above:
