@@ -124,3 +124,21 @@ def test_the_impedance_passes_load_cell_noise_in_its_bandwidth():
     with ProcessPoolExecutor(2) as pool:
         wide_0, wide_1, narrow_0, narrow_1 = pool.map(_band_rms_of_true_error, jobs)
     assert narrow_0 + narrow_1 < 0.5 * (wide_0 + wide_1), (wide_0, wide_1, narrow_0, narrow_1)
+
+
+def test_a_pre_test_zero_measures_the_offset_the_approach_cannot():
+    """spectrum.start_time 2 s at R1 with a +20 N load-cell offset: the tare averages the 10 000 readings of the
+    hold, so its offset error is within 5 sigma_F / sqrt(10 000) = 0.05 N (the approach's ~650 free-space samples
+    alone give sigma_F / sqrt(650) = 0.04 N std); the piston holds still meanwhile, and the 4.1 metrics are taken
+    from the programme's start."""
+    import numpy as np
+
+    r = _run("constant_force", "realistic", **{"plant.seed": 6, "duration": 4.0, "spectrum.start_time": 2.0,
+                                               "sensors.force_offset": 20.0})
+    m, s = r.metrics, r.series
+    assert r.extra["trips"] == []
+    assert m["detections"]["force_offset_n"] == pytest.approx(20.0, abs=0.05)
+    hold = s["time"] < 2.0
+    assert np.ptp(s["position"][hold]) < 1e-4 and np.all(s["force_reference"][hold] == 0.0)
+    assert m["events"][0]["kind"] == "approach" and m["events"][0]["time"] == 2.0
+    assert m["headline"]["settling_time_s"] <= 0.2 and m["headline"]["overshoot_pct"] <= 0.1

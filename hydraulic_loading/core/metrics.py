@@ -223,10 +223,12 @@ def headline_metrics(
     return out
 
 
-def load_events(spectrum_value: Any, step_times: list[float], stiffness_times: list[float]) -> list[LoadEvent]:
-    """The run's events from the spectrum (a callable F_r(t)), its step times and stiffness changes."""
+def load_events(spectrum_value: Any, step_times: list[float], stiffness_times: list[float],
+                start: float = 0.0) -> list[LoadEvent]:
+    """The run's events from the spectrum (a callable F_r(t)), its step times and stiffness changes; the
+    approach starts with the programme (``start``: after a pre-test zero)."""
     eps = 1e-9
-    evs = [LoadEvent("approach", 0.0, 0.0, spectrum_value(0.0))]
+    evs = [LoadEvent("approach", start, 0.0, spectrum_value(start))]
     for ts in step_times:
         evs.append(LoadEvent("step", ts, spectrum_value(ts - eps), spectrum_value(ts)))
     for ts in stiffness_times:

@@ -95,6 +95,7 @@ class ImpedanceController:
         self.guard: ApproachGuard | None = None  # approach protection of the paper's laws (set_protection)
         self.overload_fraction = 0.02  # hold: the force may stay at most this fraction above F_r (set_protection)
         self._in_contact = False
+        self._zero_hold: float | None = None  # pre-test zero (spectrum.start_time): the position held meanwhile
 
     def set_protection(self, safety: SafetyParams) -> None:
         """Approach protection (core.approach) for the fixed and variable laws while ``safety.enforce`` and
@@ -192,11 +193,12 @@ class ImpedanceController:
         force = raw - tare.offset
         sigma = tare.sigma
         in_contact = self.contact.step(force, sigma)
+        zeroing = t < self.spectrum.start_time  # a pre-test zero: hold still, the tare averages every reading
         if not tare.frozen:
             if in_contact:
                 tare.freeze()
             elif abs(force) < self.contact.on_level(sigma) or tare.n < 2:
-                tare.step(dt, raw)  # a free-space reading: offset + noise
+                tare.step(dt, raw, timed=not zeroing)  # a free-space reading: offset + noise
         self._in_contact = in_contact
         if self._held is not None:
             if self.action == SafetyAction.HOLD:
@@ -204,6 +206,15 @@ class ImpedanceController:
             held = self._held
             held.force, held.force_noise = force, sigma
             return held
+        if zeroing:
+            if self._zero_hold is None:
+                self._zero_hold = position  # where the actuator is at the first sample
+            x = self._zero_hold
+            out = OuterOutput(x, x, 0.0, -force, 0.0, 0.0, self.estimator.stiffness, self.estimator.contact_position,
+                              in_contact)
+            out.force, out.force_noise = force, sigma
+            self._last = out
+            return out
         out = self._step_law(dt, t, position, force)
         if self._unload_from is not None and out.position_command > self._unload_cap:
             # the estimate may be wrong after a fault: an unload only ever moves away from the specimen

@@ -310,6 +310,10 @@ class SpectrumParams:
     segment_repeats: tuple = param((1,), "block program: repeat count per segment")
     program_repeats: int = param(1, "block program: repeats of the whole program", "", 1, 2**31 - 1)
     csv_path: str = param("", "CSV playback: file with two columns, time (s) and force (N)")
+    start_time: float = param(
+        0.0, "pre-test zero: the programme starts at this bench time; until then F_r = 0 and the outer loop holds "
+        "the actuator where it is while the tare averages the load cell (all of it, whatever outer.tare_time; the "
+        "headline time and sine_start count from here, the plant's own times from the bench's 0)", "s", 0.0, 1e6)
 
 
 @dataclass(frozen=True)
@@ -323,8 +327,9 @@ class RunParams:
         "approach", "which result is this case's table row", "",
         choices=("approach", "step", "stiffness_change", "sine"),
     )
-    headline_time: float = param(0.0, "time of the headline event", "s", 0.0, 1e6)
-    sine_start: float = param(5.0, "sine statistics are taken from this time on", "s", 0.0, 1e6)
+    headline_time: float = param(0.0, "time of the headline event (programme time: from spectrum.start_time)", "s",
+                                 0.0, 1e6)
+    sine_start: float = param(5.0, "sine statistics are taken from this programme time on", "s", 0.0, 1e6)
 
     @property
     def steps(self) -> int:

@@ -39,6 +39,39 @@ class LoadSpectrum:
         compensator (core.harmonic) locks to. The phase is that of the programme's own sin()."""
         return None
 
+    @property
+    def start_time(self) -> float:
+        """Bench time at which the programme starts (before it: a pre-test zero, F_r = 0)."""
+        return 0.0
+
+
+@dataclass(frozen=True)
+class Delayed(LoadSpectrum):
+    """A programme that starts at ``start`` s of bench time (``spectrum.start_time``): F_r = 0 before, while the
+    rig holds and zeroes its load cell; the programme's own times count from ``start``."""
+
+    programme: LoadSpectrum
+    start: float
+
+    @property
+    def start_time(self) -> float:
+        return self.start
+
+    def value(self, t: float) -> float:
+        return 0.0 if t < self.start else self.programme.value(t - self.start)
+
+    def derivatives(self, t: float) -> tuple[float, float, float, float]:
+        return (0.0, 0.0, 0.0, 0.0) if t < self.start else self.programme.derivatives(t - self.start)
+
+    def cycles(self, t: float) -> float:
+        return 0.0 if t < self.start else self.programme.cycles(t - self.start)
+
+    def event_times(self, duration: float) -> list[float]:
+        return [self.start + e for e in self.programme.event_times(duration - self.start)]
+
+    def cyclic(self, t: float) -> tuple[float, float, float] | None:
+        return None if t < self.start else self.programme.cyclic(t - self.start)
+
 
 @dataclass(frozen=True)
 class Constant(LoadSpectrum):
@@ -250,7 +283,12 @@ class CsvPlayback(LoadSpectrum):
 
 
 def build_spectrum(p: SpectrumParams, base_dir: Path | None = None) -> LoadSpectrum:
-    """The spectrum a ``SpectrumParams`` describes."""
+    """The spectrum a ``SpectrumParams`` describes (``Delayed`` by its ``start_time`` when that is > 0)."""
+    programme = _build_programme(p, base_dir)
+    return Delayed(programme, p.start_time) if p.start_time > 0.0 else programme
+
+
+def _build_programme(p: SpectrumParams, base_dir: Path | None) -> LoadSpectrum:
     if p.kind == "constant":
         return Constant(p.level)
     if p.kind == "steps":

@@ -6,6 +6,9 @@ keeps the running mean (the offset, subtracted from every later reading) and sta
 (sigma_F, the unit of every force threshold: contact detection, estimator gates, change detection,
 the variable law's switch) of the raw readings (Welford's update). It assumes the run starts out of
 contact; ``outer.tare_time: 0`` turns it off (then offset 0, sigma_F from ``force_noise_floor``).
+A pre-test zero (``spectrum.start_time``: the rig holds still before the programme) adds all of its readings,
+whatever ``tare_time``: the offset's error falls as sigma_F / sqrt(n), and the ~0.13 s of free space the paper's
+approach leaves hold it to ~0.04 N at sigma_F = 1 N (bench/tare_error.py).
 """
 
 from __future__ import annotations
@@ -30,8 +33,9 @@ class LoadCellTare:
         var = self._m2 / (self.n - 1) if self.n > 1 else 0.0
         self.sigma = max(math.sqrt(var), self.noise_floor)
 
-    def step(self, dt: float, force: float) -> None:
-        """Add one free-space reading (ignored once frozen)."""
+    def step(self, dt: float, force: float, timed: bool = True) -> None:
+        """Add one free-space reading (ignored once frozen); ``timed`` False: a pre-test zero's reading, which
+        does not count against ``tare_time``."""
         if self.frozen:
             return
         self.n += 1
@@ -39,6 +43,8 @@ class LoadCellTare:
         self.offset += d / self.n
         self._m2 += d * (force - self.offset)
         self._update_sigma()
+        if not timed:
+            return
         self._time += dt
         if self._time >= self.tare_time:
             self.frozen = True

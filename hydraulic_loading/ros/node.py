@@ -33,7 +33,7 @@ class NodeParams:
     watchdog_timeout: float = param(5.0, "lockstep: an input missing this long (wall clock) is stale", "s", 0.01, 600.0)
 
 
-STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",), "inner": ("law",)}
+STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",), "inner": ("law",), "spectrum": ("start_time",)}
 RIG_NAMES = frozenset(RigConfig().flat())  # every parameter of the rig (all parts), as the nodes name them
 
 

@@ -56,3 +56,26 @@ def test_loading_speed_limits_the_command_in_contact_only():
     assert speed[contact].max() <= 0.4 * 1.001
     step = contact & (s["time"][1:] > 2.5)
     assert speed[step].max() >= 0.4 * 0.98  # the step is loading-speed limited, not slower
+
+
+@pytest.mark.parametrize("law", ["fixed", "scheduled"])
+def test_a_pre_test_zero_holds_the_actuator_and_then_starts_bumplessly(law):
+    """spectrum.start_time 0.5 s: until then F_r = 0, the command stays where the piston was at the first sample
+    and the tare averages every reading (2 500, more than outer.tare_time's 0.1 s allows); at the start the
+    command begins at the piston (within one period of the approach speed)."""
+    import random
+
+    from hydraulic_loading.core.outer import ImpedanceController
+    from hydraulic_loading.core.params import EstimatorParams, OuterParams, SpectrumParams
+    from hydraulic_loading.core.spectra import build_spectrum
+
+    rng = random.Random(0)
+    c = ImpedanceController(OuterParams(damping_mode=law, tare_time=0.1), EstimatorParams(),
+                            build_spectrum(SpectrumParams(start_time=0.5)))
+    for k in range(2500):
+        out = c.step(DT, k * DT, 0.0123 + 1e-6 * rng.gauss(0.0, 1.0), 7.0 + rng.gauss(0.0, 1.0))
+        assert out.position_command == out.reference_position and out.force_reference == 0.0
+    assert out.position_command == pytest.approx(0.0123, abs=5e-6)
+    assert c.tare.n == 2500 and not c.tare.frozen and c.tare.offset == pytest.approx(7.0, abs=5.0 / 50.0)
+    out = c.step(DT, 0.5, 0.0123, 7.0)
+    assert out.force_reference == 1000.0 and abs(out.position_command - 0.0123) <= 1.0 * DT + 1e-5

@@ -68,3 +68,18 @@ def test_spectrum_params_cross_checks():
     with pytest.raises(ParameterError, match="not one of"):
         coerce(SpectrumParams(), {"kind": "square"})
     assert math.isinf(SpectrumParams().ramp_end)
+
+
+def test_a_delayed_programme_starts_at_its_start_time():
+    """spectrum.start_time (a pre-test zero): F_r = 0 before it, then the programme on its own clock."""
+    base = build_spectrum(coerce(SpectrumParams(), {"kind": "steps", "step_times": (0.0, 1.0),
+                                                  "step_values": (500.0, 800.0)}))
+    late = build_spectrum(coerce(SpectrumParams(), {"kind": "steps", "step_times": (0.0, 1.0),
+                                                  "step_values": (500.0, 800.0), "start_time": 2.0}))
+    assert base.start_time == 0.0 and late.start_time == 2.0
+    assert late.value(1.999) == 0.0 and late.derivatives(1.0) == (0.0, 0.0, 0.0, 0.0)
+    for t in (2.0, 2.5, 3.0, 4.0):
+        assert late.value(t) == base.value(t - 2.0)
+    assert late.event_times(10.0) == [2.0 + e for e in base.event_times(8.0)] == [3.0]
+    sine = build_spectrum(coerce(SpectrumParams(), {"kind": "sine", "amplitude": 100.0, "start_time": 1.5}))
+    assert sine.cyclic(1.0) is None and sine.cyclic(1.75)[1] == pytest.approx(2.0 * math.pi * 0.25)

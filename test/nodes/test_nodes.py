@@ -39,6 +39,9 @@ def test_node_alone(node, domain):
             assert client.get([name])[name] == good
             ok, why = client.set("control_period", 1e-4)
             assert not ok and "only be set at start" in why
+            if node == "impedance_controller":  # a pre-test zero cannot be moved under a running programme
+                ok, why = client.set("spectrum.start_time", 2.0)
+                assert not ok and "only be set at start" in why
         finally:
             client.close()
         assert proc.poll() is None, "the node must keep running"
