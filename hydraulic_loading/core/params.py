@@ -312,8 +312,9 @@ class SpectrumParams:
     csv_path: str = param("", "CSV playback: file with two columns, time (s) and force (N)")
     start_time: float = param(
         0.0, "pre-test zero: the programme starts at this bench time; until then F_r = 0 and the outer loop holds "
-        "the actuator where it is while the tare averages the load cell (all of it, whatever outer.tare_time; the "
-        "headline time and sine_start count from here, the plant's own times from the bench's 0)", "s", 0.0, 1e6)
+        "the actuator where it is while the tare averages the load cell (all of it, however short outer.tare_time; "
+        "outer.tare_time 0 turns the tare off, this zero included; the headline time and sine_start count from "
+        "here, the plant's own times from the bench's 0)", "s", 0.0, 1e6)
 
 
 @dataclass(frozen=True)
