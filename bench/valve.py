@@ -7,6 +7,7 @@ measured by the stepped-sine test on each; and the classical law on the ideal be
 backstepping. Prints the goals next to the measurements. Not a test.
 
     python bench/valve.py --seeds 10
+    python bench/valve.py --seeds 10 --zero 1.0   # the R1 benches after a 1 s pre-test zero (spectrum.start_time)
 """
 
 from __future__ import annotations
@@ -48,9 +49,22 @@ def bench_overrides(bench: str) -> dict[str, Any]:
     return over
 
 
-def one(job: tuple[str, str, int]) -> dict[str, Any]:
-    bench, case, seed = job
-    config, _ = load_scenario(case, {**bench_overrides(bench), "plant.seed": seed})
+def pre_test_zero(case: str, over: dict[str, Any], zero: float) -> dict[str, Any]:
+    """``over`` with the case shifted behind a pre-test zero of ``zero`` s: the programme starts then, the run
+    is as much longer, and the plant's own event (the stiffness change) moves with it."""
+    if zero <= 0.0:
+        return over
+    config, _ = load_scenario(case, over)
+    out = {**over, "spectrum.start_time": zero, "duration": config.run.duration + zero}
+    if np.isfinite(config.plant.stiffness_step_time):
+        out["plant.stiffness_step_time"] = config.plant.stiffness_step_time + zero
+    return out
+
+
+def one(job: tuple[str, str, int, float]) -> dict[str, Any]:
+    bench, case, seed, zero = job
+    over = {**bench_overrides(bench), "plant.seed": seed}
+    config, _ = load_scenario(case, pre_test_zero(case, over, zero) if bench.startswith("R1") else over)
     res = simulate(config)
     m = res.metrics
     u = np.asarray(res.series["valve_voltage"])
@@ -76,14 +90,17 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--zero", type=float, default=0.0, help="a pre-test zero of this many seconds before each R1 "
+                    "case (spectrum.start_time; the plant's stiffness change moves with it)")
     ap.add_argument("--out", help="write valve.json here")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     main_benches = ["R1+150Hz", "R1+100Hz"]
     mis = [f"R1+150Hz {n}" for n in MISMATCH]
-    jobs = [(b, c, s) for b in main_benches for c in CASES for s in range(args.seeds)]
-    jobs += [(b, c, s) for b in mis for c in ("constant_force", "step_spectrum", "sine") for s in range(args.seeds)]
-    jobs += [(b, c, 0) for b in ("ideal/backstepping", "ideal/classical") for c in CASES]
+    z = args.zero
+    jobs = [(b, c, s, z) for b in main_benches for c in CASES for s in range(args.seeds)]
+    jobs += [(b, c, s, z) for b in mis for c in ("constant_force", "step_spectrum", "sine") for s in range(args.seeds)]
+    jobs += [(b, c, 0, z) for b in ("ideal/backstepping", "ideal/classical") for c in CASES]
     bar = Progress("valve", enabled=None if not args.json else False)
     rows: list[dict[str, Any]] = []
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
@@ -112,6 +129,8 @@ def main() -> int:
         print(json.dumps(doc))
         return 0
     cols = ["bench", "case", "seeds", *HEAD, "max_abs_u_v", "saturated_pct", "high_frequency_rms_v", "runs_with_trips"]
+    if z > 0.0:
+        print(f"R1 benches after a {z:g} s pre-test zero (spectrum.start_time)\n")
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
     for w in worst:
