@@ -29,7 +29,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.metrics import true_force
+from hydraulic_loading.core.metrics import band_rms, true_force
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
@@ -54,10 +54,9 @@ def one(job: tuple[int, int, str]) -> tuple[int, dict[str, Any]]:
     s = simulate(config).series
     keep = s["time"] >= config.run.sine_start
     e = (s["force_reference"] - true_force(s))[keep]
+    bands = band_rms(e, config.run.control_period, BANDS)
     spec = np.abs(np.fft.rfft(e - e.mean())) ** 2
     f = np.fft.rfftfreq(e.size, config.run.control_period)
-    total = float(spec.sum()) or 1.0
-    bands = [float(np.sqrt(spec[(f >= a) & (f < b)].sum() / total) * e.std()) for a, b in BANDS]
     # amplitude spectral density on a log grid (for the plot): sqrt(2 |E|^2 dt / n), N / sqrt(Hz)
     asd = np.sqrt(2.0 * spec * config.run.control_period / e.size)
     grid = np.logspace(-1, np.log10(2000.0), 60)

@@ -100,19 +100,14 @@ def _fundamental_r1(job):
 
 def _band_rms_of_true_error(job) -> float:
     """RMS of F_r - F_true between 1.5 and 5 Hz from t = 1 s on (constant force, R1, static valve)."""
-    import numpy as np
-
-    from hydraulic_loading.core.metrics import true_force
+    from hydraulic_loading.core.metrics import band_rms, true_force
 
     bandwidth, seed = job
     s = _run("constant_force", "realistic", **{"duration": 5.0, "plant.seed": seed,
                                                "outer.scheduled_bandwidth": bandwidth}).series
     keep = s["time"] >= 1.0
     e = (s["force_reference"] - true_force(s))[keep]
-    spectrum = np.fft.rfft(e - e.mean())
-    f = np.fft.rfftfreq(e.size, float(s["time"][1] - s["time"][0]))
-    band = (f >= 1.5) & (f < 5.0)
-    return float(np.sqrt(2.0 * np.sum(np.abs(spectrum[band]) ** 2)) / e.size)
+    return band_rms(e, float(s["time"][1] - s["time"][0]), [(1.5, 5.0)])[0]
 
 
 def test_the_impedance_passes_load_cell_noise_in_its_bandwidth():

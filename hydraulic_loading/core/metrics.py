@@ -134,6 +134,14 @@ def rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(x)))) if x.size else float("nan")
 
 
+def band_rms(x: np.ndarray, dt: float, bands: list[tuple[float, float]]) -> list[float]:
+    """RMS of x (its mean removed) in each frequency band [low, high) Hz, from its one-sided spectrum (Parseval:
+    the bands' squares add up to x's variance when they cover 0 to the Nyquist frequency)."""
+    power = np.abs(np.fft.rfft(x - np.mean(x))) ** 2
+    f = np.fft.rfftfreq(x.size, dt)
+    return [float(np.sqrt(2.0 * np.sum(power[(f >= lo) & (f < hi)])) / x.size) for lo, hi in bands]
+
+
 def compute_metrics(
     series: dict[str, np.ndarray], events: list[LoadEvent], sine_start: float | None, headline: dict[str, Any]
 ) -> dict[str, Any]:

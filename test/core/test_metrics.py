@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from hydraulic_loading.core.metrics import LoadEvent, event_metrics, sine_metrics
+from hydraulic_loading.core.metrics import LoadEvent, band_rms, event_metrics, sine_metrics
 
 
 def _response(t, t0=0.0):
@@ -44,3 +44,15 @@ def test_sine_metrics():
     assert m["max_error_n"] == pytest.approx(2.0, abs=1e-3)
     assert m["mean_error_n"] == pytest.approx(4 / np.pi, abs=1e-2)
     assert m["std_error_n"] == pytest.approx(np.sqrt(2), abs=1e-2)
+
+
+def test_band_rms_splits_the_variance_by_frequency():
+    """A 3 Hz sine of amplitude 2 plus a 40 Hz one of amplitude 1 (whole periods): A / sqrt(2) in each one's band,
+    nothing between, and the bands covering 0 to Nyquist add up to the variance (Parseval)."""
+    dt = 1e-3
+    t = np.arange(0.0, 2.0, dt)
+    x = 5.0 + 2.0 * np.sin(2 * np.pi * 3.0 * t) + np.sin(2 * np.pi * 40.0 * t)
+    low, mid, high = band_rms(x, dt, [(0.0, 10.0), (10.0, 30.0), (30.0, 500.0)])
+    assert low == pytest.approx(2.0 / np.sqrt(2.0), rel=1e-9) and mid == pytest.approx(0.0, abs=1e-9)
+    assert high == pytest.approx(1.0 / np.sqrt(2.0), rel=1e-9)
+    assert low**2 + mid**2 + high**2 == pytest.approx(np.var(x), rel=1e-9)
