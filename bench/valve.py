@@ -28,7 +28,7 @@ from hydraulic_loading.paper import CASES
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.freqresp import run_freqresp
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import load_scenario, pre_test_zero, sensor_profile, valve_profile
 
 K_T, BETA, C_T = 2.3938e-8, 6.9e8, 1.55e-12
 MISMATCH = {"kq x0.8": {"plant.valve_flow_gain": K_T * 0.8}, "kq x1.25": {"plant.valve_flow_gain": K_T * 1.25},
@@ -47,18 +47,6 @@ def bench_overrides(bench: str) -> dict[str, Any]:
         if bench == f"R1+150Hz {name}":
             over.update(extra)
     return over
-
-
-def pre_test_zero(case: str, over: dict[str, Any], zero: float) -> dict[str, Any]:
-    """``over`` with the case shifted behind a pre-test zero of ``zero`` s: the programme starts then, the run
-    is as much longer, and the plant's own event (the stiffness change) moves with it."""
-    if zero <= 0.0:
-        return over
-    config, _ = load_scenario(case, over)
-    out = {**over, "spectrum.start_time": zero, "duration": config.run.duration + zero}
-    if np.isfinite(config.plant.stiffness_step_time):
-        out["plant.stiffness_step_time"] = config.plant.stiffness_step_time + zero
-    return out
 
 
 def one(job: tuple[str, str, int, float]) -> dict[str, Any]:

@@ -19,7 +19,7 @@ from .core.plant import PlantInputError
 from .jsonio import dumps
 from .runs.graph import run_on_graph
 from .runs.launch import GraphError
-from .scenarios import ScenarioError, load_scenario
+from .scenarios import PLANT_EVENT_TIMES, ScenarioError, load_scenario, pre_test_zero
 
 DAMPING_CHOICES = choices_of(OuterParams, "damping_mode")  # the parameter metadata is the one source
 CORE_INPUT_ERRORS = (EstimatorInputError, ControllerInputError, ObserverInputError, OuterInputError, PlantInputError)
@@ -68,6 +68,10 @@ def _load(scenario: str, args: argparse.Namespace, extra: dict[str, Any] | None 
     """The scenario with the command line's overrides (and ``extra`` under them); errors name their source."""
     sources: dict[str, str] = {}
     overrides = {**(extra or {}), **_overrides(args, sources)}
+    zero = getattr(args, "pre_test_zero", None)
+    if zero is not None:
+        overrides = pre_test_zero(scenario, overrides, zero, sources)
+        sources.update({k: f"--pre-test-zero {zero:g}" for k in ("spectrum.start_time", *PLANT_EVENT_TIMES)})
     config, path = load_scenario(scenario, overrides, sources)
     return config, path, overrides
 
@@ -410,6 +414,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise CliError(str(exc)) from None
     base = _overrides(args)
     runs = [{**base, **p} for p in points(axes, args.seeds)]
+    if args.pre_test_zero is not None:
+        runs = [pre_test_zero(args.scenario, r, args.pre_test_zero) for r in runs]
     out = _prepare_out(args.out)
     bar = Progress(f"sweep {args.scenario}", enabled=None if not args.json else False)
     rows = sweep(args.scenario, runs, args.jobs, bar.update)
@@ -522,13 +528,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True)
 
-    def run_options(p: argparse.ArgumentParser) -> None:
+    def run_options(p: argparse.ArgumentParser, zero: bool = True) -> None:
         p.add_argument("--damping", choices=DAMPING_CHOICES, help="damping law of the outer loop")
         p.add_argument("--sensors", metavar="PROFILE", help="sensor profile layered on the scenario: ideal, realistic "
                        "(R1), r0.5, r2 (config/sensors) or a params file")
         p.add_argument("--valve", metavar="PROFILE", help="servo-valve profile layered on the scenario: ideal (static, "
                        "the paper's), realistic (150 Hz), 100hz (config/valve) or a params file")
         p.add_argument("--duration", type=float, help="simulated duration in s (default: the scenario's)")
+        if zero:
+            p.add_argument("--pre-test-zero", type=float, metavar="SECONDS", help="hold the rig still and zero the "
+                           "load cell for this long before the programme (spectrum.start_time; the run, and the "
+                           "plant's own events, move that much later; --duration stays the programme's)")
         p.add_argument("--control-period", type=float, help="control period in s (default: the scenario's)")
         p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter, e.g. outer.damping_range=1e5")
         p.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
@@ -551,7 +561,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ros", action="store_true", help="run the force-loop test on the node graph (composed, lockstep; "
                    "recorded as a bag with --out)")
     p.add_argument("--domain-id", type=int, help="--ros: ROS_DOMAIN_ID of the run (default: a free one in 40-99)")
-    run_options(p)
+    run_options(p, zero=False)
     p.set_defaults(func=cmd_freqresp)
 
     p = sub.add_parser("sweep", help="offline runs over a parameter grid and seeds on a process pool")

@@ -87,6 +87,30 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None,
         raise ScenarioError(f"{where}: {exc.reason}" if where else f"{path} with the overrides: {exc}") from None
 
 
+PLANT_EVENT_TIMES = ("plant.stiffness_step_time", "plant.stiffness_degradation_start")
+
+
+def pre_test_zero(name_or_path: str, overrides: dict[str, Any], seconds: float,
+                  sources: dict[str, str] | None = None) -> dict[str, Any]:
+    """``overrides`` with a pre-test zero of ``seconds`` before the scenario's programme.
+
+    The programme starts then (``spectrum.start_time``); the run is as much longer (``duration`` stays the
+    programme's), and the plant's own events (a stiffness change, degradation) move with the programme, so
+    the case is the same test, zeroed first. The flow disturbance (eq. 40) stays on the bench's clock."""
+    if not (seconds >= 0.0 and seconds < float("inf")):
+        raise ScenarioError(f"a pre-test zero must be a finite time >= 0 s, got {seconds!r}")
+    if "spectrum.start_time" in overrides:
+        raise ScenarioError("give the pre-test zero once: --pre-test-zero or spectrum.start_time, not both")
+    if seconds == 0.0:
+        return dict(overrides)
+    config, _ = load_scenario(name_or_path, overrides, sources)
+    out = {**overrides, "spectrum.start_time": seconds, "duration": config.run.duration + seconds}
+    for name in PLANT_EVENT_TIMES:
+        value = getattr(config.plant, name.split(".", 1)[1])
+        if value < float("inf"):
+            out[name] = value + seconds
+    return out
+
 
 PROFILE_KINDS = ("sensors", "valve")
 

@@ -25,6 +25,13 @@ def test_simulate_json_shape(capsys):
     assert doc["events"][0]["kind"] == "approach"
 
 
+def test_a_pre_test_zero_runs_the_programme_after_it(capsys):
+    assert main(["simulate", "constant_force", "--pre-test-zero", "0.3", "--duration", "0.4", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["duration_s"] == pytest.approx(0.7)  # --duration is the programme's; the zero comes first
+    assert doc["events"][0]["kind"] == "approach" and doc["events"][0]["time"] == pytest.approx(0.3)
+
+
 def test_simulate_table(capsys):
     assert main(["simulate", "sine", "--duration", "0.2", "--damping", "variable"]) == 0
     out = capsys.readouterr().out
@@ -37,6 +44,8 @@ def test_simulate_table(capsys):
     (["simulate", "constant_force", "--control-period", "4.9e-4"], "stability limit"),
     (["simulate", "constant_force", "--set", "plant.specimen_stiffness=-1.0"], "plant.specimen_stiffness"),
     (["simulate", "constant_force", "--set", "outer.damping_mode=soft"], "outer.damping_mode"),
+    (["simulate", "constant_force", "--pre-test-zero", "1", "--set", "spectrum.start_time=0.5"], "not both"),
+    (["simulate", "constant_force", "--pre-test-zero=-1"], "finite time >= 0"),
 ])
 def test_errors_are_one_line(capsys, argv, needle):
     assert main(argv) == 2

@@ -62,3 +62,28 @@ def test_control_period_above_the_stability_limit_is_rejected():
     # a lower observer bandwidth allows a longer period
     RigConfig().with_values({"observer.bandwidth": 500.0, "control_period": 0.45e-3})
     assert math.isfinite(limit)
+
+
+def test_a_pre_test_zero_moves_the_programme_and_the_plants_events_with_it():
+    from hydraulic_loading.scenarios import pre_test_zero
+
+    base, _ = load_scenario("stiffness_change")
+    over = pre_test_zero("stiffness_change", {"duration": 3.0}, 1.5)
+    zeroed, _ = load_scenario("stiffness_change", over)
+    assert zeroed.spectrum.start_time == 1.5
+    assert zeroed.run.duration == 4.5  # --duration stays the programme's
+    assert zeroed.plant.stiffness_step_time == base.plant.stiffness_step_time + 1.5
+    assert zeroed.plant.stiffness_degradation_start == base.plant.stiffness_degradation_start  # inf stays inf
+    assert pre_test_zero("stiffness_change", {"duration": 3.0}, 0.0) == {"duration": 3.0}
+
+
+@pytest.mark.parametrize("over, seconds, needle", [
+    ({"spectrum.start_time": 1.0}, 1.0, "not both"),
+    ({}, -1.0, "finite time >= 0"),
+    ({}, float("inf"), "finite time >= 0"),
+])
+def test_a_bad_pre_test_zero_is_refused_with_a_reason(over, seconds, needle):
+    from hydraulic_loading.scenarios import pre_test_zero
+
+    with pytest.raises(ScenarioError, match=needle):
+        pre_test_zero("constant_force", over, seconds)
