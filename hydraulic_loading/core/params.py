@@ -149,8 +149,9 @@ class InnerParams:
     feedforward_lead: float = param(1e-4, "classical: lead time added to the feed-forward (the zero-order hold's T/2 "
                                     "and the sensors' lag)", "s", 0.0, 0.01)
     feedforward_adaptation: float = param(
-        1e4, "classical: gamma_ff, adaptation rate of the feed-forward corrections theta (0: fixed feed-forward)",
-        "1/(m s)", 0.0, 5e4)
+        0.0, "classical: gamma_ff, adaptation rate of the feed-forward corrections theta (0: fixed feed-forward, "
+        "for a plant on its model; the lagging-valve profiles set 1000: it learns a valve-gain or leakage error, "
+        "and also the flow disturbance, whose 1 Hz sidebands it adds to a sine)", "1/(m s)", 0.0, 5e4)
     position_integral: float = param(10.0, "classical: w_i, integral corner of the position loop: rejects the slow "
                                      "flow disturbance on the LVDT, which is far less noisy in force units than the "
                                      "load cell (0: none; the outer loop's force integral then does it)",

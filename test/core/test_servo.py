@@ -16,7 +16,8 @@ from hydraulic_loading.core.valve import ValveParams
 DT = 2e-4
 FREE = PlantParams(disturbance_amplitude=0.0, initial_position=0.05, contact_position=0.9)
 VALVE = ValveParams(natural_frequency=150.0)
-INNER = InnerParams(valve_natural_frequency=150.0, command_filter_bandwidth=600.0)  # as config/valve/realistic.yaml
+INNER = InnerParams(valve_natural_frequency=150.0, command_filter_bandwidth=600.0,
+                    feedforward_adaptation=1000.0)  # as config/valve/realistic.yaml
 
 
 def _run(controller, command, steps, plant_params=FREE, valve=VALVE):
@@ -81,7 +82,8 @@ def test_feedforward_tracks_a_sine_through_the_valve_lag():
 
 def test_adaptation_learns_a_flow_gain_error():
     """The bench's valve 20 % weaker than the model: the adapted velocity correction moves toward the +25 % it
-    lacks (slowly: gamma_ff is kept low for the loop's margins) and the tracking error falls to a third."""
+    lacks and the tracking error falls to a third (at gamma_ff 1e4, so that 8 s show it; the profiles' 1000 is ten
+    times slower)."""
     weak = replace(FREE, valve_flow_gain=FREE.valve_flow_gain * 0.8)
 
     def sine(t):
@@ -89,7 +91,7 @@ def test_adaptation_learns_a_flow_gain_error():
 
     fixed = ClassicalPositionController(replace(INNER, feedforward_adaptation=0.0), DT)
     _, rows_fixed = _run(fixed, sine, 40000, plant_params=weak)
-    ctrl = ClassicalPositionController(INNER, DT)
+    ctrl = ClassicalPositionController(replace(INNER, feedforward_adaptation=1e4), DT)  # 10x the profile's, 8 s
     _, rows = _run(ctrl, sine, 40000, plant_params=weak)
     assert 0.1 < ctrl.theta_velocity < 0.3  # measured 0.17 after 8 s
     assert _tracking_error(rows) < 0.5 * _tracking_error(rows_fixed)  # measured 2.9e-5 against 9.7e-5 m
