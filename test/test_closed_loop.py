@@ -55,3 +55,18 @@ def test_stiffness_jump_is_the_physical_floor():
     config, _ = load_scenario("stiffness_change", {"duration": 6.0, "outer.damping_mode": "fixed", "safety.enforce": False})
     ev = next(e for e in simulate(config).metrics["events"] if e["kind"] == "stiffness_change")
     assert ev["overshoot_pct"] == pytest.approx(8.33, abs=0.1)
+
+
+def test_on_the_ideal_bench_the_classical_law_tracks_the_sine_as_backstepping_does():
+    """Issue 14's last goal: with the static valve and ideal sensors the classical law is within 20 % of the
+    paper's backstepping on the 4.4 sine error (measured 0.95x). Its feed-forward is fixed there (gamma_ff 0):
+    on a plant its model describes, adapting it only learns the flow disturbance (gamma_ff 1e4: 3.4x)."""
+    def max_error(over):
+        config, _ = load_scenario("sine", over)
+        return simulate(config).metrics["headline"]["max_error_n"]
+
+    paper = max_error({"inner.law": "backstepping"})
+    fixed = max_error({"inner.law": "classical"})
+    adapted = max_error({"inner.law": "classical", "inner.feedforward_adaptation": 1e4})
+    assert fixed <= 1.2 * paper
+    assert adapted > 2.0 * fixed

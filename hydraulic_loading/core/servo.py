@@ -8,7 +8,8 @@ What industrial test controllers do, written on the controller's nominal model (
               c_1 = 2 zeta_v / omega_v + T / 2,  c_2 = 1 / omega_v^2   (T/2: the zero-order hold)
     U_fb   = (beta_1 / p_1) K_x (e + w_i int e)         velocity demand as flow (beta_1/p_1 ~ A_p/k_t)
     U_ad   = (beta_1 / p_1) (theta_v x_c' + theta_p P_L / P_s)     adapted feed-forward corrections
-    theta' = gamma_ff [x_c', P_L / P_s] e,  |theta_i| <= 0.5          (gradient, projection; slow)
+    theta' = gamma_ff [x_c', P_L / P_s] e,  |theta_i| <= 0.5          (gradient, projection; gamma_ff 0 by default,
+                                                                      1000 on the lagging-valve profiles)
     u      = (U_ff + U_fb + U_ad - k_p sqrt(P_s) HP(P_L - (m_p x_c'' + B_p x_c') / A_p)) / sqrt(P_s - sign P_L)
              HP = s / (s + w_hp): the pressure feedback acts on what the commanded motion does not explain;
              it is a flow demand like the rest (k_p in V/Pa at P_L = 0), so the root's branch is the one the
