@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -18,11 +19,24 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from hydraulic_loading.runs.offline import simulate  # noqa: E402
-from hydraulic_loading.scenarios import load_scenario  # noqa: E402
+from hydraulic_loading.scenarios import ScenarioError, load_scenario  # noqa: E402
+
+REFUSED: list[str] = []
+
+
+class _Refused(dict):
+    """The metrics of a setting the stability check refuses: NaN (a gap in the plot, 'nan' in the table)."""
+
+    def __missing__(self, key: str) -> float:
+        return math.nan
 
 
 def headline(case: str, **over: object) -> dict:
-    config, _ = load_scenario(case, dict(over))
+    try:
+        config, _ = load_scenario(case, dict(over))
+    except ScenarioError as exc:  # e.g. a force integral the command filter cannot carry (core.stability)
+        REFUSED.append(f"{case} {over}: {exc}")
+        return _Refused()
     return simulate(config).metrics["headline"]
 
 
@@ -53,7 +67,10 @@ def main() -> int:
             "recovery_s": headline("stiffness_change", **{key: v})["settling_time_s"],
         })
     if args.json:
-        print(json.dumps({"integral": ib, "filter": fb}))
+        def strict(rows: list[dict]) -> list[dict]:  # NaN (refused) as null: strict JSON
+            return [{k: None if isinstance(v, float) and math.isnan(v) else v for k, v in r.items()} for r in rows]
+
+        print(json.dumps({"integral": strict(ib), "filter": strict(fb), "refused": REFUSED}))
     else:
         print(f"{'integral bw':>11} {'contact overshoot N':>20} {'sine max (known) N':>19} {'sine max (live) N':>18}")
         for r in ib:
@@ -63,6 +80,8 @@ def main() -> int:
         for r in fb:
             print(f"{r['filter_bandwidth']:>9g} {r['sine_max_fixed_n']:>13.3f} {r['sine_max_scheduled_n']:>13.4f} "
                   f"{r['sine_max_scheduled_live_n']:>18.3f} {r['recovery_s']:>15.4f}")
+        for line in REFUSED:
+            print(f"refused (nan above): {line}")
     import matplotlib
 
     matplotlib.use("Agg")

@@ -16,7 +16,7 @@ from .faults import FaultParams
 from .safety import SafetyParams
 from .schema import ParameterError, param
 from .sensors import SensorParams
-from .stability import check_control_period, check_damping, check_valve
+from .stability import check_control_period, check_damping, check_force_integral, check_valve
 from .valve import ValveParams
 
 __all__ = ["FaultParams", "ParameterError", "SafetyParams", "SensorParams", "ValveParams", "param"]
@@ -388,12 +388,14 @@ class RigConfig:
 
     def check(self) -> None:
         """Checks across parts: the control period against the stability limit of the gains, the position
-        law against the servo valve's bandwidth, the impedance damping against a floor for the stiffness estimate."""
+        law against the servo valve's bandwidth, the impedance damping against a floor for the stiffness estimate,
+        the force integral against the position command's bandwidth."""
         check_control_period(self.run.control_period, self.observer, self.inner)
         # the law against the controller's valve model and, where it is slower, the bench's valve
         for frequency in sorted({self.inner.valve_natural_frequency, self.valve.natural_frequency}):
             check_valve(self.run.control_period, self.observer, self.inner, frequency)
         check_damping(self.outer, self.estimator.initial_stiffness)
+        check_force_integral(self.outer, self.inner)
 
     def flat(self) -> dict[str, Any]:
         """All values as flat dotted names (run parameters without prefix)."""

@@ -70,3 +70,38 @@ def test_an_integral_too_fast_for_the_valve_is_refused_not_designed_around():
     with pytest.raises(ParameterError, match=r"lower inner\.position_integral"):
         check_valve(2e-4, obs, fast, 100.0)
     check_valve(2e-4, obs, replace(fast, valve_natural_frequency=150.0), 150.0)  # a faster valve allows it
+
+
+def test_the_force_integral_is_refused_at_the_position_commands_bandwidth():
+    from hydraulic_loading.core.params import OuterParams
+    from hydraulic_loading.core.stability import check_force_integral, force_integral_limit
+
+    inner = InnerParams(command_filter_bandwidth=500.0)
+    limit = force_integral_limit(inner)
+    assert limit == pytest.approx(500.0 * math.sqrt(2.0**0.25 - 1.0))  # the filter's -3 dB point, 217 rad/s
+    check_force_integral(OuterParams(integral_bandwidth=0.99 * limit), inner)
+    with pytest.raises(ParameterError, match=r"outer\.integral_bandwidth") as err:
+        check_force_integral(OuterParams(integral_bandwidth=limit), inner)
+    assert "217 rad/s" in str(err.value) and "inner.command_filter_bandwidth" in str(err.value)
+    check_force_integral(OuterParams(damping_mode="fixed", integral_bandwidth=1e3), inner)  # no integral there
+
+
+def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
+    """100 Hz valve (command filter 500 rad/s, limit 217 rad/s), ideal sensors, the 4.4 sine over 2-4 s: 200 rad/s
+    holds (measured 0.005 N), 250 rad/s rings (measured 2.4 N); the profiles' 200 rad/s passes the check."""
+    from dataclasses import replace
+
+    from hydraulic_loading.runs.offline import simulate
+    from hydraulic_loading.scenarios import ScenarioError, load_scenario, sensor_profile, valve_profile
+
+    over = {**valve_profile("100hz"), "sine_start": 2.0, "duration": 4.0}
+    config, _ = load_scenario("sine", over)
+    errors = {}
+    for bandwidth in (200.0, 250.0):
+        run = replace(config, outer=replace(config.outer, integral_bandwidth=bandwidth))  # past the check
+        errors[bandwidth] = simulate(run).metrics["headline"]["max_error_n"]
+    assert errors[200.0] < 0.05 and errors[250.0] > 1.0
+    load_scenario("sine", {**over, "outer.integral_bandwidth": 200.0})
+    with pytest.raises(ScenarioError, match="limit-cycles"):
+        load_scenario("sine", {**over, "outer.integral_bandwidth": 250.0})
+    load_scenario("sine", {**sensor_profile("realistic"), **valve_profile("100hz")})
