@@ -84,7 +84,11 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None,
         where = (sources or {}).get(exc.name) or (f"override {exc.name}" if exc.name in (overrides or {}) else None)
         if where and exc.name not in where:
             where = f"{where} ({exc.name})"
-        raise ScenarioError(f"{where}: {exc.reason}" if where else f"{path} with the overrides: {exc}") from None
+        if where:
+            raise ScenarioError(f"{where}: {exc.reason}") from None
+        # a check across parameters that names one the overrides did not set: say which overrides led there
+        given = sorted({(sources or {}).get(k) or f"override {k}" for k in (overrides or {})})
+        raise ScenarioError(f"{path} with {', '.join(given) or 'no overrides'}: {exc}") from None
 
 
 PLANT_EVENT_TIMES = ("plant.stiffness_step_time", "plant.stiffness_degradation_start")

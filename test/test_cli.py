@@ -46,6 +46,9 @@ def test_simulate_table(capsys):
     (["simulate", "constant_force", "--set", "outer.damping_mode=soft"], "outer.damping_mode"),
     (["simulate", "constant_force", "--pre-test-zero", "1", "--set", "spectrum.start_time=0.5"], "not both"),
     (["simulate", "constant_force", "--pre-test-zero=-1"], "finite time >= 0"),
+    # a check across parameters names the override that led to it, and what to change
+    (["simulate", "sine", "--set", "inner.command_filter_bandwidth=150.0"],
+     "with --set inner.command_filter_bandwidth: outer.integral_bandwidth: 100 rad/s"),
 ])
 def test_errors_are_one_line(capsys, argv, needle):
     assert main(argv) == 2
