@@ -17,3 +17,6 @@
     outer:
       approach_speed: 0.8  # valve headroom in free space: the 4.1 approach peaks at 6.6 V (1 m/s needs ~8.3 V against B_p)
       loading_speed: 0.7  # in contact the load pressure leaves less pressure drop: a 500 N step at 0.8 m/s needs 9.4 V, at 0.7 7.4 V
+      integral_bandwidth: 300.0  # the force integral takes the 0.1 Hz disturbance the slower position loop leaves: it runs
+      # with the impedance (3 rad/s at R1; 150 rad/s, the cap, with a quiet load cell) (R1 + 100 Hz, 1 s zero, 20 seeds:
+      # 4.4 0.142/0.044/0.036 -> 0.143/0.039/0.039 N; 150 Hz keeps 200: there 300 puts 4.1 at 0.02005 % without the zero)

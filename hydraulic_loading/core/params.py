@@ -262,7 +262,8 @@ class OuterParams:
         40.0, "scheduled: the command brakes at most this hard where it nears its target", "m/s^2", 1e-3, 1e5
     )
     integral_bandwidth: float = param(
-        100.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error)", "rad/s",
+        100.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error); "
+        "noise-scheduled with noise_reference and never above the impedance bandwidth it corrects", "rad/s",
         0.0, 1e4,
     )
     noise_reference: float = param(

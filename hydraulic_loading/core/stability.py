@@ -122,11 +122,13 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
 # The position command reaches the piston through the 4th-order critically damped command filter (E10), whose
 # -3 dB point is omega_f sqrt(2^(1/4) - 1) = 0.435 omega_f (the measured position-loop bandwidth: 35 Hz at
 # 500 rad/s, 44 Hz at 600). The scheduled law's force integral acts through it; with a quiet load cell it runs
-# at outer.integral_bandwidth itself, and near that point the force loop limit-cycles. Measured (ideal sensors,
-# 4.4 sine max error): omega_f 500 rad/s (100 Hz valve) 0.006 N at 225 rad/s, 2.4 N at 250, 35 N at 300;
-# 600 (150 Hz valve) 0.002 N at 250, 0.13 N at 275, 39 N at 400; 750 (static valve) 0.0001 N at 400, 42 N at
-# 600; and the default 100 rad/s with omega_f 200: 2.1 N, 150: 19 N. The check keeps the integral below the
-# -3 dB point, which refuses every setting measured to ring (and 225 at 500, 400 at 750, which still held).
+# at outer.integral_bandwidth, capped at the impedance bandwidth outer.scheduled_bandwidth, and near that point
+# the force loop limit-cycles. Measured (ideal sensors, 4.4 sine max error, the integral uncapped): omega_f
+# 500 rad/s (100 Hz valve) 0.006 N at 225 rad/s, 2.4 N at 250, 35 N at 300; 600 (150 Hz valve) 0.002 N at 250,
+# 0.13 N at 275, 39 N at 400; 750 (static valve) 0.0001 N at 400, 42 N at 600; and the default 100 rad/s with
+# omega_f 200: 2.1 N, 150: 19 N. With the cap, at omega_f 500: impedance 300 rad/s with the integral at 200
+# 0.005 N, at 250 2.4 N; impedance 150 with the integral set to 1000 0.005 N. The check keeps the capped value
+# below the -3 dB point, which refuses every setting measured to ring (and 225 at 500, 400 at 750, which held).
 FILTER_3DB = math.sqrt(2.0**0.25 - 1.0)
 
 
@@ -137,15 +139,22 @@ def force_integral_limit(inner: InnerParams) -> float:
 
 
 def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
-    """Reject a scheduled-law force integral at or above the position command's -3 dB bandwidth."""
+    """Reject a scheduled-law force integral at or above the position command's -3 dB bandwidth. With a quiet
+    load cell it runs at outer.integral_bandwidth, capped at the impedance bandwidth outer.scheduled_bandwidth
+    (core.outer), so that pair's smaller value is what is checked."""
     if outer.damping_mode != "scheduled":
         return
     limit = force_integral_limit(inner)
-    if outer.integral_bandwidth >= limit:
+    quiet = min(outer.integral_bandwidth, outer.scheduled_bandwidth)
+    if quiet >= limit:
+        capped = outer.integral_bandwidth > outer.scheduled_bandwidth
+        name = "outer.scheduled_bandwidth" if capped else "outer.integral_bandwidth"
+        what = (f"outer.integral_bandwidth {outer.integral_bandwidth:g} rad/s capped at outer.scheduled_bandwidth "
+                f"{outer.scheduled_bandwidth:g}" if capped else f"{outer.integral_bandwidth:g} rad/s")
         raise ParameterError(
-            "outer.integral_bandwidth",
-            f"{outer.integral_bandwidth:g} rad/s (the force integral's bandwidth with a quiet load cell) is at or "
-            f"above the position command's -3 dB bandwidth, {limit:.0f} rad/s with inner.command_filter_bandwidth "
+            name,
+            f"{what} (the force integral's bandwidth with a quiet load cell) is at or above the position command's "
+            f"-3 dB bandwidth, {limit:.0f} rad/s with inner.command_filter_bandwidth "
             f"{inner.command_filter_bandwidth:g} rad/s: the force loop limit-cycles there; lower "
             f"outer.integral_bandwidth below {limit:.0f} rad/s or raise inner.command_filter_bandwidth")
 

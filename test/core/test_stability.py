@@ -79,16 +79,22 @@ def test_the_force_integral_is_refused_at_the_position_commands_bandwidth():
     inner = InnerParams(command_filter_bandwidth=500.0)
     limit = force_integral_limit(inner)
     assert limit == pytest.approx(500.0 * math.sqrt(2.0**0.25 - 1.0))  # the filter's -3 dB point, 217 rad/s
-    check_force_integral(OuterParams(integral_bandwidth=0.99 * limit), inner)
+    check_force_integral(OuterParams(integral_bandwidth=0.99 * limit, scheduled_bandwidth=1e3), inner)
     with pytest.raises(ParameterError, match=r"outer\.integral_bandwidth") as err:
-        check_force_integral(OuterParams(integral_bandwidth=limit), inner)
+        check_force_integral(OuterParams(integral_bandwidth=limit, scheduled_bandwidth=1e3), inner)
     assert "217 rad/s" in str(err.value) and "inner.command_filter_bandwidth" in str(err.value)
     check_force_integral(OuterParams(damping_mode="fixed", integral_bandwidth=1e3), inner)  # no integral there
+    # capped at the impedance bandwidth (150 rad/s by default): any integral setting runs at most there
+    check_force_integral(OuterParams(integral_bandwidth=1e3), inner)
+    with pytest.raises(ParameterError, match=r"outer\.scheduled_bandwidth: .*capped at") as err:
+        check_force_integral(OuterParams(integral_bandwidth=1e3, scheduled_bandwidth=limit), inner)
 
 
 def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
-    """100 Hz valve (command filter 500 rad/s, limit 217 rad/s), ideal sensors, the 4.4 sine over 2-4 s: 200 rad/s
-    holds (measured 0.005 N), 250 rad/s rings (measured 2.4 N); the profiles' 200 rad/s passes the check."""
+    """100 Hz valve (command filter 500 rad/s, limit 217 rad/s), ideal sensors, the 4.4 sine over 2-4 s, impedance
+    bandwidth 300 rad/s so the cap stays out of the way: an integral of 200 rad/s holds (measured 0.005 N), 250
+    rad/s rings (measured 2.4 N); at the default impedance bandwidth, 150 rad/s, an integral set to 1000 runs at
+    150 and holds (measured 0.005 N) and passes the check; so does the 100 Hz profile's 300 rad/s at R1."""
     from dataclasses import replace
 
     from hydraulic_loading.runs.offline import simulate
@@ -97,11 +103,14 @@ def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
     over = {**valve_profile("100hz"), "sine_start": 2.0, "duration": 4.0}
     config, _ = load_scenario("sine", over)
     errors = {}
-    for bandwidth in (200.0, 250.0):
-        run = replace(config, outer=replace(config.outer, integral_bandwidth=bandwidth))  # past the check
-        errors[bandwidth] = simulate(run).metrics["headline"]["max_error_n"]
-    assert errors[200.0] < 0.05 and errors[250.0] > 1.0
-    load_scenario("sine", {**over, "outer.integral_bandwidth": 200.0})
+    for impedance, integral in ((300.0, 200.0), (300.0, 250.0), (150.0, 1000.0), (150.0, 150.0)):
+        outer = replace(config.outer, scheduled_bandwidth=impedance, integral_bandwidth=integral)  # past the check
+        errors[impedance, integral] = simulate(replace(config, outer=outer)).metrics["headline"]["max_error_n"]
+    assert errors[300.0, 200.0] < 0.05 and errors[300.0, 250.0] > 1.0 and errors[150.0, 1000.0] < 0.05, errors
+    assert errors[150.0, 1000.0] == errors[150.0, 150.0]  # the cap: 1000 runs as the impedance's 150
+    fast = {**over, "outer.scheduled_bandwidth": 300.0}
+    load_scenario("sine", {**fast, "outer.integral_bandwidth": 200.0})
     with pytest.raises(ScenarioError, match="limit-cycles"):
-        load_scenario("sine", {**over, "outer.integral_bandwidth": 250.0})
+        load_scenario("sine", {**fast, "outer.integral_bandwidth": 250.0})
+    load_scenario("sine", {**over, "outer.integral_bandwidth": 1000.0})
     load_scenario("sine", {**sensor_profile("realistic"), **valve_profile("100hz")})

@@ -39,6 +39,7 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
             ("law", ("set", "position_controller", "inner.law", "classical")),
             ("switch", ("set", "position_controller", "inner.valve_natural_frequency", "150.0")),
             ("integral", ("set", "impedance_controller", "outer.integral_bandwidth", "400.0")),
+            ("impedance", ("set", "impedance_controller", "outer.scheduled_bandwidth", "400.0")),
             ("filter", ("set", "position_controller", "inner.command_filter_bandwidth", "200.0")),
             ("get", ("get", "position_controller", "inner.k_1")),
             ("foreign", ("get", "position_controller", "plant.specimen_stiffness")),
@@ -55,10 +56,12 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
     # the bench's valve slower than the running backstepping law tolerates: refused by the bench with the reason
     assert got["valve"].returncode == 2 and "limit-cycles" in got["valve"].stderr, got["valve"].stderr
     # the force integral against the position command's bandwidth (core.stability), from either side: the
-    # impedance controller checks against the position controller's filter and the other way round
-    for key in ("integral", "filter"):
+    # impedance controller checks against the position controller's filter and the other way round; the integral
+    # runs at most at the impedance bandwidth (150 rad/s), so 400 alone is accepted and the impedance's 400 not
+    assert got["integral"].returncode == 0, got["integral"].stderr
+    for key in ("impedance", "filter"):
         assert got[key].returncode == 2 and "limit-cycles" in got[key].stderr, got[key].stderr
-    assert "326 rad/s" in got["integral"].stderr and "87 rad/s" in got["filter"].stderr
+    assert "326 rad/s" in got["impedance"].stderr and "87 rad/s" in got["filter"].stderr
     for key in ("law", "switch"):  # the position law is chosen once, at start
         assert got[key].returncode == 2 and "at start" in got[key].stderr, got[key].stderr
     assert got["get"].stdout.strip() == "Double value is: 1000.0"  # unchanged
