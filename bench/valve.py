@@ -1,7 +1,7 @@
 """Valve report (issue 14): the default laws with the realistic sensors (R1) and a lagging servo valve.
 
 Benches: R1 + the 150 Hz valve (config/valve/realistic) and R1 + the 100 Hz valve, the four paper cases over
-seeds, worst case; the 150 Hz bench again with the plant off the controller's model (valve flow gain x0.8 /
+seeds, worst case; both benches again with the plant off the controller's model (valve flow gain x0.8 /
 x1.25, bulk modulus -30 %, leakage x3; the controller keeps its nominal model); the position-loop margins
 measured by the stepped-sine test on each; and the classical law on the ideal bench against the paper's
 backstepping. Prints the goals next to the measurements. Not a test.
@@ -41,12 +41,9 @@ def bench_overrides(bench: str) -> dict[str, Any]:
         return {"inner.law": "backstepping"}
     if bench == "ideal/classical":
         return {"inner.law": "classical"}
-    valve = "100hz" if bench == "R1+100Hz" else "realistic"
-    over = {**sensor_profile("realistic"), **valve_profile(valve)}
-    for name, extra in MISMATCH.items():
-        if bench == f"R1+150Hz {name}":
-            over.update(extra)
-    return over
+    base, _, plant = bench.partition(" ")
+    valve = "100hz" if base == "R1+100Hz" else "realistic"
+    return {**sensor_profile("realistic"), **valve_profile(valve), **(MISMATCH[plant] if plant else {})}
 
 
 def one(job: tuple[str, str, int, float]) -> dict[str, Any]:
@@ -80,11 +77,14 @@ def main() -> int:
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--zero", type=float, default=0.0, help="a pre-test zero of this many seconds before each R1 "
                     "case (spectrum.start_time; the plant's stiffness change moves with it)")
+    ap.add_argument("--mismatched", choices=("150hz", "100hz", "both"), default="both",
+                    help="which valve's bench runs on the mismatched plants")
     ap.add_argument("--out", help="write valve.json here")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     main_benches = ["R1+150Hz", "R1+100Hz"]
-    mis = [f"R1+150Hz {n}" for n in MISMATCH]
+    at = {"150hz": ["R1+150Hz"], "100hz": ["R1+100Hz"], "both": main_benches}[args.mismatched]
+    mis = [f"{b} {n}" for b in at for n in MISMATCH]
     z = args.zero
     jobs = [(b, c, s, z) for b in main_benches for c in CASES for s in range(args.seeds)]
     jobs += [(b, c, s, z) for b in mis for c in ("constant_force", "step_spectrum", "sine") for s in range(args.seeds)]
@@ -95,7 +95,7 @@ def main() -> int:
         for i, r in enumerate(pool.map(one, jobs, chunksize=2), start=1):
             rows.append(r)
             bar.update(i, len(jobs), "runs")
-        marg = list(pool.map(margins, [*main_benches, *mis, "R1+100Hz"][: len(main_benches) + len(mis)]))
+        marg = list(pool.map(margins, [*main_benches, *mis]))
     bar.close()
     worst: list[dict[str, Any]] = []
     for b in dict.fromkeys(r["bench"] for r in rows):

@@ -159,6 +159,10 @@ class InnerParams:
     integral_speed_limit: float = param(
         0.5, "classical: the position integral holds while the command moves faster than this (travel such as "
         "the approach, which the velocity feed-forward and theta_v carry; inf: never holds)", "m/s", 0.0, math.inf)
+    integral_acceleration_limit: float = param(
+        20.0, "classical: the position integral also holds while the command accelerates harder than this (braking "
+        "at the end of a rise or a step, where the piston catches up its lag; inf: never holds)", "m/s^2", 0.0,
+        math.inf)
     pressure_feedback: float = param(-1.0, "classical: k_p, high-passed load-pressure feedback (hydraulic damping; "
                                      "< 0: designed with position_gain from the loop model, core.loop_model)",
                                      "V/Pa", -1.0, 1e-4)

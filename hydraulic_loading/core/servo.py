@@ -27,7 +27,10 @@ overshoot 0.22 % -> 0.024 %, a force step's 0.54 % -> 0.038 %). The integral (w_
 disturbance on the LVDT, which is some twenty times less noisy in force units than the load cell, so the
 outer force loop can be slow and pass less load-cell noise; it stops while the valve saturates and while the
 shaped command travels faster than ``integral_speed_limit`` (the approach, whose lag it would otherwise
-wind up into the first contact: R1, 150 Hz valve, 4 seeds, first-contact overshoot 0.086 % -> 0.016 %).
+wind up into the first contact: R1, 150 Hz valve, 4 seeds, first-contact overshoot 0.086 % -> 0.016 %) or
+accelerates harder than ``integral_acceleration_limit`` (braking at the end of a rise, where the piston still
+catches up the lag of a valve weaker than the model: R1 + 100 Hz, valve gain x0.8, 10 seeds, 4.1 overshoot
+0.233 % -> 0.164 %).
 The observer's estimates are not used: the law needs only x_p and P_L, which
 makes it robust to the valve lag the observer's model does not know."""
 
@@ -119,7 +122,8 @@ class ClassicalPositionController:
         if saturated:
             u = lim if u > 0 else -lim
         if not saturated or (e > 0.0) != (u > 0.0):  # conditional integration: no wind-up
-            if abs(xc1) <= p.integral_speed_limit:  # not in travel (the approach): no wind-up on its lag
+            # not in travel (the approach) nor braking or speeding up at its ends: no wind-up on the lag
+            if abs(xc1) <= p.integral_speed_limit and abs(xc2) <= p.integral_acceleration_limit:
                 self.integral += dt * self.gain * p.position_integral * e
             g = dt * p.feedforward_adaptation * e
             self.theta_velocity = min(0.5, max(-0.5, self.theta_velocity + g * xc1))

@@ -136,6 +136,40 @@ def test_position_integral_holds_during_travel():
     assert fast_changes == 0 and slow_changes > 100
 
 
+def test_position_integral_holds_while_the_command_brakes():
+    """The same traverse on a valve 20 % weaker than the model (the mismatched plant of issue 14): the piston
+    lags, and where the shaped command brakes (|x_c''| above ``integral_acceleration_limit``) it is still
+    catching up; an integral that ran there would wind that lag into an overshoot past the held position
+    (measured: 13 um with the hold, 59 um without). It does not move while braking, and settles the same."""
+    weak = replace(FREE, valve_flow_gain=0.8 * PlantParams().valve_flow_gain)
+    target = 0.085
+
+    def command(t):
+        return 0.05 + 0.7 * min(max(t - 0.02, 0.0), 0.05)
+
+    def run(limit):
+        ctrl = ClassicalPositionController(replace(INNER, integral_acceleration_limit=limit), DT)
+        plant = BenchPlant(weak, valve=VALVE)
+        observer = ObserverStage(ObserverParams())
+        peak, moved_braking, last, v_prev = 0.0, 0, ctrl.integral, 0.0
+        for k in range(4000):
+            y = plant.measure()
+            est = observer.step(DT, y.position)
+            out = ctrl.step(DT, y.position, est, command(k * DT), y.load_pressure)
+            observer.applied(out.voltage, y.load_pressure)
+            plant.step(DT, out.voltage)
+            accel, v_prev = (out.velocity_command - v_prev) / DT, out.velocity_command
+            moved_braking += ctrl.integral != last and abs(accel) > 1.1 * limit
+            last = ctrl.integral
+            peak = max(peak, plant.position - target)
+        return peak, moved_braking, plant.position - target
+
+    held, unheld = run(INNER.integral_acceleration_limit), run(math.inf)
+    assert held[1] == 0
+    assert held[0] < 0.5 * unheld[0], (held, unheld)
+    assert abs(held[2]) < 1e-6 and abs(unheld[2]) < 1e-6  # both settle on the command
+
+
 def test_set_params_is_bumpless_and_keeps_the_adapted_state():
     ctrl = ClassicalPositionController(INNER, DT)
     _, rows = _run(ctrl, lambda t: 0.052, 2000)
