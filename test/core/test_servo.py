@@ -110,25 +110,26 @@ def test_position_integral_rejects_the_flow_disturbance():
     assert worst(INNER) < 0.4 * worst(replace(INNER, position_integral=0.0))
 
 
+def _traverse(ctrl, steps, plant_params=FREE):
+    """35 mm at 0.7 m/s (the approach's speed) from 20 ms on, then held; yields (output, integral moved, plant)."""
+    plant = BenchPlant(plant_params, valve=VALVE)
+    observer = ObserverStage(ObserverParams())
+    last = ctrl.integral
+    for k in range(steps):
+        y = plant.measure()
+        est = observer.step(DT, y.position)
+        out = ctrl.step(DT, y.position, est, 0.05 + 0.7 * min(max(k * DT - 0.02, 0.0), 0.05), y.load_pressure)
+        observer.applied(out.voltage, y.load_pressure)
+        plant.step(DT, out.voltage)
+        yield out, ctrl.integral != last, plant
+        last = ctrl.integral
+
+
 def test_position_integral_holds_during_travel():
     """A 0.7 m/s traverse (the approach): the integral does not move while the shaped command is faster than
     ``integral_speed_limit``, so the traverse's lag is not wound up; once slow again it integrates."""
-    ctrl = ClassicalPositionController(INNER, DT)
-    plant = BenchPlant(FREE, valve=VALVE)
-    observer = ObserverStage(ObserverParams())
-    fast_changes, slow_changes, last = 0, 0, ctrl.integral
-
-    def command(t):
-        return 0.05 + 0.7 * min(max(t - 0.02, 0.0), 0.05)  # 35 mm at 0.7 m/s, then held
-
-    for k in range(1500):
-        y = plant.measure()
-        est = observer.step(DT, y.position)
-        out = ctrl.step(DT, y.position, est, command(k * DT), y.load_pressure)
-        observer.applied(out.voltage, y.load_pressure)
-        plant.step(DT, out.voltage)
-        moved = ctrl.integral != last
-        last = ctrl.integral
+    fast_changes, slow_changes = 0, 0
+    for out, moved, _ in _traverse(ClassicalPositionController(INNER, DT), 1500):
         if abs(out.velocity_command) > INNER.integral_speed_limit:
             fast_changes += moved
         else:
@@ -144,23 +145,12 @@ def test_position_integral_holds_while_the_command_brakes():
     weak = replace(FREE, valve_flow_gain=0.8 * PlantParams().valve_flow_gain)
     target = 0.085
 
-    def command(t):
-        return 0.05 + 0.7 * min(max(t - 0.02, 0.0), 0.05)
-
     def run(limit):
         ctrl = ClassicalPositionController(replace(INNER, integral_acceleration_limit=limit), DT)
-        plant = BenchPlant(weak, valve=VALVE)
-        observer = ObserverStage(ObserverParams())
-        peak, moved_braking, last, v_prev = 0.0, 0, ctrl.integral, 0.0
-        for k in range(4000):
-            y = plant.measure()
-            est = observer.step(DT, y.position)
-            out = ctrl.step(DT, y.position, est, command(k * DT), y.load_pressure)
-            observer.applied(out.voltage, y.load_pressure)
-            plant.step(DT, out.voltage)
+        peak, moved_braking, v_prev = 0.0, 0, 0.0
+        for out, moved, plant in _traverse(ctrl, 4000, weak):
             accel, v_prev = (out.velocity_command - v_prev) / DT, out.velocity_command
-            moved_braking += ctrl.integral != last and abs(accel) > 1.1 * limit
-            last = ctrl.integral
+            moved_braking += moved and abs(accel) > 1.1 * limit
             peak = max(peak, plant.position - target)
         return peak, moved_braking, plant.position - target
 
