@@ -295,12 +295,12 @@ class ImpedanceController:
         # never faster than the impedance it corrects, so with a quiet load cell a fast setting cannot ring through
         # the command filter, and the same setting at a noisy one runs at most with the impedance
         scale = min(1.0, p.noise_reference / self.tare.sigma) if self.tare.sigma > 0.0 else 1.0
-        w, zeta = p.scheduled_bandwidth * scale, p.scheduled_damping_ratio
+        w, w_int = p.scheduled_bandwidths(scale)
+        zeta = p.scheduled_damping_ratio
         m_d, b_d = k / (w * w), 2.0 * zeta * k / w
         if self._command is None:
             self._command = position
         integrating = est.in_contact and abs(f_e) < max(p.integral_band, 4.0 * self.tare.sigma)
-        w_int = min(p.integral_bandwidth * scale * scale, w)
         if integrating:
             # slow integral of F_E (conditional: only once the force is near its reference) removes
             # what the model error term cannot see: the position loop's own steady error

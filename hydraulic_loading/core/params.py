@@ -291,6 +291,13 @@ class OuterParams:
         True, "scheduled: feed the load programme's derivatives forward (false: a reference streamed live)"
     )
 
+    def scheduled_bandwidths(self, scale: float) -> tuple[float, float]:
+        """The scheduled law's (impedance, force-integral) bandwidths in rad/s at noise scale ``scale``
+        (min(1, noise_reference / sigma_F); 1 with a quiet load cell): the impedance falls as the scale, the
+        integral as its square and never above the impedance it corrects."""
+        w = self.scheduled_bandwidth * scale
+        return w, min(self.integral_bandwidth * scale * scale, w)
+
 
 @dataclass(frozen=True)
 class SpectrumParams:

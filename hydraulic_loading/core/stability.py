@@ -141,11 +141,11 @@ def force_integral_limit(inner: InnerParams) -> float:
 def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
     """Reject a scheduled-law force integral at or above the position command's -3 dB bandwidth. With a quiet
     load cell it runs at outer.integral_bandwidth, capped at the impedance bandwidth outer.scheduled_bandwidth
-    (core.outer), so that pair's smaller value is what is checked."""
+    (OuterParams.scheduled_bandwidths), so that capped value is what is checked."""
     if outer.damping_mode != "scheduled":
         return
     limit = force_integral_limit(inner)
-    quiet = min(outer.integral_bandwidth, outer.scheduled_bandwidth)
+    quiet = outer.scheduled_bandwidths(1.0)[1]
     if quiet >= limit:
         capped = outer.integral_bandwidth > outer.scheduled_bandwidth
         name = "outer.scheduled_bandwidth" if capped else "outer.integral_bandwidth"
