@@ -23,17 +23,34 @@ Learning rate: gamma at the start, then the running mean's 2 / tau (tau: the tim
 tracking gain gamma_t. Each coefficient's noise is sigma_F sqrt(gamma dt / 2), and a large gamma also narrows the
 force loop's phase margin around the harmonic (R1 + 150 Hz valve, sine, 4 seeds: gamma 5 -> 1 takes the
 1.5-5 Hz band of the true-force error from 0.032 to 0.025 N), so once the coefficients have converged a small
-gain averages the noise out, and gamma_t keeps tracking slow changes (a specimen softening)."""
+gain averages the noise out, and gamma_t keeps tracking slow changes (a specimen softening).
+
+The floor itself adapts to how fast the periodic error moves (a variable step size, as in VSS-LMS): at the end
+of each cycle the error's mean phasor Z_k over that cycle is compared with the last cycle's. Noise alone leaves
+consecutive residuals uncorrelated (E[Re Z_k conj Z_(k-1)] = 0, its spread v / sqrt 2 with v = 4 sigma_F^2 / N
+the noise power of one cycle's phasor, N samples); a periodic error the coefficients lag behind (one the 0.1 Hz
+disturbance modulates through a weak valve) leaves them alike. With rho = Re(Z_k conj Z_(k-1)) / v the floor
+moves by exp(kappa (min(rho, 3) - 1)) per cycle between gamma_t and gamma (cycles with fewer than 90 % of their
+samples learnt from are not compared), so it rises while a coherent residual is larger than one cycle's noise
+(the first cycles, while the coefficients converge) and falls back to gamma_t, by 0.61 per cycle, once the
+residual is noise. R1 + 1 s zero, sine, 4.4 max / mean / std over seeds (docs/results.md): 150 Hz valve, 40
+seeds, 0.177 / 0.038 / 0.039 N at a fixed 2 1/s, 0.143 / 0.037 / 0.036 N at a fixed 0.5 1/s, 0.147 / 0.037 /
+0.038 N adapted from 0.5; the 100 Hz valve with 20 % less flow gain, 20 seeds, 0.159 / 0.044 / 0.045 N at 2 1/s,
+0.206 / 0.064 / 0.072 N at 0.5 1/s, 0.161 / 0.043 / 0.046 N adapted."""
 
 from __future__ import annotations
 
 import math
 
+FLOOR_STEP = 0.5  # kappa: the floor's log-step per cycle per unit of rho's excess (rho's noise spread is 0.7)
+FLOOR_RHO = 1.0  # rho at which the floor holds: a coherent residual as large as one cycle's noise
+FLOOR_RHO_MAX = 3.0  # at most exp(kappa (3 - 1)) = 2.7 times up per cycle (down: exp(-kappa) = 0.61 on noise)
+
 
 class HarmonicCompensator:
     """``step(dt, cyclic, force_error, adapt)`` -> (F_c, F_c', F_c'', F_c''') in N, N/s, ..."""
 
-    def __init__(self, harmonics: int, gain: float, tracking_gain: float = math.inf) -> None:
+    def __init__(self, harmonics: int, gain: float, tracking_gain: float = math.inf, adaptive_floor: bool = True) -> None:
         self.harmonics = harmonics  # n
         self.gain = gain  # gamma, 1/s (0: off)
         self.tracking_gain = tracking_gain  # gamma_t, 1/s: the floor of the running-mean gain 2 / tau
@@ -41,34 +58,71 @@ class HarmonicCompensator:
         self.cos_coefficients = [0.0] * harmonics  # a_h, N
         self.sin_coefficients = [0.0] * harmonics  # b_h, N
         self._key: tuple[float, float] | None = None
+        self.adaptive_floor = adaptive_floor  # False: the floor stays at gamma_t
+        self.floor = tracking_gain  # the adapted floor of the learning rate, in [gamma_t, gamma], 1/s
+        self._cycle: int | None = None  # index of the programme cycle being summed
+        self._sums = [0j] * harmonics  # sum of F_E exp(-j h phi) over this cycle
+        self._count = 0  # samples in _sums
+        self._previous: list[complex] | None = None  # the last whole cycle's mean phasors Z_(k-1)
 
-    def set_params(self, harmonics: int, gain: float, tracking_gain: float = math.inf) -> None:
-        """New gains (the learned coefficients and their age kept) or harmonic count (the removed harmonics'
-        dropped)."""
+    def set_params(self, harmonics: int, gain: float, tracking_gain: float = math.inf,
+                   adaptive_floor: bool = True) -> None:
+        """New gains (the learned coefficients, their age and the floor kept, within the new bounds) or harmonic
+        count (the removed harmonics' dropped)."""
         self.gain = gain
         self.tracking_gain = tracking_gain
+        self.adaptive_floor = adaptive_floor
+        self.floor = min(max(self.floor, tracking_gain), max(gain, tracking_gain)) if adaptive_floor else tracking_gain
         if harmonics != self.harmonics:
             keep = min(harmonics, self.harmonics)
             self.cos_coefficients = self.cos_coefficients[:keep] + [0.0] * (harmonics - keep)
             self.sin_coefficients = self.sin_coefficients[:keep] + [0.0] * (harmonics - keep)
             self.harmonics = harmonics
+            self._restart_cycle()
 
     def reset(self) -> None:
         self.cos_coefficients = [0.0] * self.harmonics
         self.sin_coefficients = [0.0] * self.harmonics
         self._key = None
         self.age = 0.0
+        self.floor = self.tracking_gain
+        self._restart_cycle()
+
+    def _restart_cycle(self) -> None:
+        self._cycle, self._sums, self._count, self._previous = None, [0j] * self.harmonics, 0, None
 
     def learning_rate(self) -> float:
-        """gamma now: min(gamma, max(gamma_t, 2 / tau)), 1/s."""
+        """gamma now: min(gamma, max(floor, 2 / tau)), 1/s (floor: gamma_t, raised while the error moves)."""
         if self.age <= 0.0:
             return self.gain
-        return min(self.gain, max(self.tracking_gain, 2.0 / self.age))
+        return min(self.gain, max(self.floor, 2.0 / self.age))
+
+    def _adapt_floor(self, omega: float, phase: float, dt: float, force_error: float, noise_std: float) -> None:
+        """Sum this cycle's error phasors; at a cycle's end move the floor by exp(kappa (rho - 1))."""
+        cycle = math.floor(phase / (2.0 * math.pi))
+        if cycle != self._cycle:
+            whole = self._count >= 0.9 * 2.0 * math.pi / (omega * dt)
+            if whole and self._cycle is not None and cycle == self._cycle + 1:
+                z = [2.0 * v / self._count for v in self._sums]
+                if self._previous is not None and noise_std > 0.0:
+                    v = 4.0 * noise_std * noise_std / self._count  # E|Z|^2 of noise alone
+                    rho = sum((a * b.conjugate()).real for a, b in zip(z, self._previous, strict=True)) / (v * len(z))
+                    step = math.exp(FLOOR_STEP * (min(rho, FLOOR_RHO_MAX) - FLOOR_RHO))
+                    self.floor = min(max(self.floor * step, self.tracking_gain), self.gain)
+                self._previous = z
+            else:
+                self._previous = None
+            self._cycle, self._sums, self._count = cycle, [0j] * self.harmonics, 0
+        for i in range(self.harmonics):
+            h = i + 1
+            self._sums[i] += force_error * complex(math.cos(h * phase), -math.sin(h * phase))
+        self._count += 1
 
     def step(self, dt: float, cyclic: tuple[float, float, float] | None, force_error: float,
-             adapt: bool, integral_bandwidth: float = 0.0) -> tuple[float, float, float, float]:
+             adapt: bool, integral_bandwidth: float = 0.0, noise_std: float = 0.0) -> tuple[float, float, float, float]:
         """One step: learn from F_E at the programme's phase (while ``adapt``), give out the correction;
-        ``integral_bandwidth`` is w_i, the bandwidth of the integral on F_E that acts beside it (rad/s)."""
+        ``integral_bandwidth`` is w_i, the bandwidth of the integral on F_E that acts beside it (rad/s);
+        ``noise_std`` sigma_F, the load cell's measured noise (N; 0: the floor stays at gamma_t)."""
         if cyclic is None or self.harmonics == 0 or (self.gain == 0.0 and self._key is None):
             if self._key is not None:
                 self.reset()
@@ -81,6 +135,8 @@ class HarmonicCompensator:
         g = 0.0
         if adapt:
             self.age += dt
+            if self.adaptive_floor and self.tracking_gain < self.gain:
+                self._adapt_floor(omega, phase, dt, force_error, noise_std)
             g = dt * self.learning_rate() * force_error
         f0 = f1 = f2 = f3 = 0.0
         for i in range(self.harmonics):

@@ -87,8 +87,8 @@ class ImpedanceController:
         self._unload_cap = math.inf
         self.unload_rate = 5000.0
         self.i_pos = 0.0  # scheduled: integral correction of the command, m
-        self.cyclic = HarmonicCompensator(params.harmonics, params.harmonic_gain,
-                                          params.harmonic_tracking_gain)  # scheduled: sine programmes
+        self.cyclic = HarmonicCompensator(params.harmonics, params.harmonic_gain, params.harmonic_tracking_gain,
+                                          params.harmonic_adaptive_floor)  # scheduled: sine programmes
         self._reference_seen: float | None = None  # F_r through the load cell's modelled bandwidth
         self._x_r_prev: float | None = None  # fixed/variable: x_r at the previous sample (None: not started)
         self._rebase = False  # fixed/variable: re-initialise e from the last command at the next step (reset)
@@ -120,7 +120,8 @@ class ImpedanceController:
         which starts from the current estimates."""
         old = self.law
         self.params = params
-        self.cyclic.set_params(params.harmonics, params.harmonic_gain, params.harmonic_tracking_gain)
+        self.cyclic.set_params(params.harmonics, params.harmonic_gain, params.harmonic_tracking_gain,
+                               params.harmonic_adaptive_floor)
         self.law = damping_law(params.damping_mode)
         est_params = self.estimator.params
         if est_params.method == "auto" and old.estimator != self.law.estimator:
@@ -312,7 +313,8 @@ class ImpedanceController:
             self._reference_seen + (1.0 - math.exp(-2.0 * math.pi * p.force_sensor_bandwidth * dt)) * (
                 f_r - self._reference_seen)
         self._reference_seen = seen  # the reading a perfect F_r would give: the same lag as F_1's
-        c0, c1, c2, c3 = self.cyclic.step(dt, cyc, seen - force, integrating, w_int if integrating else 0.0)
+        c0, c1, c2, c3 = self.cyclic.step(dt, cyc, seen - force, integrating, w_int if integrating else 0.0,
+                                          self.tare.sigma)
         x_c = self.i_pos + c0 / k  # the corrections on top of the model's x_r and the impedance's e
         target = x_r + self.e + x_c
         if not est.in_contact and f_r > self.contact.on_level(self.tare.sigma):

@@ -279,8 +279,13 @@ class OuterParams:
         "cancellation of F_E at its harmonics, core.harmonic; 0: off)", "1/s", 0.0, 100.0)
     harmonic_tracking_gain: float = param(
         math.inf, "scheduled: gamma_t, the cyclic compensation's learning rate falls from gamma as the running mean's "
-        "2 / (time adapted) down to this (averages the load-cell noise out once converged; inf: gamma throughout)",
+        "2 / (time adapted) down to a floor of this (averages the load-cell noise out once converged), which rises "
+        "towards gamma while the periodic error moves more than the load cell's noise explains (inf: gamma "
+        "throughout)",
         "1/s", 0.0, math.inf)
+    harmonic_adaptive_floor: bool = param(
+        True, "scheduled: raise the cyclic compensation's floor above harmonic_tracking_gain while its error moves "
+        "(false: the floor stays at harmonic_tracking_gain)")
     force_sensor_bandwidth: float = param(
         math.inf, "scheduled: the controller's model of its load cell's -3 dB bandwidth (data sheet; first order; inf: "
         "none): the cyclic compensation compares F_1 with F_r through it, so it zeroes the error of the true force, "

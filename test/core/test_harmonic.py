@@ -14,18 +14,22 @@ DT = 2e-4
 W = 2.0 * math.pi  # 1 Hz
 
 
-def _loop(comp: HarmonicCompensator, seconds: float, noise: float = 0.0, seed: int = 0, size: float = 1.0) -> np.ndarray:
-    """A plant that falls short by a fixed periodic force d(t) (1st and 3rd harmonic): F = F_r - d + F_c."""
+def _loop(comp: HarmonicCompensator, seconds: float, noise: float = 0.0, seed: int = 0, size: float = 1.0,
+          modulation: float = 0.0, tell_noise: bool = False) -> np.ndarray:
+    """A plant that falls short by a periodic force d(t) (1st and 3rd harmonic): F = F_r - d + F_c; with
+    ``modulation`` m the fundamental's amplitude moves as 1 + m sin(2 pi 0.1 t) (a slow disturbance through a
+    nonlinear valve); ``tell_noise``: the compensator is given sigma_F (as the outer loop gives its tare's)."""
     rng = np.random.default_rng(seed)
     n = int(seconds / DT)
     err = np.empty(n)
     fc = 0.0
     for k in range(n):
         t = k * DT
-        d = size * (0.15 * math.sin(W * t + 0.7) + 0.03 * math.cos(3 * W * t))
+        d = size * (0.15 * (1.0 + modulation * math.sin(0.2 * math.pi * t)) * math.sin(W * t + 0.7)
+                    + 0.03 * math.cos(3 * W * t))
         err[k] = d - fc  # the true error: what the correction has not yet cancelled
         measured = err[k] + noise * rng.standard_normal()
-        fc = comp.step(DT, (W, W * t, 500.0), measured, True)[0]
+        fc = comp.step(DT, (W, W * t, 500.0), measured, True, 0.0, noise if tell_noise else 0.0)[0]
     return err
 
 
@@ -127,3 +131,33 @@ def test_the_learning_rate_falls_as_the_running_mean_s_to_its_tracking_gain():
     # a new sine restarts at gamma
     comp.step(DT, (2 * W, 0.0, 500.0), 0.0, True)
     assert comp.learning_rate() == 5.0
+
+
+def test_the_floor_stays_at_the_tracking_gain_on_noise_and_rises_while_the_periodic_error_moves():
+    """The adapted floor (variable step size): a steady periodic error under 1 N of noise leaves the floor at gamma_t
+    once learnt, so the correction passes gamma_t's noise; one whose amplitude moves at 0.1 Hz raises it towards
+    gamma and is tracked better than at the fixed floor."""
+    steady_floor, steady_tail, fixed_tail = [], [], []
+    for seed in range(6):
+        comp = HarmonicCompensator(1, 5.0, tracking_gain=0.5)
+        err = _loop(comp, 16.0, 1.0, seed, 0.0, tell_noise=True)
+        steady_floor.append(comp.floor)
+        steady_tail.append(np.std(err[int(10.0 / DT):]))
+        steady = HarmonicCompensator(1, 5.0, tracking_gain=0.5, adaptive_floor=False)
+        fixed_tail.append(np.std(_loop(steady, 16.0, 1.0, seed, 0.0, tell_noise=True)[int(10.0 / DT):]))
+    assert max(steady_floor) < 1.0 and float(np.median(steady_floor)) == 0.5
+    assert float(np.mean(steady_tail)) < 1.3 * float(np.mean(fixed_tail))  # gamma_t's noise, not gamma's
+    assert float(np.mean(steady_tail)) < 0.6 * math.sqrt(5.0 * DT / 2.0)
+    moving, fixed, floors = [], [], []
+    for seed in range(3):
+        comp = HarmonicCompensator(1, 5.0, tracking_gain=0.5)
+        moving.append(np.std(_loop(comp, 20.0, 1.0, seed, 1.0, 0.6, tell_noise=True)[int(5.0 / DT):]))
+        floors.append(comp.floor)
+        held = HarmonicCompensator(1, 5.0, tracking_gain=0.5, adaptive_floor=False)
+        fixed.append(np.std(_loop(held, 20.0, 1.0, seed, 1.0, 0.6, tell_noise=True)[int(5.0 / DT):]))
+        assert held.floor == 0.5
+    assert min(floors) > 1.0 and max(floors) <= 5.0  # raised, never above gamma
+    # at the fixed 0.5 1/s the phasor lags its 0.057 N/s drift by 0.084 N (first order at gamma / 2 = 0.25 1/s
+    # against the 0.63 rad/s modulation: 0.09 N x 0.93), about 0.04 N of std; the raised floor takes most of that
+    # lag, while passing more noise (measured: 0.039 against 0.049 N)
+    assert float(np.mean(moving)) < 0.85 * float(np.mean(fixed))
