@@ -6,9 +6,9 @@ R1 + the 100 Hz valve, and the 100 Hz valve with 20 % less flow gain than the co
 error moves with the 0.1 Hz disturbance). Every run is the sine (4.4) after a 1 s pre-test zero; the table
 gives max / mean / std of F_r - F_true (t >= sine_start), worst over the seeds, the number of seeds whose max is
 above the 0.15 N goal, and the median max. ``--decompose SEED`` also splits that seed's worst 0.1 s (150 Hz, the
-default row) into the command's terms, each with its mean cycle removed.
+first and the last row) into the command's terms, each with its mean cycle removed.
 
-Not a test.   python bench/cyclic_floor.py [--seeds 10] [--json]     (docs/results.md: --seeds 40)
+Not a test.   python bench/cyclic_floor.py [--seeds 10] [--decompose SEED] [--json]   (docs/results.md: --seeds 40)
 """
 
 from __future__ import annotations
@@ -58,9 +58,9 @@ def one(job: tuple[int, int, int]) -> tuple[int, int, dict[str, float]]:
     return row, bench, {"max": h["max_error_n"], "mean": h["mean_error_n"], "std": h["std_error_n"]}
 
 
-def decompose(seed: int) -> list[tuple[str, float]]:
-    """The 150 Hz default row's worst sample: each term's 0.1 s mean there, its mean 1 Hz cycle removed."""
-    result, begin = _run(len(ROWS) - 1, 0, seed)
+def decompose(seed: int, row: int) -> list[tuple[str, float]]:
+    """One row's worst sample at 150 Hz: each term's 0.1 s mean there, its mean 1 Hz cycle removed."""
+    result, begin = _run(row, 0, seed)
     s = result.series
     t, k, xe = s["time"], s["stiffness_true"], s["contact_position_true"]
     err = s["force_reference"] - true_force(s)
@@ -99,7 +99,7 @@ def main() -> int:
             progress.update(i, len(jobs), "runs")
     progress.close()
     table = []
-    for r, (name, _) in enumerate(ROWS):
+    for r, (name, _) in enumerate(ROWS if args.seeds > 0 else []):  # --seeds 0: only --decompose
         cells = {}
         for b, (bench, _, _) in enumerate(BENCHES):
             runs = got[(r, b)]
@@ -108,20 +108,21 @@ def main() -> int:
                             "std_error_n": max(x["std"] for x in runs), "median_max_n": float(np.median(maxes)),
                             "seeds_above_goal": sum(m > GOAL_MAX for m in maxes)}
         table.append({"row": name, "benches": cells})
-    parts = decompose(args.decompose) if args.decompose is not None else None
+    parts = None if args.decompose is None else {ROWS[r][0]: decompose(args.decompose, r) for r in (0, len(ROWS) - 1)}
     if args.json:
         print(json.dumps({"seeds": args.seeds, "rows": table, "decompose": parts}))
         return 0
-    print(f"4.4 sine at R1 after a 1 s zero, worst over {args.seeds} seeds (true force): max / mean / std N "
-          f"(seeds with max > {GOAL_MAX} N; median max)")
-    print(f"{'harmonic_tracking_gain':24s}" + "".join(f"{b:>38s}" for b, _, _ in BENCHES))
+    if table:
+        print(f"4.4 sine at R1 after a 1 s zero, worst over {args.seeds} seeds (true force): max / mean / std N "
+              f"(seeds with max > {GOAL_MAX} N; median max)")
+        print(f"{'harmonic_tracking_gain':24s}" + "".join(f"{b:>38s}" for b, _, _ in BENCHES))
     for w in table:
         cells = "".join(f"{c['max_error_n']:9.3f} / {c['mean_error_n']:.3f} / {c['std_error_n']:.3f} "
                         f"({c['seeds_above_goal']}; {c['median_max_n']:.3f})" for c in w["benches"].values())
         print(f"{w['row']:24s}{cells}")
-    if parts is not None:
-        print(f"\nseed {args.decompose}, 150 Hz, adapted floor: the worst 0.1 s, each term's mean cycle removed (N)")
-        for name, v in parts:
+    for row, terms in (parts or {}).items():
+        print(f"\nseed {args.decompose}, 150 Hz, {row}: the worst 0.1 s, each term's mean cycle removed (N)")
+        for name, v in terms:
             print(f"  {name:36s} {v:+.4f}")
     return 0
 
