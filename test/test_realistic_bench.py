@@ -137,3 +137,21 @@ def test_a_pre_test_zero_measures_the_offset_the_approach_cannot():
     assert np.ptp(s["position"][hold]) < 1e-4 and np.all(s["force_reference"][hold] == 0.0)
     assert m["events"][0]["kind"] == "approach" and m["events"][0]["time"] == 2.0
     assert m["headline"]["settling_time_s"] <= 0.2 and m["headline"]["overshoot_pct"] <= 0.1
+
+
+@pytest.mark.parametrize("seed", [54, 171, 178, 193])
+def test_no_false_contact_in_the_first_samples(seed):
+    """R1 seeds whose first load-cell readings are equal after quantisation (sigma_F 0 from them) and then run above
+    1 N: they used to declare contact within 5 samples and freeze the tare with that sigma_F for the whole run
+    (seed 54 + 150 Hz valve + 1 s zero then tripped a stiffness drop at the first contact). Now the free space is
+    free of contact until the specimen is reached, and the run loads normally."""
+    import numpy as np
+
+    from hydraulic_loading.scenarios import valve_profile
+
+    r = _run("constant_force", "realistic", **valve_profile("realistic"), **{"plant.seed": seed, "duration": 0.4})
+    s = r.series
+    free = s["position"] < s["contact_position_true"]
+    assert not np.any(s["in_contact"].astype(bool) & free)
+    assert not r.extra["trips"]
+    assert s["in_contact"][-1]

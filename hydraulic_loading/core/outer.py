@@ -40,6 +40,12 @@ from .safety import SafetyAction, SafetyParams
 from .spectra import LoadSpectrum
 from .tare import LoadCellTare
 
+# readings the tare takes before its sigma_F alone sets the contact level: sigma_F then has a relative error of
+# about 1 / sqrt(2 (n - 1)) = 14 %, so the level, 5 sigma_F, is at least 3.5 true sigma with 95 % confidence
+# (R1, 200 seeds: 4 froze the tare within 5 samples on a false contact, sigma_F 0-0.2 N for the whole run)
+TARE_MIN_SAMPLES = 25
+TARE_GROSS = 4.0  # meanwhile a reading beyond this many contact levels is no free-space reading (an overload)
+
 
 class OuterInputError(ValueError):
     """The outer loop was given a non-finite input."""
@@ -193,12 +199,18 @@ class ImpedanceController:
         raw = force
         force = raw - tare.offset
         sigma = tare.sigma
-        in_contact = self.contact.step(force, sigma)
+        # until the tare has TARE_MIN_SAMPLES readings its sigma_F says little (a few quantised readings can be
+        # equal: sigma_F 0, and a contact level of 1 N on 1 N of noise), so no contact is judged yet and every
+        # reading short of a gross one (TARE_GROSS times the contact level, noise taken as at least
+        # contact_force_threshold: 20 N at the defaults) is free space for the tare
+        judging = tare.frozen or tare.n >= TARE_MIN_SAMPLES
+        in_contact = self.contact.step(force, sigma) if judging else False
         zeroing = t < self.spectrum.start_time  # a pre-test zero: hold still, the tare averages every reading
         if not tare.frozen:
             if in_contact:
                 tare.freeze()
-            elif abs(force) < self.contact.on_level(sigma) or tare.n < 2:
+            elif (abs(force) < self.contact.on_level(sigma) if judging else
+                  tare.n < 2 or abs(force) < TARE_GROSS * self.contact.on_level(max(sigma, self.contact.threshold))):
                 tare.step(dt, raw, timed=not zeroing)  # a free-space reading: offset + noise
         self._in_contact = in_contact
         if self._held is not None:

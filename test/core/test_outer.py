@@ -79,3 +79,23 @@ def test_a_pre_test_zero_holds_the_actuator_and_then_starts_bumplessly(law):
     assert c.tare.n == 2500 and not c.tare.frozen and c.tare.offset == pytest.approx(7.0, abs=5.0 / 50.0)
     out = c.step(DT, 0.5, 0.0123, 7.0)
     assert out.force_reference == 1000.0 and abs(out.position_command - 0.0123) <= 1.0 * DT + 1e-5
+
+
+def test_no_contact_is_judged_before_the_tare_knows_the_noise():
+    """A quantised load cell (LSB 0.153 N) whose first readings are equal gives sigma_F 0 from them, so the contact
+    level would be the 1 N floor on 1 N of noise: three readings above it froze the tare for the whole run (R1,
+    4 of 200 seeds). Until the tare has TARE_MIN_SAMPLES readings no contact is declared, and after them its
+    sigma_F is the noise's."""
+    import random
+
+    from hydraulic_loading.core.outer import TARE_MIN_SAMPLES
+
+    lsb = 10000.0 / 2**16
+    rng = random.Random(5)
+    c = _controller(damping_mode="scheduled", tare_time=0.1)
+    readings = [-0.305, -0.305, -0.305, 1.3, 1.6, 1.2, 1.4]  # equal, then a run above 1 N: noise, not contact
+    readings += [round(rng.gauss(0.0, 1.0) / lsb) * lsb for _ in range(400)]
+    contact_at = [i for i, f in enumerate(readings) if c.step(DT, i * DT, 0.0, f).in_contact]
+    assert not contact_at  # free space throughout (5 sigma, 3 samples in a row)
+    assert c.tare.n >= TARE_MIN_SAMPLES and not c.tare.frozen
+    assert c.tare.sigma == pytest.approx(1.0, rel=0.2)
