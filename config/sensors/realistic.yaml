@@ -32,8 +32,8 @@
       harmonic_tracking_gain: 0.5  # the cyclic compensation learns at 5 1/s, then averages the load-cell noise down to
       # 0.5 1/s, its floor raised only while the periodic error moves (core/harmonic.py): its coefficients' noise,
       # sigma_F sqrt(gamma dt / 2), made the 4.4 max's tail (R1 + 1 s zero, 40 seeds, 150 Hz valve: 0.177/0.038/0.039 N
-      # at a fixed 2 1/s -> 0.147/0.037/0.038 N; 100 Hz 0.172 -> 0.145 N; the weak 100 Hz valve, 20 seeds, 0.159 -> 0.161 N,
-      # where a fixed 0.5 gives 0.206 N); the RLS follows a specimen that softens (5 % mid-sine: as fast as at 2)
+      # at a fixed 2 1/s -> 0.147/0.037/0.038 N; 100 Hz 0.172 -> 0.145 N; the weak 100 Hz valve's median max 0.120 ->
+      # 0.128 N, where a fixed 0.5 gives 0.168 N); the RLS follows a specimen that softens (5 % mid-sine: as fast as at 2)
       scheduled_bandwidth: 30.0  # the impedance e answers only the force the model k_hat (x_p - x_e_hat) does not explain,
       # which the RLS holds to a few mN, so at sigma_F 1 N it runs at 3 rad/s (was 15): less load-cell noise 0.5-5 Hz
       integral_bandwidth: 200.0  # ... and the integral on F_E, which rejects the position loop's own error (the 0.1 Hz

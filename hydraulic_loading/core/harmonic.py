@@ -35,8 +35,9 @@ samples learnt from are not compared), so it rises while a coherent residual is 
 (the first cycles, while the coefficients converge) and falls back to gamma_t, by 0.61 per cycle, once the
 residual is noise. R1 + 1 s zero, sine, 4.4 max / mean / std over seeds (docs/results.md): 150 Hz valve, 40
 seeds, 0.177 / 0.038 / 0.039 N at a fixed 2 1/s, 0.143 / 0.037 / 0.036 N at a fixed 0.5 1/s, 0.147 / 0.037 /
-0.038 N adapted from 0.5; the 100 Hz valve with 20 % less flow gain, 20 seeds, 0.159 / 0.044 / 0.045 N at 2 1/s,
-0.206 / 0.064 / 0.072 N at 0.5 1/s, 0.161 / 0.043 / 0.046 N adapted."""
+0.038 N adapted from 0.5; the 100 Hz valve with 20 % less flow gain, 40 seeds, 0.176 / 0.044 / 0.045 N at 2 1/s,
+0.206 / 0.067 / 0.075 N at 0.5 1/s, 0.199 / 0.043 / 0.046 N adapted (median max 0.120, 0.168 and 0.128 N;
+python bench/cyclic_floor.py --seeds 40)."""
 
 from __future__ import annotations
 
