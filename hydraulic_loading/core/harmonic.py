@@ -98,26 +98,24 @@ class HarmonicCompensator:
             return self.gain
         return min(self.gain, max(self.floor, 2.0 / self.age))
 
-    def _adapt_floor(self, omega: float, phase: float, dt: float, force_error: float, noise_std: float) -> None:
-        """Sum this cycle's error phasors; at a cycle's end move the floor by exp(kappa (rho - 1))."""
+    def _close_cycle(self, omega: float, phase: float, dt: float, noise_std: float) -> None:
+        """At a cycle's end compare its mean error phasors with the last cycle's and move the floor by
+        exp(kappa (min(rho, 3) - 1)); step() sums the phasors."""
         cycle = math.floor(phase / (2.0 * math.pi))
-        if cycle != self._cycle:
-            whole = self._count >= 0.9 * 2.0 * math.pi / (omega * dt)
-            if whole and self._cycle is not None and cycle == self._cycle + 1:
-                z = [2.0 * v / self._count for v in self._sums]
-                if self._previous is not None and noise_std > 0.0:
-                    v = 4.0 * noise_std * noise_std / self._count  # E|Z|^2 of noise alone
-                    rho = sum((a * b.conjugate()).real for a, b in zip(z, self._previous, strict=True)) / (v * len(z))
-                    step = math.exp(FLOOR_STEP * (min(rho, FLOOR_RHO_MAX) - FLOOR_RHO))
-                    self.floor = min(max(self.floor * step, self.tracking_gain), self.gain)
-                self._previous = z
-            else:
-                self._previous = None
-            self._cycle, self._sums, self._count = cycle, [0j] * self.harmonics, 0
-        for i in range(self.harmonics):
-            h = i + 1
-            self._sums[i] += force_error * complex(math.cos(h * phase), -math.sin(h * phase))
-        self._count += 1
+        if cycle == self._cycle:
+            return
+        whole = self._count >= 0.9 * 2.0 * math.pi / (omega * dt)
+        if whole and self._cycle is not None and cycle == self._cycle + 1:
+            z = [2.0 * v / self._count for v in self._sums]
+            if self._previous is not None and noise_std > 0.0:
+                v = 4.0 * noise_std * noise_std / self._count  # E|Z|^2 of noise alone
+                rho = sum((a * b.conjugate()).real for a, b in zip(z, self._previous, strict=True)) / (v * len(z))
+                step = math.exp(FLOOR_STEP * (min(rho, FLOOR_RHO_MAX) - FLOOR_RHO))
+                self.floor = min(max(self.floor * step, self.tracking_gain), self.gain)
+            self._previous = z
+        else:
+            self._previous = None
+        self._cycle, self._sums, self._count = cycle, [0j] * self.harmonics, 0
 
     def step(self, dt: float, cyclic: tuple[float, float, float] | None, force_error: float,
              adapt: bool, integral_bandwidth: float = 0.0, noise_std: float = 0.0) -> tuple[float, float, float, float]:
@@ -134,16 +132,20 @@ class HarmonicCompensator:
             self._key = (omega, amplitude)
         a, b = self.cos_coefficients, self.sin_coefficients
         g = 0.0
+        summing = adapt and self.adaptive_floor and self.tracking_gain < self.gain
         if adapt:
             self.age += dt
-            if self.adaptive_floor and self.tracking_gain < self.gain:
-                self._adapt_floor(omega, phase, dt, force_error, noise_std)
+            if summing:
+                self._close_cycle(omega, phase, dt, noise_std)
+                self._count += 1
             g = dt * self.learning_rate() * force_error
         f0 = f1 = f2 = f3 = 0.0
         for i in range(self.harmonics):
             h = i + 1
             c, s = math.cos(h * phase), math.sin(h * phase)
             w = h * omega
+            if summing:
+                self._sums[i] += force_error * complex(c, -s)  # this cycle's error phasor (the floor's)
             if g:
                 ea, eb = g * c, g * s
                 if integral_bandwidth > 0.0:
