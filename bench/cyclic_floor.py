@@ -25,11 +25,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.core.metrics import true_force
+from hydraulic_loading.core.params import PlantParams
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, pre_test_zero, sensor_profile, valve_profile
 
-K_T = 2.3938e-8  # the plant's valve flow gain (Table 1), m^3/(s V sqrt(Pa))
+K_T = PlantParams().valve_flow_gain  # the plant's valve flow gain (Table 1), m^3/(s V sqrt(Pa))
 ROWS: list[tuple[str, dict[str, Any]]] = [
     ("2 1/s fixed", {"outer.harmonic_tracking_gain": 2.0, "outer.harmonic_adaptive_floor": False}),
     ("1 1/s fixed", {"outer.harmonic_tracking_gain": 1.0, "outer.harmonic_adaptive_floor": False}),
