@@ -18,6 +18,7 @@ import math
 import time
 
 from hydraulic_loading.core.command import _zoh
+from hydraulic_loading.core.outer import TARE_GROSS, TARE_MIN_SAMPLES
 from hydraulic_loading.core.params import RigConfig, series_stiffness
 from hydraulic_loading.core.spectra import build_spectrum
 
@@ -149,14 +150,18 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         # 2. outer: tare, contact, RLS, scheduled impedance
         force = f_true - tare_off
         on = c_thr if c_thr > c_sig * sigma else c_sig * sigma
-        crossing = force < 0.5 * on if in_contact else force > on
-        c_count = c_count + 1 if crossing else 0
-        if c_count >= c_pers:
-            in_contact, c_count = not in_contact, 0
+        judging = tare_frozen or tare_n >= TARE_MIN_SAMPLES  # core/outer.py: the tare's warm-up
+        if judging:
+            crossing = force < 0.5 * on if in_contact else force > on
+            c_count = c_count + 1 if crossing else 0
+            if c_count >= c_pers:
+                in_contact, c_count = not in_contact, 0
         if not tare_frozen:
             if in_contact:
                 tare_frozen = True
-            elif abs(force) < on or tare_n < 2:
+            elif (abs(force) < on if judging else
+                  tare_n < 2 or abs(force) < TARE_GROSS * (c_thr if c_thr > c_sig * max(sigma, c_thr) else
+                                                           c_sig * max(sigma, c_thr))):
                 tare_n += 1
                 d = f_true - tare_off
                 tare_off += d / tare_n
