@@ -40,6 +40,9 @@ def check_supported(config: RigConfig) -> None:
         why.append("a constant disturbance is not modelled here")
     if config.outer.harmonic_tracking_gain < config.outer.harmonic_gain:
         why.append("the cyclic compensation's falling learning rate (outer.harmonic_tracking_gain) is not modelled here")
+    if config.outer.hold_bandwidth_scale != 1.0 or config.outer.tracking_integral_bandwidth > 0.0:
+        why.append("the static programme's hold (outer.hold_bandwidth_scale, outer.tracking_integral_bandwidth) is not "
+                   "modelled here")
     if why:
         raise ValueError("reference loop: unsupported configuration (" + ", ".join(why) + ")")
 

@@ -16,9 +16,10 @@ at R1 (1 N at 0.2 ms). The third is sigma_F / sqrt(N) for the N free-space readi
 - the default run (with the pre-test zero, ``--zero``);
 - a perfect zero (``outer.tare_time`` 0, the noise floor kept at 1 N so the loop runs at the same bandwidths);
 - no flow disturbance (eq. 40);
-- the force loop ten times slower (``outer.scheduled_bandwidth`` 3, ``outer.integral_bandwidth`` 20): it
-  averages the load cell over longer than the window, and leaves the disturbance the position loop does not reject;
-- ... and no flow disturbance.
+- no tracking integral (``outer.tracking_integral_bandwidth`` 0): the static programme's load-cell loops still run
+  ten times slower (``outer.hold_bandwidth_scale`` 0.1), so they average the load cell over longer than the
+  window, but leave the disturbance the position loop does not reject;
+- session 12's loop: no slower static programme either (``outer.hold_bandwidth_scale`` 1).
 
 For each row: the worst and mean steady state over the seeds, the seeds above the 0.04 N goal, and the std over the
 seeds of m and of each part (with the two noise floors above for comparison). ``--out DIR`` writes the numbers and a
@@ -47,14 +48,13 @@ from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, pre_test_zero, sensor_profile, valve_profile
 
 GOAL_N = 0.04  # issue 14, 4.1 steady state
-SLOW = {"outer.scheduled_bandwidth": 3.0, "outer.integral_bandwidth": 20.0}
-NO_DISTURBANCE = {"plant.disturbance_amplitude": 0.0}
+NO_TRACKING = {"outer.tracking_integral_bandwidth": 0.0}
 ROWS: list[tuple[str, dict[str, Any]]] = [
     ("default", {}),
     ("perfect zero", {"outer.tare_time": 0.0, "outer.force_noise_floor": 1.0}),
-    ("no disturbance", NO_DISTURBANCE),
-    ("force loop 10x slower", SLOW),
-    ("... no disturbance", {**SLOW, **NO_DISTURBANCE}),
+    ("no disturbance", {"plant.disturbance_amplitude": 0.0}),
+    ("no tracking integral", NO_TRACKING),
+    ("session 12 (no hold)", {**NO_TRACKING, "outer.hold_bandwidth_scale": 1.0}),
 ]
 JITTER_SAMPLES = 100  # 20 ms at 0.2 ms: the moving mean that separates the jitter
 

@@ -155,3 +155,32 @@ def test_no_false_contact_in_the_first_samples(seed):
     assert not np.any(s["in_contact"].astype(bool) & free)
     assert not r.extra["trips"]
     assert s["in_contact"][-1]
+
+
+def test_a_static_programme_averages_the_load_cell_and_a_sine_keeps_its_bandwidths():
+    """R1 + the 150 Hz valve, 1 s zero. A sine never holds: its run is the same to the digit with the static
+    programme's slower loops off (outer.hold_bandwidth_scale 1, no tracking integral). A constant load follows the
+    load cell's noise less in its hold: over the last 2 s the slow part of the true force's error (its 0.5 s moving
+    mean, std) falls: over 3 seeds to less than 0.6 of its value without the hold (the loops at a tenth of their
+    bandwidths pass about sqrt(0.1) = 0.32 of the noise; measured 0.33)."""
+    import numpy as np
+
+    from hydraulic_loading.core.metrics import true_force
+    from hydraulic_loading.scenarios import pre_test_zero, valve_profile
+
+    off = {"outer.hold_bandwidth_scale": 1.0, "outer.tracking_integral_bandwidth": 0.0}
+
+    def series(case, seed, **over):
+        base = {**sensor_profile("realistic"), **valve_profile("realistic"), "plant.seed": seed, **over}
+        config, _ = load_scenario(case, pre_test_zero(case, base, 1.0))
+        return simulate(config).series
+
+    a, b = series("sine", 2, duration=3.0), series("sine", 2, duration=3.0, **off)
+    assert np.array_equal(a["valve_voltage"], b["valve_voltage"])
+    slow = {}
+    for name, over in (("hold", {}), ("no hold", off)):
+        for seed in (0, 1, 2):
+            s = series("constant_force", seed, duration=4.0, **over)
+            e = (s["force_reference"] - true_force(s))[s["time"] >= s["time"][-1] - 2.0]
+            slow.setdefault(name, []).append(np.convolve(e, np.ones(2500) / 2500, mode="valid").std())
+    assert np.mean(slow["hold"]) < 0.6 * np.mean(slow["no hold"]), slow

@@ -39,6 +39,12 @@
       integral_bandwidth: 200.0  # ... and the integral on F_E, which rejects the position loop's own error (the 0.1 Hz
       # disturbance), at 2 rad/s (was 1) (R1 + 150 Hz valve, 10 seeds, both lines: 4.4 0.191/0.056/0.051 ->
       # 0.161/0.057/0.040 N, 4.1 overshoot 0.0199 -> 0.018 %, 4.3 0.036 -> 0.027 %; static valve R1 4.4 0.234/0.067/0.050 -> 0.178/0.071/0.039 N)
+      hold_bandwidth_scale: 0.1  # while the programme is static (constant, steps) the impedance and the force integral run ten
+      # times slower (0.3 and 0.2 rad/s at R1): over the 1 s steady-state window a faster loop holds the load cell's own
+      # noise mean, sigma_F sqrt(T_s / 1 s) = 0.014 N, in the true force (bench/steady_state_budget.py); a sine keeps them
+      tracking_integral_bandwidth: 20.0  # ... which leaves the 0.1 Hz flow disturbance the position loop does not reject:
+      # in a static hold the tracking integral takes it out on the LVDT (R1 + 150 Hz, 40 seeds, 4.1 steady state worst and
+      # seeds above 0.04 N: 1 s zero 0.044 (1) -> 0.042 N (1: seed 38, its tare 0.024 N off); 2 s zero 0.063 (6) -> 0.036 N (0))
     estimator:
       rls_memory: 5.0  # the RLS's force prediction passes sigma_F sqrt(dt / 2 T) of noise (0.5 s: 0.014 N at 1 N); a static
       # load pauses the forgetting anyway and a change resets it (R1 + 150 Hz valve, 10 seeds, with the line above:

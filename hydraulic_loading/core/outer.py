@@ -93,6 +93,11 @@ class ImpedanceController:
         self._unload_cap = math.inf
         self.unload_rate = 5000.0
         self.i_pos = 0.0  # scheduled: integral correction of the command, m
+        self.i_track = 0.0  # scheduled: the tracking integral's correction of the command (a static hold), m
+        self.static = False  # scheduled: the load programme does not move (core.params: hold_bandwidth_scale)
+        self.static_time = 0.0  # scheduled: how long F_r has been unchanged, s
+        self.hold_time = 0.0  # scheduled: how long the reference has been unchanged and the force in the band, s
+        self._hold_reference: float | None = None
         self.cyclic = HarmonicCompensator(params.harmonics, params.harmonic_gain, params.harmonic_tracking_gain,
                                           params.harmonic_adaptive_floor)  # scheduled: sine programmes
         self._reference_seen: float | None = None  # F_r through the load cell's modelled bandwidth
@@ -309,11 +314,18 @@ class ImpedanceController:
         # the command filter, and the same setting at a noisy one runs at most with the impedance
         scale = min(1.0, p.noise_reference / self.tare.sigma) if self.tare.sigma > 0.0 else 1.0
         w, w_int = p.scheduled_bandwidths(scale)
+        # a static programme (judged on the samples before this one): the load-cell loops slow down by
+        # hold_bandwidth_scale, so they average the load cell's noise over longer, while the model (the RLS and the
+        # feed-forward) carries a step; a moving programme (a sine) keeps the noise-scheduled bandwidths
+        if self.static:
+            w, w_int = w * p.hold_bandwidth_scale, w_int * p.hold_bandwidth_scale
+        held = self.hold_time >= p.hold_time  # a static hold: still, in contact, the force in the band
         zeta = p.scheduled_damping_ratio
         m_d, b_d = k / (w * w), 2.0 * zeta * k / w
         if self._command is None:
             self._command = position
-        integrating = est.in_contact and abs(f_e) < max(p.integral_band, 4.0 * self.tare.sigma)
+        band = max(p.integral_band, 4.0 * self.tare.sigma)
+        integrating = est.in_contact and abs(f_e) < band
         if integrating:
             # slow integral of F_E (conditional: only once the force is near its reference) removes
             # what the model error term cannot see: the position loop's own steady error
@@ -328,6 +340,25 @@ class ImpedanceController:
         c0, c1, c2, c3 = self.cyclic.step(dt, cyc, seen - force, integrating, w_int if integrating else 0.0,
                                           self.tare.sigma)
         x_c = self.i_pos + c0 / k  # the corrections on top of the model's x_r and the impedance's e
+        # a static hold: the reference unchanged, in contact, the force within the integral's band for hold_time;
+        # once in it, only a force twice as far out ends it (a noise sample beyond the band does not)
+        still = est.in_contact and self._unload_from is None and f1 == 0.0 and f_r == self._hold_reference and \
+            abs(f_e) < (2.0 * band if held else band)
+        self.hold_time = self.hold_time + dt if still else 0.0
+        # static: F_r unchanged and, for a known programme, its derivatives zero (a step is static from the sample
+        # after it); a reference streamed live, which has no derivatives, only once unchanged for hold_time
+        unchanged = self._unload_from is None and f1 == 0.0 and f2 == 0.0 and f_r == self._hold_reference
+        self.static_time = self.static_time + dt if unchanged else 0.0
+        known = self.law.reference_feedforward and p.reference_feedforward
+        self.static = unchanged and (known or self.static_time >= p.hold_time)
+        self._hold_reference = f_r
+        if held and still and p.tracking_integral_bandwidth > 0.0:
+            # tracking integral: i' = w_x (x_t - x_p), x_t the target without it, so i follows the position loop's
+            # own slow deficit (the flow disturbance) on the LVDT, at a first-order pace w_x; only in a hold, where
+            # the target is still (a moving target's lag, or the piston catching up at the end of a rise, is not
+            # a deficit: integrated, it overshoots)
+            self.i_track += dt * p.tracking_integral_bandwidth * (x_r + self.e + x_c - position)
+        x_c += self.i_track
         target = x_r + self.e + x_c
         if not est.in_contact and f_r > self.contact.on_level(self.tare.sigma):
             # no contact yet where the estimate put it: keep approaching (beyond the braking distance)

@@ -16,7 +16,13 @@ from .faults import FaultParams
 from .safety import SafetyParams
 from .schema import ParameterError, param
 from .sensors import SensorParams
-from .stability import check_control_period, check_damping, check_force_integral, check_valve
+from .stability import (
+    check_control_period,
+    check_damping,
+    check_force_integral,
+    check_tracking_integral,
+    check_valve,
+)
 from .valve import ValveParams
 
 __all__ = ["FaultParams", "ParameterError", "SafetyParams", "SensorParams", "ValveParams", "param"]
@@ -274,6 +280,20 @@ class OuterParams:
         0.27, "scheduled: above this measured load-cell noise sigma_F the impedance bandwidth falls as "
         "noise_reference / sigma_F and the integral bandwidth as its square (inf: never)", "N", 1e-6, math.inf)
     integral_band: float = param(2.0, "scheduled: the integral runs only while |F_E| is below this", "N", 0.0, 1e6)
+    hold_time: float = param(
+        0.5, "scheduled: a static hold begins once the reference has stayed unchanged and the force within the "
+        "integral's band this long (a step, a moving reference, a force twice the band away, e.g. a stiffness "
+        "change, or an unload ends it); the tracking integral runs only in a hold (inf: never)", "s", 0.0, math.inf)
+    hold_bandwidth_scale: float = param(
+        1.0, "scheduled: while the load programme is static (F_r unchanged, its derivatives zero; a reference "
+        "streamed live: unchanged for hold_time) the impedance's and the force integral's bandwidths are this "
+        "fraction of their noise-scheduled values, so they average the load cell's noise over longer while the "
+        "model carries a step; a moving programme (a sine) keeps them (1: the same everywhere)", "", 1e-3, 1.0)
+    tracking_integral_bandwidth: float = param(
+        0.0, "scheduled: w_x, in a static hold, bandwidth of the integral of the piston's deviation from the force "
+        "loop's position target (x_t - x_p, on the LVDT): it takes the position loop's own slow error (the flow "
+        "disturbance) out of the force with the LVDT's noise instead of the load cell's (0: none)", "rad/s",
+        0.0, 1e3)
     harmonic_gain: float = param(
         5.0, "scheduled: gamma, learning rate of the cyclic compensation of a sine programme (adaptive feed-forward "
         "cancellation of F_E at its harmonics, core.harmonic; 0: off)", "1/s", 0.0, 100.0)
@@ -406,13 +426,14 @@ class RigConfig:
     def check(self) -> None:
         """Checks across parts: the control period against the stability limit of the gains, the position
         law against the servo valve's bandwidth, the impedance damping against a floor for the stiffness estimate,
-        the force integral against the position command's bandwidth."""
+        the force integral against the position command's bandwidth, the tracking integral against the position loop's."""
         check_control_period(self.run.control_period, self.observer, self.inner)
         # the law against the controller's valve model and, where it is slower, the bench's valve
         for frequency in sorted({self.inner.valve_natural_frequency, self.valve.natural_frequency}):
             check_valve(self.run.control_period, self.observer, self.inner, frequency)
         check_damping(self.outer, self.estimator.initial_stiffness)
         check_force_integral(self.outer, self.inner)
+        check_tracking_integral(self.run.control_period, self.outer, self.inner)
 
     def flat(self) -> dict[str, Any]:
         """All values as flat dotted names (run parameters without prefix)."""

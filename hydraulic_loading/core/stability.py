@@ -159,6 +159,36 @@ def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
             f"outer.integral_bandwidth below {limit:.0f} rad/s or raise inner.command_filter_bandwidth")
 
 
+
+def tracking_integral_limit(period: float, inner: InnerParams) -> float:
+    """Fastest outer.tracking_integral_bandwidth (rad/s): the position loop's bandwidth, the classical law's
+    modelled gain crossover (core.loop_model) or, for backstepping, the command filter's -3 dB bandwidth."""
+    limit = force_integral_limit(inner)
+    if inner.resolved_law == "classical":
+        from .loop_model import automatic_design, classical_margins
+
+        crossover = classical_margins(inner, period, *automatic_design(inner, period)).crossover_rad_s
+        if math.isfinite(crossover):
+            limit = min(limit, crossover)
+    return limit
+
+
+def check_tracking_integral(period: float, outer: OuterParams, inner: InnerParams) -> None:
+    """Reject a tracking integral at or above the position loop's bandwidth. It closes a first-order loop of
+    bandwidth w_x around the position loop, which rings as w_x nears that loop's crossover. Measured (R1 + 100 Hz
+    valve, modelled crossover 97 rad/s, 4.1 steady state, 2 seeds): 50 rad/s 0.021 N, 100 0.024 N, 200 0.036 N,
+    400 6.0 N, 800 9.2 N."""
+    if outer.damping_mode != "scheduled" or outer.tracking_integral_bandwidth <= 0.0:
+        return
+    limit = tracking_integral_limit(period, inner)
+    if outer.tracking_integral_bandwidth >= limit:
+        raise ParameterError(
+            "outer.tracking_integral_bandwidth",
+            f"{outer.tracking_integral_bandwidth:g} rad/s is at or above the position loop's bandwidth, {limit:.0f} "
+            f"rad/s (inner.law {inner.resolved_law}, control period {period * 1e3:g} ms): the tracking integral rings "
+            f"there; lower outer.tracking_integral_bandwidth below {limit:.0f} rad/s (the realistic profile: 20)")
+
+
 MIN_DAMPING_RATIO = 0.1
 
 

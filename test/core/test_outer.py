@@ -99,3 +99,63 @@ def test_no_contact_is_judged_before_the_tare_knows_the_noise():
     assert not contact_at  # free space throughout (5 sigma, 3 samples in a row)
     assert c.tare.n >= TARE_MIN_SAMPLES and not c.tare.frozen
     assert c.tare.sigma == pytest.approx(1.0, rel=0.2)
+
+
+def _hold_run(duration: float, deficit, **outer):
+    """The scheduled law on the estimator's own spring (K_m 2e4 N/m, x_e 0.095 m: the RLS's initial guess, so the
+    model is right) through a position loop that follows the command exactly but for ``deficit(t)`` (m): the
+    piston sits that far short of it, as a flow disturbance leaves a real loop. Returns (times, F_r - F, controller)."""
+    import math
+
+    c = _controller(damping_mode="scheduled", **outer)
+    x, k_m, x_e = 0.0, 2.0e4, 0.095
+    times, errors = [], []
+    for k in range(int(round(duration / DT))):
+        t = k * DT
+        f = k_m * (x - x_e) if x > x_e else 0.0
+        out = c.step(DT, t, x, f)
+        x = out.position_command - deficit(t)
+        times.append(t)
+        errors.append(out.force_reference - f)
+        assert math.isfinite(x)
+    return times, errors, c
+
+
+def test_the_tracking_integral_takes_a_slow_position_deficit_out_of_the_force():
+    """A 20 um deficit at 0.1 Hz (the flow disturbance of eq. 40 is this slow) is 0.4 N of force on 2e4 N/m. In a
+    static hold with the load-cell loops as slow as R1's (hold_bandwidth_scale 0.01: impedance 1.5, force integral
+    1 rad/s; R1 runs 0.3 and 0.2 in a hold) the force integral alone leaves about half of it; the tracking
+    integral at w_x 20 rad/s, on the LVDT, follows the deficit as a first-order lag: about 0.4 N x 0.63 / 20 =
+    0.013 N left (we allow 0.03 N; measured 0.21 N without it, 0.012 N with it)."""
+    import math
+
+    def deficit(t):
+        return 20e-6 * math.sin(2.0 * math.pi * 0.1 * t)
+
+    def worst(**outer):
+        times, errors, c = _hold_run(14.0, deficit, hold_bandwidth_scale=0.01, **outer)
+        assert c.hold_time > 10.0  # one static hold from the first second on
+        return max(abs(e) for t, e in zip(times, errors, strict=True) if t > 4.0)
+
+    without, with_tracking = worst(), worst(tracking_integral_bandwidth=20.0)
+    assert without > 0.1
+    assert with_tracking < 0.03
+
+
+def test_the_hold_waits_for_a_still_force_and_the_tracking_integral_for_the_hold():
+    """The hold begins only hold_time after the force has entered the band around a reference that does not
+    move; the tracking integral does not integrate before it (the piston catching up at the end of the rise is
+    not a deficit), and the hold ends when the force leaves twice the band (here a 5 um step of the deficit:
+    0.1 N against a band of 2 N would not, 0.5 mm: 10 N, does)."""
+
+    def deficit(t):
+        return 5e-4 if t >= 2.0 else 1e-6
+
+    times, errors, c = _hold_run(1.9, deficit, tracking_integral_bandwidth=20.0)
+    entered = next(t for t, e in zip(times, errors, strict=True) if abs(e) < 2.0)
+    assert c.hold_time == pytest.approx(1.9 - DT - entered, abs=2 * DT)  # one hold since the force entered the band
+    _, _, c_early = _hold_run(entered + 0.4, deficit, tracking_integral_bandwidth=20.0)
+    assert c_early.i_track == 0.0  # 0.4 s in the band: not yet a hold (hold_time 0.5 s)
+    assert c.i_track == pytest.approx(1e-6, rel=0.05)  # the hold's tracking integral took the 1 um deficit
+    _, _, c_after = _hold_run(2.05, deficit, tracking_integral_bandwidth=20.0)
+    assert c_after.hold_time < 0.05  # the 10 N excursion ended the hold

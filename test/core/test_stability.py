@@ -114,3 +114,24 @@ def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
         load_scenario("sine", {**fast, "outer.integral_bandwidth": 250.0})
     load_scenario("sine", {**over, "outer.integral_bandwidth": 1000.0})
     load_scenario("sine", {**sensor_profile("realistic"), **valve_profile("100hz")})
+
+
+def test_the_tracking_integral_is_refused_at_the_position_loops_crossover():
+    """The tracking integral closes a first-order loop around the position loop: with the classical law the limit
+    is its modelled gain crossover (97 rad/s with the 100 Hz valve, 157 with the 150 Hz one), with backstepping the
+    command filter's -3 dB point; the fixed law has no tracking integral to check."""
+    from hydraulic_loading.core.stability import check_tracking_integral, force_integral_limit, tracking_integral_limit
+    from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
+
+    c100, _ = load_scenario("constant_force", {**sensor_profile("realistic"), **valve_profile("100hz")})
+    c150, _ = load_scenario("constant_force", {**sensor_profile("realistic"), **valve_profile("realistic")})
+    limit = tracking_integral_limit(2e-4, c100.inner)
+    assert limit == pytest.approx(97.0, rel=0.02)
+    assert tracking_integral_limit(2e-4, c150.inner) == pytest.approx(157.0, rel=0.02)
+    assert tracking_integral_limit(2e-4, InnerParams()) == force_integral_limit(InnerParams())  # backstepping
+    assert c100.outer.tracking_integral_bandwidth < limit / 4  # the profile's 20 rad/s, well below
+    check_tracking_integral(2e-4, OuterParams(tracking_integral_bandwidth=0.99 * limit), c100.inner)
+    with pytest.raises(ParameterError, match=r"outer\.tracking_integral_bandwidth") as err:
+        check_tracking_integral(2e-4, OuterParams(tracking_integral_bandwidth=limit), c100.inner)
+    assert "97 rad/s" in str(err.value) and "lower" in str(err.value)
+    check_tracking_integral(2e-4, OuterParams(damping_mode="fixed", tracking_integral_bandwidth=1e3), c100.inner)
