@@ -18,6 +18,7 @@ we accept periods up to 90 % of it.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import TYPE_CHECKING
 
@@ -160,9 +161,11 @@ def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
 
 
 
+@functools.lru_cache(maxsize=64)
 def tracking_integral_limit(period: float, inner: InnerParams) -> float:
     """Fastest outer.tracking_integral_bandwidth (rad/s): the position loop's bandwidth, the classical law's
-    modelled gain crossover (core.loop_model) or, for backstepping, the command filter's -3 dB bandwidth."""
+    modelled gain crossover (core.loop_model) or, for backstepping, the command filter's -3 dB bandwidth
+    (cached: the design behind it takes ~0.1 s and a configuration is checked at every load and live change)."""
     limit = force_integral_limit(inner)
     if inner.resolved_law == "classical":
         from .loop_model import automatic_design, classical_margins
