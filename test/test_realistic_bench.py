@@ -104,7 +104,8 @@ def _band_rms_of_true_error(job) -> float:
 
     bandwidth, seed = job
     s = _run("constant_force", "realistic", **{"duration": 5.0, "plant.seed": seed,
-                                               "outer.scheduled_bandwidth": bandwidth}).series
+                                               "outer.scheduled_bandwidth": bandwidth,
+                                               "outer.hold_bandwidth_scale": 1.0}).series  # no static hold's slowing
     keep = s["time"] >= 1.0
     e = (s["force_reference"] - true_force(s))[keep]
     return band_rms(e, float(s["time"][1] - s["time"][0]), [(1.5, 5.0)])[0]
@@ -114,7 +115,8 @@ def test_the_impedance_passes_load_cell_noise_in_its_bandwidth():
     """In contact the impedance e answers only the force the model K_m_hat (x_p - x_e_hat) does not explain, i.e.
     the load cell's noise: at R1 (sigma_F 1 N, bandwidth scale 0.1) the profile's 30 rad/s (3 rad/s) passes
     far less of it between 1.5 and 5 Hz than 150 rad/s (15 rad/s) did (measured 4x over 6 seeds; a first-order
-    loop would give (15/3)^(1/2) ~ 2.2x at least), 2 seeds."""
+    loop would give (15/3)^(1/2) ~ 2.2x at least), 2 seeds. With the profile's static hold off (it slows both to a
+    tenth, below the band, test_a_static_programme_averages_the_load_cell_and_a_sine_keeps_its_bandwidths)."""
     jobs = [(b, s) for b in (150.0, 30.0) for s in (0, 1)]
     with ProcessPoolExecutor(2) as pool:
         wide_0, wide_1, narrow_0, narrow_1 = pool.map(_band_rms_of_true_error, jobs)

@@ -140,7 +140,8 @@ class BenchPlant:
     def derivatives(self, t: float, x: float, v: float, p_l: float, u: float) -> tuple[float, float, float]:
         """(x_p', v', P_L') at state (x, v, P_L) and valve input u (environment sampled at t)."""
         k_m, x_e = self.environment(t)
-        return (v, *self._deriv(x, v, p_l, u, self.disturbance_flow(t), k_m, x_e))
+        dv, dp_l = self._deriv(x, v, p_l, u, self.disturbance_flow(t), k_m, x_e)
+        return v, dv, dp_l
 
     def step(self, dt: float, u: float) -> None:
         """Integrate [t, t + dt] with valve input u held (RK4, sub-steps <= max_substep)."""
