@@ -340,15 +340,14 @@ class ImpedanceController:
         c0, c1, c2, c3 = self.cyclic.step(dt, cyc, seen - force, integrating, w_int if integrating else 0.0,
                                           self.tare.sigma)
         x_c = self.i_pos + c0 / k  # the corrections on top of the model's x_r and the impedance's e
-        # a static hold: the reference unchanged, in contact, the force within the integral's band for hold_time;
-        # once in it, only a force twice as far out ends it (a noise sample beyond the band does not)
-        still = est.in_contact and self._unload_from is None and f1 == 0.0 and f_r == self._hold_reference and \
-            abs(f_e) < (2.0 * band if held else band)
-        self.hold_time = self.hold_time + dt if still else 0.0
         # static: F_r unchanged and, for a known programme, its derivatives zero (a step is static from the sample
         # after it); a reference streamed live, which has no derivatives, only once unchanged for hold_time
         unchanged = self._unload_from is None and f1 == 0.0 and f2 == 0.0 and f_r == self._hold_reference
         self.static_time = self.static_time + dt if unchanged else 0.0
+        # a static hold: that, in contact, with the force within the integral's band for hold_time; once in it, only
+        # a force twice as far out ends it (a noise sample beyond the band does not)
+        still = unchanged and est.in_contact and abs(f_e) < (2.0 * band if held else band)
+        self.hold_time = self.hold_time + dt if still else 0.0
         known = self.law.reference_feedforward and p.reference_feedforward
         self.static = unchanged and (known or self.static_time >= p.hold_time)
         self._hold_reference = f_r
