@@ -160,7 +160,6 @@ def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
             f"outer.integral_bandwidth below {limit:.0f} rad/s or raise inner.command_filter_bandwidth")
 
 
-
 @functools.lru_cache(maxsize=64)
 def tracking_integral_limit(period: float, inner: InnerParams) -> float:
     """Fastest outer.tracking_integral_bandwidth (rad/s): the position loop's bandwidth, the classical law's
