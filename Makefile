@@ -34,7 +34,7 @@ test: venv
 
 lint: venv
 	$(BIN)/ruff check hydraulic_loading test bench
-	$(BIN)/mypy hydraulic_loading/core --ignore-missing-imports
+	$(BIN)/mypy hydraulic_loading/core hydraulic_loading/hardware hydraulic_loading/realtime --ignore-missing-imports
 
 bench: venv
 	$(BIN)/python bench/offline_speed.py

@@ -232,11 +232,66 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def realtime_lines(summary: dict[str, Any]) -> list[str]:
+    """What a person reads after a realtime run: the rate held, misses, latency, trips and the latched action."""
+    rt = summary["realtime"]
+    us = 1e6
+    lines = [f"realtime: {rt['hardware']} hardware, period {rt['period_s'] * 1e3:g} ms, {rt['ticks']} of "
+             f"{rt['ticks_due']} ticks, {rt['on_time_pct']:.3f} % on time, {rt['deadline_misses']} deadline misses, "
+             f"{rt['skipped_samples']} skipped samples; latency p50 {rt['latency_p50_s'] * us:.0f} us, p99 "
+             f"{rt['latency_p99_s'] * us:.0f} us; cycle p99 {rt['cycle_p99_s'] * us:.0f} us"
+             + ("" if rt["sched_fifo"] else " (no SCHED_FIFO: run as root or with CAP_SYS_NICE)")]
+    for trip in summary.get("trips") or []:
+        lines.append(f"trip at t = {trip['time']:.4f} s: {trip['source']} -> {trip['action']} ({trip['message']})")
+    lines.append(f"latched safety action: {summary.get('safety_action', 'none')}")
+    if rt.get("stop_reason"):
+        lines.append(f"the run ended early: {rt['stop_reason']}")
+    return lines
+
+
+def cmd_realtime(args: argparse.Namespace, config: Any = None) -> int:
+    """The realtime controller: the control stages in one fixed-rate loop on a hardware interface."""
+    from .hardware import HardwareError
+    from .runs.realtime import run_realtime
+    from .tables import run_table
+
+    if config is None:
+        config, _, _ = _load(args.scenario, args)
+    out = _prepare_out(args.out)
+    try:
+        result = run_realtime(config, args.hardware)
+    except HardwareError as exc:
+        raise CliError(str(exc)) from None
+    summary = result.summary()
+    if out is not None:
+        from .bags.offline_bag import write_run
+
+        summary["bag"] = str(write_run(result, out))
+    if args.json:
+        print(dumps(summary))
+    else:
+        print(run_table(summary))
+        print("\n".join(realtime_lines(summary)))
+        if out is not None:
+            print(f"\nwrote {out}")
+    code = _diverged(summary)
+    if code == 0 and summary["realtime"]["stop_reason"]:
+        print(f"hydraulic-loading: the run ended early: {summary['realtime']['stop_reason']}", file=sys.stderr)
+        return 3
+    if code == 0 and summary.get("safety_action") not in ("none", "indicate"):
+        print(f"hydraulic-loading: the run completed under a latched safety action: {summary['safety_action']}",
+              file=sys.stderr)
+        return 5
+    return code
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from .progress import Progress
     from .tables import run_table
 
     config, path, overrides = _load(args.scenario, args)
+    if args.pacing == Pacing.REALTIME.value and not args.graph:
+        return cmd_realtime(args, config)
     out = _prepare_out(args.out)
     bar = Progress(f"run {config.run.scenario}", enabled=None if not args.json else False)
     try:
@@ -584,8 +639,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--composed", action="store_true", help="all four nodes in one process on one executor")
     p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID of the run (default: a free one in 40-99)")
     p.add_argument("--no-record", action="store_true", help="do not record a bag (metrics from a live collector)")
+    p.add_argument("--hardware", default="simulated", metavar="NAME", help="--pacing realtime: the hardware "
+                   "interface of the realtime controller (simulated, topics, or a driver's entry-point name)")
+    p.add_argument("--graph", action="store_true", help="--pacing realtime: run the node graph on the wall clock "
+                   "instead of the realtime controller")
     run_options(p)
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("realtime", help="the realtime controller: the control stages in one fixed-rate loop on a "
+                       "hardware interface (what run --pacing realtime runs)")
+    p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
+    p.add_argument("--hardware", default="simulated", metavar="NAME", help="hardware interface: simulated (the "
+                   "bench on the wall clock), topics (a driver in another process), or a driver's entry-point name")
+    run_options(p)
+    p.set_defaults(func=cmd_realtime)
 
     p = sub.add_parser("param", help="list / get / describe / set / dump / load a node's parameters (`ros2 param`)")
     p.add_argument("action", choices=("list", "get", "describe", "set", "dump", "load"))

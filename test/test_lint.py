@@ -24,6 +24,7 @@ def test_ruff_is_clean():
 
 
 def test_mypy_on_the_core_is_clean():
-    p = subprocess.run([_tool("mypy"), "hydraulic_loading/core", "--ignore-missing-imports", "--no-incremental"],
+    typed = ["hydraulic_loading/core", "hydraulic_loading/hardware", "hydraulic_loading/realtime"]
+    p = subprocess.run([_tool("mypy"), *typed, "--ignore-missing-imports", "--no-incremental"],
                        cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout[-3000:]

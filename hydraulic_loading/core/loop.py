@@ -26,7 +26,7 @@ from .safety import SafetySupervisor
 from .spectra import LoadSpectrum, build_spectrum
 from .stages import BenchStage, Feedback, InnerStage, ObserverStage, OuterStage
 
-__all__ = ["ObserverStage", "RigLoop", "StepRecord"]
+__all__ = ["ControlCore", "ObserverStage", "RigLoop", "StepRecord"]
 
 
 @dataclass(slots=True)
@@ -38,6 +38,37 @@ class StepRecord:
     outer: OuterOutput
     estimate: StateEstimate
     valve: ValveCommand
+
+
+class ControlCore:
+    """Steps 2-4 of one control period (outer, observer, inner): what the controller computes from sample k.
+
+    ``step(t, sample)`` -> (OuterOutput, StateEstimate, ValveCommand); a missing sample is ``None``. The offline
+    loop, the realtime controller and every hardware interface call this one function, so all give the same
+    numbers. ``stopped`` is True once the supervisor's action is ``stop`` (the valve command is then null).
+    """
+
+    def __init__(self, config: RigConfig, spectrum: LoadSpectrum | None = None) -> None:
+        self.dt = config.run.control_period
+        self.outer_stage = OuterStage(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum),
+                                      config.safety)
+        self.observer = ObserverStage(config.observer)
+        self.inner_stage = InnerStage(config.inner, self.dt)
+        self.feedback = Feedback()
+        self.stopped = False
+
+    def step(self, t: float, y: SensorSample | None) -> tuple[OuterOutput, StateEstimate, ValveCommand]:
+        dt = self.dt
+        sample = None if y is None else (y.position, y.force, y.pressure_a, y.pressure_b)
+        out, (x, _, pa, pb), run = self.outer_stage.step(dt, t, sample, self.feedback)
+        est = self.observer.step(dt, x)
+        p_l = pa - pb
+        valve = self.inner_stage.step(dt, x, est, out.position_command, out.feedforward, run, p_l)
+        self.stopped = not run
+        self.observer.applied(valve.voltage, p_l)
+        fb = self.feedback  # what the supervisor of the next sample knows (updated in place: no allocation)
+        fb.velocity, fb.valve_saturated = est.velocity, valve.saturated
+        return out, est, valve
 
 
 class RigLoop:
@@ -53,11 +84,9 @@ class RigLoop:
         self.config = config
         self.dt = config.run.control_period
         self.bench = BenchStage(config.plant, config.sensors, config.valve, config.fault, self.dt)
-        self.outer_stage = OuterStage(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum),
-                                      config.safety)
-        self.observer = ObserverStage(config.observer)
-        self.inner_stage = InnerStage(config.inner, self.dt)
-        self.feedback = Feedback()
+        self.control = ControlCore(config, spectrum)
+        self.outer_stage, self.observer, self.inner_stage = self.control.outer_stage, self.control.observer, \
+            self.control.inner_stage
         self.stopped = False
 
     # the stages' parts, by the names the runners and tests use
@@ -82,17 +111,8 @@ class RigLoop:
         return self.bench.k
 
     def step(self) -> StepRecord:
-        dt = self.dt
-        t = self.bench.k * dt
         y, raw, truth = self.bench.sample()
-        sample = None if y is None else (y.position, y.force, y.pressure_a, y.pressure_b)
-        out, (x, _, pa, pb), run = self.outer_stage.step(dt, t, sample, self.feedback)
-        est = self.observer.step(dt, x)
-        p_l = pa - pb
-        valve = self.inner_stage.step(dt, x, est, out.position_command, out.feedforward, run, p_l)
-        self.stopped = not run
-        self.observer.applied(valve.voltage, p_l)
-        fb = self.feedback  # what the supervisor of the next sample knows (updated in place: no allocation)
-        fb.velocity, fb.valve_saturated = est.velocity, valve.saturated
+        out, est, valve = self.control.step(self.bench.k * self.dt, y)
+        self.stopped = self.control.stopped
         self.bench.advance(valve.voltage)
         return StepRecord(raw, truth, out, est, valve)

@@ -54,13 +54,30 @@ class BenchStage:
 
     def advance(self, voltage: float) -> float:
         """Integrate one period with ``voltage`` held; returns the voltage applied."""
-        if not math.isfinite(voltage):
-            self.invalid_commands += 1
-            voltage = 0.0
+        voltage = self._finite(voltage)
         self.plant.step(self.period, voltage)
         self.k += 1
         self.plant.time = self.k * self.period  # sample times exactly k T_s
         return voltage
+
+    def advance_piecewise(self, changes: list[tuple[float, float]]) -> None:
+        """Integrate one period with the voltage changing within it: ``changes`` are (offset from t_k in s,
+        voltage from then on), the first at offset 0 (a command written late acts late, as on a rig)."""
+        if len(changes) == 1:
+            self.advance(changes[0][1])
+            return
+        for i, (start, voltage) in enumerate(changes):
+            end = changes[i + 1][0] if i + 1 < len(changes) else self.period
+            if end > start:
+                self.plant.step(end - start, self._finite(voltage))
+        self.k += 1
+        self.plant.time = self.k * self.period
+
+    def _finite(self, voltage: float) -> float:
+        if math.isfinite(voltage):
+            return voltage
+        self.invalid_commands += 1
+        return 0.0
 
     def set_params(self, part: str, obj: object) -> None:
         if part == "plant":

@@ -1,0 +1,1 @@
+"""The realtime controller: the control stages in one fixed-rate loop reading and writing a hardware interface."""

@@ -1,0 +1,113 @@
+"""The fixed-rate loop on a virtual clock: on time it is the offline loop; late ticks are counted, skipped samples
+are the hardware's, and the overrun policy trips the supervisor."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import pytest
+
+from hydraulic_loading.core.loop import ControlCore, RigLoop
+from hydraulic_loading.core.params import RigConfig
+from hydraulic_loading.hardware import HardwareError
+from hydraulic_loading.hardware.simulated import SimulatedHardware
+from hydraulic_loading.realtime.loop import FixedRateLoop, LoopParams
+
+T = 2e-4
+
+
+class VirtualClock:
+    """A clock that only moves when slept on, or by what ``cost(k)`` says tick k's read takes."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+    def sleep(self, d: float) -> None:
+        self.now += d
+
+
+class SlowHardware(SimulatedHardware):
+    """The simulated bench whose read takes ``cost(k)`` seconds of the virtual clock at the k-th read."""
+
+    def __init__(self, clock: VirtualClock, cost: Callable[[int], float]) -> None:
+        super().__init__()
+        self.clock, self.cost, self.reads = clock, cost, 0
+
+    def read(self, t: float):  # type: ignore[no-untyped-def]
+        hs = super().read(t)
+        self.clock.now += self.cost(self.reads)
+        self.reads += 1
+        return hs
+
+
+def _run(cost: Callable[[int], float], duration: float = 0.2, **loop: object):
+    cfg = RigConfig().with_values({"duration": duration, "sensors.force_noise_std": 1.0, "plant.seed": 1})
+    clock = VirtualClock()
+    hw = SlowHardware(clock, cost)
+    hw.configure(cfg)
+    core = ControlCore(cfg)
+    voltages: list[float] = []
+    rt = FixedRateLoop(hw, core, LoopParams(spin_margin=0.0, **loop),  # type: ignore[arg-type]
+                       on_tick=lambda k, hs, o, e, v: voltages.append(v.voltage), clock=clock, sleep=clock.sleep)
+    return rt, rt.run(duration), voltages, cfg, core
+
+
+def test_a_loop_on_time_with_no_delay_is_the_offline_loop_and_a_delay_acts_on_the_plant():
+    _, st, voltages, cfg, _ = _run(lambda k: 0.0)
+    ref = RigLoop(cfg)
+    offline = [ref.step().valve.voltage for _ in range(cfg.run.steps)]
+    assert st.ticks == cfg.run.steps and st.misses == 0 and st.skipped_samples == 0
+    assert voltages == offline
+    _, st, delayed, _, _ = _run(lambda k: 0.3 * T)  # each command written 0.3 T after its sample
+    assert st.misses == 0 and min(st.cycle) == pytest.approx(0.3 * T)
+    assert delayed[0] == offline[0] and delayed[1] != offline[1]  # the plant saw the old command for 0.3 T
+
+
+def test_ticks_late_in_a_row_trip_the_overrun_action_at_the_nth():
+    late = set(range(100, 110))  # ten reads that take 1.2 periods each
+    _, st, _, _, core = _run(lambda k: 1.2 * T if k in late else 0.1 * T, overrun_misses=5, overrun_action="hold")
+    assert st.misses >= 5 and st.overrun_trips == 1
+    trip = core.outer_stage.supervisor.trips[0]
+    assert trip.source == "overrun" and trip.action == "hold"
+    assert core.outer_stage.supervisor.action == "hold"
+
+
+def test_a_stall_is_skipped_samples_and_trips_at_once():
+    _, st, _, _, core = _run(lambda k: 50e-3 if k == 300 else 0.1 * T, stall_time=0.01)
+    assert st.skipped_samples == pytest.approx(50e-3 / T, abs=2)  # the hardware sampled on without the loop
+    assert st.overrun_trips == 1
+    trip = core.outer_stage.supervisor.trips[0]
+    assert trip.message.startswith("control loop stalled") and trip.time == pytest.approx(301 * T + 50e-3, abs=2 * T)
+
+
+def test_late_ticks_below_the_policy_do_not_trip():
+    _, st, _, _, core = _run(lambda k: 1.2 * T if k in (50, 200) else 0.1 * T, overrun_misses=3)
+    assert st.misses == 2 and st.overrun_trips == 0 and core.outer_stage.supervisor.trips == []
+
+
+def test_a_hardware_error_ends_the_run_with_the_valve_written_null():
+    class Failing(SlowHardware):
+        def read(self, t: float):  # type: ignore[no-untyped-def]
+            if self.reads == 40:
+                raise HardwareError("DAQ timeout")
+            return super().read(t)
+
+    cfg = RigConfig().with_values({"duration": 0.05})
+    clock = VirtualClock()
+    hw = Failing(clock, lambda k: 0.1 * T)
+    hw.configure(cfg)
+    writes: list[float] = []
+    real_write = hw.write
+    hw.write = lambda t, u: (writes.append(u), real_write(t, u))  # type: ignore[method-assign]
+    rt = FixedRateLoop(hw, ControlCore(cfg), LoopParams(spin_margin=0.0), clock=clock, sleep=clock.sleep)
+    st = rt.run(0.05)
+    assert rt.stop_reason == "hardware read failed: DAQ timeout" and st.ticks == 40
+    assert writes[-1] == 0.0 and not hw.active
+
+
+def test_a_stall_shorter_than_the_stall_time_is_counted_but_does_not_trip():
+    _, st, _, _, _ = _run(lambda k: 5e-3 if k == 300 else 0.1 * T, stall_time=0.01)
+    assert st.skipped_samples == pytest.approx(5e-3 / T, abs=2) and st.overrun_trips == 0
