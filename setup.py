@@ -35,6 +35,7 @@ setup(
             "position_controller = hydraulic_loading.nodes.position_controller:main",
             "impedance_controller = hydraulic_loading.nodes.impedance_controller:main",
             "bag_recorder = hydraulic_loading.nodes.bag_recorder:main",
+            "composed = hydraulic_loading.nodes.composed:main",
         ],
     },
 )

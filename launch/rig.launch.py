@@ -15,21 +15,31 @@ from launch_ros.substitutions import FindPackageShare
 
 PACKAGE = "hydraulic_loading"
 RIG_NODES = ("impedance_controller", "rbf_observer", "position_controller")
+RECORDER_WINDOW = 500  # hydraulic_loading.runs.graph.RECORDER_WINDOW
+
+
+def _profile(folder: str, argument: str) -> PathJoinSubstitution:
+    """share/config/<folder>/<argument>.yaml; Jazzy's PathJoinSubstitution takes one substitution per path part, so
+    the file name is one PythonExpression (a nested list there fails: "Failed to normalize given item")."""
+    name = PythonExpression(["'", LaunchConfiguration(argument), ".yaml'"])
+    return PathJoinSubstitution([FindPackageShare(PACKAGE), "config", folder, name])
 
 
 def generate_launch_description() -> LaunchDescription:
-    share = FindPackageShare(PACKAGE)
-    scenario = PathJoinSubstitution([share, "config", "scenarios", [LaunchConfiguration("scenario"), ".yaml"]])
-    sensors = PathJoinSubstitution([share, "config", "sensors", [LaunchConfiguration("sensors"), ".yaml"]])
-    valve = PathJoinSubstitution([share, "config", "valve", [LaunchConfiguration("valve"), ".yaml"]])
-    params = [scenario, sensors, valve]
-    nodes = [Node(package=PACKAGE, executable=name, name=name, output="screen", parameters=params)
+    params = [_profile("scenarios", "scenario"), _profile("sensors", "sensors"), _profile("valve", "valve")]
+    recording = IfCondition(PythonExpression(["'", LaunchConfiguration("bag_path"), "' != ''"]))
+    # what `hydraulic-loading run` passes: with a recorder, lockstep waits for it (one more subscriber on every
+    # series topic, at most RECORDER_WINDOW samples behind): loss-free recording
+    flow = {"extra_subscribers": PythonExpression(["1 if '", LaunchConfiguration("bag_path"), "' != '' else 0"]),
+            "recorder_window": PythonExpression([f"{RECORDER_WINDOW} if '", LaunchConfiguration("bag_path"),
+                                                 "' != '' else 0"])}
+    nodes = [Node(package=PACKAGE, executable=name, name=name, namespace="rig", output="screen", parameters=params)
              for name in RIG_NODES]
-    nodes.append(Node(package=PACKAGE, executable="bench_simulator", name="bench_simulator", output="screen",
-                      parameters=params, condition=IfCondition(LaunchConfiguration("simulator"))))
-    nodes.append(Node(package=PACKAGE, executable="bag_recorder", name="bag_recorder", output="screen",
-                      parameters=[{"bag_path": LaunchConfiguration("bag_path")}],
-                      condition=IfCondition(PythonExpression(["'", LaunchConfiguration("bag_path"), "' != ''"]))))
+    nodes.append(Node(package=PACKAGE, executable="bench_simulator", name="bench_simulator", namespace="rig",
+                      output="screen", parameters=[*params, flow],
+                      condition=IfCondition(LaunchConfiguration("simulator"))))
+    nodes.append(Node(package=PACKAGE, executable="bag_recorder", name="bag_recorder", namespace="rig", output="screen",
+                      parameters=[{"bag_path": LaunchConfiguration("bag_path")}], condition=recording))
     return LaunchDescription([
         DeclareLaunchArgument("scenario", default_value="constant_force",
                               description="a scenario of config/scenarios (constant_force, stiffness_change, "
