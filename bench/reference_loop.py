@@ -18,6 +18,7 @@ import math
 import time
 
 from hydraulic_loading.core.command import _zoh
+from hydraulic_loading.core.observer import discrete_observer
 from hydraulic_loading.core.outer import TARE_GROSS, TARE_MIN_SAMPLES
 from hydraulic_loading.core.params import RigConfig, series_stiffness
 from hydraulic_loading.core.spectra import build_spectrum
@@ -120,8 +121,12 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     wv, wa = 2.0 * vr / max(n_rbf - 1, 1), 2.0 * ar / max(n_rbf - 1, 1)
     inv_v, inv_a = 1.0 / (2.0 * wv * wv), 1.0 / (2.0 * wa * wa)
     l0 = ob.bandwidth
-    g1, g2, g3, eta = ob.omega_1 * l0, ob.omega_2 * l0 * l0, ob.omega_3 * l0 * l0 * l0, ob.learning_rate_scale * l0**4
-    nb1, nb2, ob_gain, ob_leak, ob_ps = ob.nominal_beta_1, ob.nominal_beta_2, ob.input_gain, ob.leakage_rate, ob.supply_pressure
+    eta = ob.learning_rate_scale * l0**4
+    ob_gain, ob_leak, ob_ps = ob.input_gain, ob.leakage_rate, ob.supply_pressure
+    # the sampled-data observer's matrices (designed once for the period, as core.observer does)
+    obs_phi, obs_gamma, obs_gain = discrete_observer(ob, dt)
+    (o11, o12, o13), (o21, o22, o23), (o31, o32, o33) = obs_phi
+    (b1o, b2o, b3o), (l1o, l2o, l3o) = obs_gamma, obs_gain
     weights = [0.0] * (n_rbf * n_rbf)
     x1 = x2 = x3 = 0.0
     obs_first = True
@@ -296,10 +301,10 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         ea = [exp(-(x3 - c) * (x3 - c) * inv_a) for c in a_c]
         hb = [p * q for p in ev for q in ea]
         nn = sum([wi * hi for wi, hi in zip(weights, hb, strict=True)])
-        f_nn = nn - nb1 * x2 - nb2 * x3
-        n1 = x1 + dt * (x2 + g1 * eo)
-        n2 = x2 + dt * (x3 + g2 * eo)
-        n3 = x3 + dt * (f_nn + ob_gain * flow + g3 * eo)
+        drive = nn + ob_gain * flow
+        n1 = o11 * x1 + o12 * x2 + o13 * x3 + b1o * drive + l1o * eo
+        n2 = o21 * x1 + o22 * x2 + o23 * x3 + b2o * drive + l2o * eo
+        n3 = o31 * x1 + o32 * x2 + o33 * x3 + b3o * drive + l3o * eo
         ge, lk = dt * eta * eo, dt * ob_leak * abs(eo)
         weights = [wi + ge * hi - lk * wi for wi, hi in zip(weights, hb, strict=True)]
         x1, x2, x3 = n1, n2, n3

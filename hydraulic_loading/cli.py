@@ -329,7 +329,8 @@ def cmd_param(args: argparse.Namespace) -> int:
     from .ros.param_tool import ParamClient, ParamToolError
 
     nodes = [args.node] if args.node else ["bench_simulator", "impedance_controller", "position_controller",
-                                           "rbf_observer"]
+                                           "rbf_observer", "bag_recorder"]
+    optional = set() if args.node else {"bag_recorder"}  # `param list` of a rig that records: every node
     if args.action != "list" and not args.node:
         raise CliError(f"param {args.action} needs NODE")
     need = {"get": "NAME", "describe": "NAME", "set": "NAME and VALUE", "load": "FILE"}.get(args.action)
@@ -337,8 +338,10 @@ def cmd_param(args: argparse.Namespace) -> int:
         raise CliError(f"param {args.action} needs NODE {need}")
     for node in nodes:
         try:
-            client = ParamClient(node, timeout=args.timeout)
+            client = ParamClient(node, timeout=args.timeout if node not in optional else min(args.timeout, 2.0))
         except ParamToolError as exc:
+            if node in optional:
+                continue
             raise CliError(str(exc)) from None
         try:
             _param_action(args, client, len(nodes) > 1)
@@ -387,15 +390,17 @@ def _param_action(args: argparse.Namespace, client: Any, grouped: bool) -> None:
         for name in sorted(read_only):
             print(f"Skipped parameter {name} (read-only: set at start only)")
         results = client.set_many({k: v for k, v in values.items() if k not in read_only})
-        for name, ok, reason in results:
-            print(f"Set parameter {name} successful" if ok else f"Set parameter {name} failed: {reason}")
-        if not all(ok for _, ok, _ in results):
-            raise CliError(f"{sum(not ok for _, ok, _ in results)} of {len(results)} parameters were refused")
+        for name, ok, reason in results:  # as `ros2 param load`: a refused one on stderr, the exit code stays 0
+            if ok:
+                print(f"Set parameter {name} successful")
+            else:
+                print(f"Set parameter {name} failed: {reason}", file=sys.stderr)
     else:
         ok, reason = client.set(args.name, parse_value(args.value))
-        if not ok:
-            raise CliError(f"Setting parameter failed: {reason}")
-        print("Set parameter successful")
+        if not ok:  # as `ros2 param set`: the reason on stderr, exit code 0
+            print(f"Setting parameter failed: {reason}", file=sys.stderr)
+        else:
+            print("Set parameter successful")
 
 
 def _report_dir(bag: Path, suffix: str) -> Path:

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import math
 import re
+from array import array
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -117,10 +119,13 @@ def ros_literal(value: Any) -> str:
         if math.isinf(value):
             return ".inf" if value > 0 else "-.inf"
         text = repr(value)
-        return text if any(c in text for c in ".e") else text + ".0"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(ros_literal(v) for v in value) + "]"
+        mantissa, e, exponent = text.partition("e")
+        if "." not in mantissa:  # 8e-05 -> 8.0e-05: YAML 1.1 (PyYAML) reads a float only with its dot
+            mantissa += ".0"
+        return mantissa + e + exponent
     if isinstance(value, str):
         typed = scalar(value)
         return value if isinstance(typed, str) and value and ":" not in value and "#" not in value else repr(value)
+    if isinstance(value, Sequence | array):  # list, tuple, and the array('d', ...) rclpy returns for arrays
+        return "[" + ", ".join(ros_literal(v) for v in value) + "]"
     return str(value)

@@ -6,12 +6,13 @@ leave out bench_simulator (simulator:=false) and start the hardware driver that 
 This machine has no `launch` package (PyPI ships none); `hydraulic-loading run` does the same job here.
 """
 
-from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, PythonExpression
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
+
+from launch import LaunchDescription
 
 PACKAGE = "hydraulic_loading"
 RIG_NODES = ("impedance_controller", "rbf_observer", "position_controller")

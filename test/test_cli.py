@@ -41,7 +41,7 @@ def test_simulate_table(capsys):
 @pytest.mark.parametrize("argv, needle", [
     (["simulate", "nope"], "unknown scenario 'nope'"),
     (["simulate", "constant_force", "--control-period=-1e-4"], "control_period"),
-    (["simulate", "constant_force", "--control-period", "4.9e-4"], "stability limit"),
+    (["simulate", "constant_force", "--control-period", "6e-4"], "stability limit"),
     (["simulate", "constant_force", "--set", "plant.specimen_stiffness=-1.0"], "plant.specimen_stiffness"),
     (["simulate", "constant_force", "--set", "outer.damping_mode=soft"], "outer.damping_mode"),
     (["simulate", "constant_force", "--pre-test-zero", "1", "--set", "spectrum.start_time=0.5"], "not both"),

@@ -55,7 +55,7 @@ def test_unknown_and_malformed(tmp_path):
 
 def test_control_period_above_the_stability_limit_is_rejected():
     limit = control_period_limit(ObserverParams(), InnerParams())
-    assert 0.3e-3 < limit < 0.4e-3
+    assert 0.5e-3 < limit < 0.6e-3
     with pytest.raises(ParameterError, match="stability limit"):
         RigConfig().with_values({"control_period": 0.95 * limit})
     RigConfig().with_values({"control_period": 0.85 * limit})

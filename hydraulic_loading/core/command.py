@@ -16,9 +16,9 @@ is stable and accurate at any period.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from .discrete import expm
 
 
 def _zoh(omega: float, dt: float) -> tuple[list[list[float]], list[list[float]]]:
@@ -29,17 +29,7 @@ def _zoh(omega: float, dt: float) -> tuple[list[list[float]], list[list[float]]]
     m[0, 1] = m[1, 2] = m[2, 3] = dt
     m[3, :4] = [-g * dt for g in gains]
     m[3, 4:] = [g * dt for g in gains]
-    # matrix exponential by scaling and squaring with a Taylor series (numpy only)
-    norm = np.abs(m).sum(axis=1).max()
-    s = max(0, math.ceil(math.log2(norm)) + 1) if norm > 0.5 else 0
-    ms = m / 2**s
-    e = np.eye(8)
-    term = np.eye(8)
-    for k in range(1, 20):
-        term = term @ ms / k
-        e = e + term
-    for _ in range(s):
-        e = e @ e
+    e = expm(m)
     return e[:4, :4].tolist(), e[:4, 4:].tolist()
 
 

@@ -18,8 +18,17 @@ with the error polynomial s^4 + 3 l0 s^3 + 3 l0^2 s^2 + l0^3 s + eta |h|^2 Routh
 eta |h|^2 < (8/9) l0^4, so eta_1 = learning_rate_scale * l0^4 (default 0.05) keeps |h|^2 <= ~3 far
 inside that limit while the micrometre-sized e still moves the weights at useful speed.
 
-Integration: forward Euler at the control period, using the newest position sample and the
-load-flow input U applied over the period that just ended.
+Discretisation (a sampled-data design, exact at any period): the linear part, the nominal model
+x' = A x + B (W^T h + p_1 U) with A = [[0, 1, 0], [0, 0, 1], [0, -beta_1, -beta_2]], is held over the period
+(zero-order hold: Phi = exp(A T), Gamma), and the output injection L_d places the error poles of
+Phi - L_d C at z_i = exp(s_i T), where s_i are the continuous error poles of eq. (13) with the gains above:
+
+    x_hat(k+1) = Phi x_hat(k) + Gamma (W^T h + p_1 U) + L_d e(k)
+
+As T -> 0 this is the forward-Euler step of (13) (Phi ~ I + A T, Gamma ~ B T, L_d ~ L T); unlike Euler it keeps
+the error poles inside the unit circle at any period (Euler leaves it above l_0 T ~ 0.2 with the hydraulic
+resonance in the model: l_0 250 at 1 ms is |z| 1.07). The weights (17) integrate by Euler at the period; they
+use the newest position sample and the load-flow input U applied over the period that just ended.
 """
 
 from __future__ import annotations
@@ -28,7 +37,21 @@ import math
 from dataclasses import dataclass
 from operator import mul
 
+from .discrete import observer_gain, zoh
 from .params import ObserverParams
+
+
+def discrete_observer(params: ObserverParams, period: float) -> tuple[list[list[float]], list[float], list[float]]:
+    """(Phi, Gamma, L_d) of the sampled-data observer for ``period`` (module docstring)."""
+    import numpy as np
+
+    l0 = params.bandwidth
+    gains = np.array([params.omega_1 * l0, params.omega_2 * l0 * l0, params.omega_3 * l0**3])
+    a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, -params.nominal_beta_1, -params.nominal_beta_2]])
+    c = np.array([[1.0, 0.0, 0.0]])
+    poles = np.exp(np.linalg.eigvals(a - np.outer(gains, c)) * period)
+    phi, gamma = zoh(a, np.array([[0.0], [0.0], [1.0]]), period)
+    return phi.tolist(), gamma.ravel().tolist(), observer_gain(phi, c, poles).tolist()
 
 
 class ObserverInputError(ValueError):
@@ -77,10 +100,8 @@ class RBFObserver:
         self._inv_v = 1.0 / (2.0 * wv * wv)
         self._inv_a = 1.0 / (2.0 * wa * wa)
         l0 = p.bandwidth
-        self._g1 = p.omega_1 * l0
-        self._g2 = p.omega_2 * l0 * l0
-        self._g3 = p.omega_3 * l0 * l0 * l0
         self._eta = p.learning_rate_scale * l0**4
+        self._period = -1.0  # the discrete observer is designed at the first step's period
 
     def set_params(self, params: ObserverParams) -> None:
         """New parameters, applied at the next step; the state and weights are kept."""
@@ -104,10 +125,17 @@ class RBFObserver:
         h = self.basis(self.x2, self.x3)
         w = self.weights
         nn = sum(map(mul, w, h))  # len(w) == len(h) == nodes_per_axis^2 by construction
-        f = nn - p.nominal_beta_1 * self.x2 - p.nominal_beta_2 * self.x3
-        x1 = self.x1 + dt * (self.x2 + self._g1 * e)
-        x2 = self.x2 + dt * (self.x3 + self._g2 * e)
-        x3 = self.x3 + dt * (f + p.input_gain * flow_input + self._g3 * e)
+        if dt != self._period:
+            self._phi, self._gamma, self._gain = discrete_observer(p, dt)
+            self._period = dt
+        (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = self._phi
+        b1, b2, b3 = self._gamma
+        l1, l2, l3 = self._gain
+        x1_, x2_, x3_ = self.x1, self.x2, self.x3
+        drive = nn + p.input_gain * flow_input
+        x1 = a11 * x1_ + a12 * x2_ + a13 * x3_ + b1 * drive + l1 * e
+        x2 = a21 * x1_ + a22 * x2_ + a23 * x3_ + b2 * drive + l2 * e
+        x3 = a31 * x1_ + a32 * x2_ + a33 * x3_ + b3 * drive + l3 * e
         ge = dt * self._eta * e
         leak = dt * p.leakage_rate * abs(e)
         self.weights = [wi + ge * hi - leak * wi for wi, hi in zip(w, h, strict=True)]

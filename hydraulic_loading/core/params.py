@@ -152,8 +152,8 @@ class InnerParams:
     position_gain: float = param(
         0.0, "classical: K_x, position-loop gain (velocity demand per position error; 0: the largest with 12 dB / "
         "65 deg modelled margins, core.loop_model)", "1/s", 0.0, 1e4)
-    feedforward_lead: float = param(1e-4, "classical: lead time added to the feed-forward (the zero-order hold's T/2 "
-                                    "and the sensors' lag)", "s", 0.0, 0.01)
+    feedforward_extra_lead: float = param(0.0, "classical: feed-forward lead beyond the zero-order hold's T/2 (which the "
+                                          "law takes from control_period), e.g. the sensors' lag", "s", 0.0, 0.01)
     feedforward_adaptation: float = param(
         0.0, "classical: gamma_ff, adaptation rate of the feed-forward corrections theta (0: fixed feed-forward, "
         "for a plant on its model; the lagging-valve profiles set 1000: it learns a valve-gain or leakage error, "
@@ -491,6 +491,21 @@ def _check_value(name: str, f: Any, value: Any) -> Any:
     return value
 
 
+# parameters that were renamed: an old name is refused with the new one (params files, --set, -p)
+RENAMED: dict[str, tuple[str, str]] = {
+    "inner.feedforward_lead": ("inner.feedforward_extra_lead", "the zero-order hold's T/2 is now counted from "
+                               "control_period; give only the lead beyond it (the old default 1e-4 s is 0.0 at 0.2 ms)"),
+}
+
+
+def renamed(name: str) -> ParameterError | None:
+    """The error for a renamed parameter's old name, else None."""
+    if name not in RENAMED:
+        return None
+    new, why = RENAMED[name]
+    return ParameterError(name, f"renamed to {new}: {why}")
+
+
 def coerce(obj: Any, values: dict[str, Any], prefix: str = "", check: bool = True) -> Any:
     """A copy of dataclass ``obj`` with ``values`` applied after type and range checks
     (and, with ``check``, the checks across its fields)."""
@@ -498,7 +513,14 @@ def coerce(obj: Any, values: dict[str, Any], prefix: str = "", check: bool = Tru
     clean = {}
     for name, value in values.items():
         if name not in by_name:
-            raise ParameterError(prefix + name, f"unknown parameter of {type(obj).__name__}")
+            err = renamed(prefix + name)
+            if err is not None:
+                raise err
+            import difflib
+
+            near = difflib.get_close_matches(name, list(by_name), n=3)
+            hint = f" (did you mean {', '.join(prefix + n for n in near)}?)" if near else ""
+            raise ParameterError(prefix + name, f"unknown parameter{hint}")
         clean[name] = _check_value(prefix + name, by_name[name], value)
     new = replace(obj, **clean)
     if check:

@@ -68,7 +68,7 @@ class ClassicalPositionController:
         else:
             w = 2.0 * math.pi * p.valve_natural_frequency
             c1, c2 = 2.0 * p.valve_damping_ratio / w, 1.0 / (w * w)
-        c1 += p.feedforward_lead
+        c1 += 0.5 * self._period + p.feedforward_extra_lead  # the zero-order hold's lag, from the period
         b1, b2, p1 = p.nominal_beta_1, p.nominal_beta_2, p.input_gain
         self._ff = (b1 / p1, (b2 + b1 * c1) / p1, (1.0 + b2 * c1 + b1 * c2) / p1, (c1 + b2 * c2) / p1)
         self._fb = b1 / p1

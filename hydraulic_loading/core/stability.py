@@ -1,19 +1,23 @@
 """Control-period stability limit of the discrete loop (E19), measured and fitted.
 
-Above a period limit the sampled loop (Euler observer + backstepping + ZOH valve) limit-cycles:
-the valve command chatters rail to rail. Measured by bisection on the constant-force case
-(criterion: std of the step-to-step change of u over the last 0.3 s above 0.05 V):
+The RBF observer is a sampled-data design (core.observer: its error poles are the continuous ones mapped by
+exp(s T)), so it is stable at any period; the classical law designs its gain for the period (core.loop_model:
+the zero-order hold counted) and is refused where no gain keeps its margins. What is left is the paper's
+backstepping, a continuous design run at T_s: above a period limit the loop limit-cycles (the valve command
+chatters rail to rail). Measured by bisection on the ideal bench's constant-force case (criterion: std of the
+step-to-step change of u over the last 0.3 s above 0.05 V, or a stop; ``python bench/period_limit.py``):
 
     l0 [rad/s]   k1, k2, k3            limit [ms]
-    1000         1000, 1000, 1500      0.341
-    500          1000, 1000, 1500      0.564
-    2000         1000, 1000, 1500      0.229
-    1000         1000, 1000, 3000      0.341   (k3 does not matter)
-    1000          500,  500,  750      0.444
-    500           500,  500,  750      0.659
+    1000         1000, 1000, 1500      0.737
+    250 / 500    1000, 1000, 1500      0.562 / 0.573
+    2000 / 4000  1000, 1000, 1500      0.552 / 0.422
+    1000         1000, 1000, 750/3000  0.914 / 0.407
+    1000 / 500    500,  500,  750      1.24 / 1.22
+    250           250,  250,  375      1.98
+    1000         2000, 2000, 3000      0.289
 
-Fit: T_max = 0.341 ms (1000 / l0)^0.65 (1000 / sqrt(k1 k2))^0.38, within 10 % of every row;
-we accept periods up to 90 % of it.
+Fit: T_max = 0.55 ms (1000 / sqrt(k1 k2))^0.43 (1500 / k3)^0.5 min(1, (2000 / l0)^0.4), at or below every row
+within 1 %; we accept periods up to 90 % of it.
 """
 
 from __future__ import annotations
@@ -31,9 +35,13 @@ MARGIN = 0.9
 
 
 def control_period_limit(observer: ObserverParams, inner: InnerParams) -> float:
-    """Largest control period (s) at which the loop with these gains does not limit-cycle."""
+    """Largest control period (s) at which backstepping with these gains does not limit-cycle (inf for the
+    classical law, which designs its gain for the period and is checked on its margins)."""
+    if inner.resolved_law != "backstepping":
+        return math.inf
     k = math.sqrt(inner.k_1 * inner.k_2)
-    return 0.341e-3 * (1000.0 / observer.bandwidth) ** 0.65 * (1000.0 / k) ** 0.38
+    return (0.55e-3 * (1000.0 / k) ** 0.43 * (1500.0 / inner.k_3) ** 0.5
+            * min(1.0, (2000.0 / observer.bandwidth) ** 0.4))
 
 
 def check_control_period(period: float, observer: ObserverParams, inner: InnerParams) -> None:
@@ -42,9 +50,10 @@ def check_control_period(period: float, observer: ObserverParams, inner: InnerPa
     if period > limit:
         raise ParameterError(
             "control_period",
-            f"{period * 1e3:.3g} ms is above the stability limit {limit * 1e3:.3g} ms for observer.bandwidth "
-            f"{observer.bandwidth:g} rad/s and inner.k_1/k_2 {inner.k_1:g}/{inner.k_2:g} 1/s; "
-            "shorten the period or lower the bandwidth and gains",
+            f"{period * 1e3:.3g} ms is above the stability limit {limit * 1e3:.3g} ms of backstepping with "
+            f"observer.bandwidth {observer.bandwidth:g} rad/s and inner.k_1/k_2/k_3 {inner.k_1:g}/{inner.k_2:g}/"
+            f"{inner.k_3:g} 1/s; shorten the period or lower the gains (or use inner.law classical, designed for "
+            "the period)",
         )
 
 

@@ -12,7 +12,7 @@ from rclpy.parameter import parameter_value_to_python
 from rclpy.task import Future
 
 from ..contract import PACING, sample_stamp_ns
-from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param
+from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param, renamed
 from ..core.ramp import ParameterRamp
 from . import inprocess
 from .inprocess import RigPublisher
@@ -48,6 +48,10 @@ class RigNode(Node):
         # the rest of the rig's configuration: what this node was started with (the same params file and -p
         # overrides as every node of the rig), then kept up to date from the peers' /parameter_events
         self._own = own
+        for name in self._parameter_overrides:
+            err = renamed(name)
+            if err is not None:
+                raise err
         self._peers: dict[str, Any] = {n: p.value for n, p in self._parameter_overrides.items()
                                        if n in RIG_NAMES and n not in own}
         self.params = NodeParameters(self, all_parts, self._cross_check)

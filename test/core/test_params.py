@@ -56,3 +56,14 @@ def test_param_helper_carries_metadata_and_copies_list_defaults():
     meta = {f.name: f.metadata for f in fields(Part)}
     assert meta["level"]["unit"] == "N" and meta["level"]["high"] == 10.0
     assert Part().items == (1.0, 2.0) and Part().items is not Part.__dataclass_fields__["items"]
+
+
+def test_a_renamed_parameter_is_refused_with_its_new_name():
+    with pytest.raises(ParameterError, match=r"inner\.feedforward_lead: renamed to inner\.feedforward_extra_lead"):
+        RigConfig().with_values({"inner.feedforward_lead": 1e-4})
+
+
+def test_an_unknown_name_suggests_the_near_ones_not_a_class_name():
+    with pytest.raises(ParameterError, match=r"unknown parameter \(did you mean outer\.approach_speed") as exc:
+        RigConfig().with_values({"outer.aproach_speed": 0.5})
+    assert "OuterParams" not in str(exc.value)

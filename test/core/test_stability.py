@@ -14,18 +14,29 @@ from hydraulic_loading.core.stability import (
     valve_frequency_limit,
 )
 
-# (l0, k1 = k2, k3) -> measured period limit, ms (bisection, the docstring's table)
-PERIOD_ROWS = [(1000, 1000, 1500, 0.341), (500, 1000, 1500, 0.564), (2000, 1000, 1500, 0.229),
-               (1000, 500, 750, 0.444), (500, 500, 750, 0.659)]
+# (l0, k1 = k2, k3) -> measured period limit of backstepping with the sampled-data observer, ms (bisection,
+# bench/period_limit.py, the docstring's table)
+PERIOD_ROWS = [(1000, 1000, 1500, 0.737), (500, 1000, 1500, 0.573), (2000, 1000, 1500, 0.552),
+               (4000, 1000, 1500, 0.422), (250, 1000, 1500, 0.562), (1000, 1000, 3000, 0.407),
+               (1000, 1000, 750, 0.914), (1000, 500, 750, 1.24), (500, 500, 750, 1.22), (250, 250, 375, 1.98),
+               (1000, 2000, 3000, 0.289)]
 # (l0, k1 = k2, k3) -> measured valve frequency band below which backstepping limit-cycles, Hz
 VALVE_ROWS = [(1000, 1000, 1500, 219, 225), (500, 1000, 1500, 148, 152), (1500, 1000, 1500, 252, 259),
               (1000, 1000, 3000, 245, 252)]
 
 
 @pytest.mark.parametrize("l0, k, k3, limit_ms", PERIOD_ROWS)
-def test_period_fit_is_within_ten_percent_of_every_measured_row(l0, k, k3, limit_ms):
-    fit = control_period_limit(ObserverParams(bandwidth=float(l0)), InnerParams(k_1=float(k), k_2=float(k), k_3=float(k3)))
-    assert fit * 1e3 == pytest.approx(limit_ms, rel=0.10)
+def test_period_fit_is_conservative_on_every_measured_row(l0, k, k3, limit_ms):
+    """The guard (90 % of the fit) never accepts a period the bisection saw limit-cycling, nor refuses one under
+    60 % of the measured limit."""
+    inner = InnerParams(k_1=float(k), k_2=float(k), k_3=float(k3), law="backstepping")
+    fit = control_period_limit(ObserverParams(bandwidth=float(l0)), inner)
+    assert 0.6 * limit_ms <= 0.9 * fit * 1e3 <= limit_ms
+
+
+def test_the_classical_law_has_no_fitted_period_limit():
+    """It designs its gain for the period (core.loop_model) and is checked on its margins there."""
+    assert control_period_limit(ObserverParams(), InnerParams(law="classical")) == math.inf
 
 
 @pytest.mark.parametrize("l0, k, k3, low, high", VALVE_ROWS)
@@ -38,7 +49,7 @@ def test_valve_fit_is_at_or_above_every_measured_limit(l0, k, k3, low, high):
 def test_checks_refuse_with_what_to_change():
     obs, inner = ObserverParams(), InnerParams()
     with pytest.raises(ParameterError, match="shorten the period"):
-        check_control_period(4e-4, obs, inner)
+        check_control_period(6e-4, obs, inner)
     with pytest.raises(ParameterError, match="classical"):
         check_valve(2e-4, obs, inner, 150.0)
     check_valve(2e-4, obs, inner, math.inf)  # the static valve: nothing to check

@@ -14,7 +14,7 @@ from hydraulic_loading.scenarios import load_scenario
 def test_a_node_started_alone_checks_its_full_configuration(domain):
     """position_controller holds inner.k_* but not the observer: it still refuses a period beyond the limit."""
     with node_process("position_controller", domain, ["--params-file", str(SCENARIOS / "constant_force.yaml"),
-                                                      "-p", "control_period:=0.0004"]) as proc:
+                                                      "-p", "control_period:=0.0006"]) as proc:
         out, _ = proc.communicate(timeout=30)
     assert proc.returncode == 2 and "stability limit" in out
 
@@ -51,19 +51,21 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
         )}
     finally:
         graph.stop()
-    for key in ("bandwidth", "k1"):  # refused with the reason, and the run goes on
-        assert got[key].returncode == 2 and "stability limit" in got[key].stderr, got[key].stderr
+    # refused with the reason on stderr and exit code 0, as `ros2 param set` does; the run goes on
+    for key in ("bandwidth", "k1"):
+        err = got[key].stderr
+        assert got[key].returncode == 0 and "Setting parameter failed" in err and "stability limit" in err, err
     # the bench's valve slower than the running backstepping law tolerates: refused by the bench with the reason
-    assert got["valve"].returncode == 2 and "limit-cycles" in got["valve"].stderr, got["valve"].stderr
+    assert got["valve"].returncode == 0 and "limit-cycles" in got["valve"].stderr, got["valve"].stderr
     # the force integral against the position command's bandwidth (core.stability), from either side: the
     # impedance controller checks against the position controller's filter and the other way round; the integral
     # runs at most at the impedance bandwidth (150 rad/s), so 400 alone is accepted and the impedance's 400 not
     assert got["integral"].returncode == 0, got["integral"].stderr
     for key in ("impedance", "filter"):
-        assert got[key].returncode == 2 and "limit-cycles" in got[key].stderr, got[key].stderr
+        assert got[key].returncode == 0 and "limit-cycles" in got[key].stderr, got[key].stderr
     assert "326 rad/s" in got["impedance"].stderr and "87 rad/s" in got["filter"].stderr
     for key in ("law", "switch"):  # the position law is chosen once, at start
-        assert got[key].returncode == 2 and "at start" in got[key].stderr, got[key].stderr
+        assert got[key].returncode == 0 and "at start" in got[key].stderr, got[key].stderr
     assert got["get"].stdout.strip() == "Double value is: 1000.0"  # unchanged
     assert got["foreign"].returncode == 2 and got["foreign"].stderr.count("\n") == 1
     assert "Traceback" not in got["foreign"].stderr
