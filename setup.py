@@ -36,6 +36,7 @@ setup(
             "impedance_controller = hydraulic_loading.nodes.impedance_controller:main",
             "bag_recorder = hydraulic_loading.nodes.bag_recorder:main",
             "composed = hydraulic_loading.nodes.composed:main",
+            "realtime_controller = hydraulic_loading.nodes.realtime_controller:main",
         ],
     },
 )

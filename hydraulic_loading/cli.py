@@ -252,18 +252,36 @@ def realtime_lines(summary: dict[str, Any]) -> list[str]:
 def cmd_realtime(args: argparse.Namespace, config: Any = None) -> int:
     """The realtime controller: the control stages in one fixed-rate loop on a hardware interface."""
     from .hardware import HardwareError
+    from .runs.launch import GraphError
     from .runs.realtime import run_realtime
     from .tables import run_table
 
+    on_graph = config is not None  # from `run`: the realtime_controller executable on its own ROS domain
     if config is None:
         config, _, _ = _load(args.scenario, args)
     out = _prepare_out(args.out)
     try:
-        result = run_realtime(config, args.hardware)
-    except HardwareError as exc:
+        if on_graph:
+            from .hardware import available
+            from .runs.realtime import run_realtime_node
+
+            if args.hardware not in available():
+                raise HardwareError(f"unknown hardware interface {args.hardware!r} (known: "
+                                    f"{', '.join(sorted(available()))})")
+            _, path, overrides = _load(args.scenario, args)
+
+            def announce(domain: int) -> None:
+                if not args.json:
+                    print(f"running in ROS_DOMAIN_ID={domain} (tune live: ROS_DOMAIN_ID={domain} hydraulic-loading "
+                          "param ... realtime_controller ...)", file=sys.stderr)
+
+            result = run_realtime_node(config, path, overrides, out, args.hardware, args.domain_id, announce)
+        else:
+            result = run_realtime(config, args.hardware)
+    except (HardwareError, GraphError) as exc:
         raise CliError(str(exc)) from None
     summary = result.summary()
-    if out is not None:
+    if out is not None and not on_graph:
         from .bags.offline_bag import write_run
 
         summary["bag"] = str(write_run(result, out))

@@ -127,8 +127,8 @@ def manifest_of(schemas: dict[int, Any], channels: dict[int, Any], messages: lis
     for m in messages:
         ch = channels.get(m.channel_id)
         if ch is not None and ch.topic == "/rig/run_manifest":
-            msg = TYPESTORE.deserialize_cdr(m.data, "std_msgs/msg/String")
-            return {"manifest": msg.data}
+            msg: Any = TYPESTORE.deserialize_cdr(m.data, "std_msgs/msg/String")
+            return {"manifest": str(msg.data)}
     return {}
 
 

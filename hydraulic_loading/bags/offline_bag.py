@@ -91,7 +91,7 @@ def write_bag(result: Any, bag: Path) -> Path:
             write(clock, t, clock_raw[i])
             for conn, raws in per_topic:
                 write(conn, t, raws[i])
-            if i in trips:
+            if diag is not None and i in trips:
                 write(diag, t, _trip_message(trips[i], t))
     finally:
         w.close()
@@ -117,4 +117,4 @@ def _trip_message(trip: dict[str, Any], t_ns: int) -> bytes:
     )
     stamp = t["builtin_interfaces/msg/Time"](sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
     msg = t["diagnostic_msgs/msg/DiagnosticArray"](header=t["std_msgs/msg/Header"](stamp=stamp, frame_id=""), status=[status])
-    return TYPESTORE.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticArray")
+    return bytes(TYPESTORE.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticArray"))

@@ -155,9 +155,8 @@ class InnerParams:
     feedforward_extra_lead: float = param(0.0, "classical: feed-forward lead beyond the zero-order hold's T/2 (which the "
                                           "law takes from control_period), e.g. the sensors' lag", "s", 0.0, 0.01)
     feedforward_adaptation: float = param(
-        0.0, "classical: gamma_ff, adaptation rate of the feed-forward corrections theta (0: fixed feed-forward, "
-        "for a plant on its model; the lagging-valve profiles set 1000: it learns a valve-gain or leakage error, "
-        "and also the flow disturbance, whose 1 Hz sidebands it adds to a sine)", "1/(m s)", 0.0, 5e4)
+        0.0, "classical: gamma_ff, feed-forward adaptation rate at T_s 0.2 ms, scaled by 0.2 ms / T_s above it (0: fixed)",
+        "1/(m s)", 0.0, 5e4)
     position_integral: float = param(10.0, "classical: w_i, integral corner of the position loop: rejects the slow "
                                      "flow disturbance on the LVDT, which is far less noisy in force units than the "
                                      "load cell (0: none; the outer loop's force integral then does it)",

@@ -35,3 +35,28 @@ class ParameterRamp:
             return self.target
         mixed = {n: (1 - a) * getattr(self.start, n) + a * getattr(self.target, n) for n in self._floats}
         return replace(self.target, **mixed)
+
+
+class StagedChanges:
+    """Accepted parameter sets applied at step boundaries: ``stage(part, target, ramp_time)`` queues one, ``step(dt)``
+    returns the (part, parameter set) pairs to apply before the next period (numeric fields ramp from what is in
+    force, a change during a ramp starts from where the ramp is)."""
+
+    def __init__(self, applied: dict[str, Any]) -> None:
+        self.applied = dict(applied)
+        self.ramps: dict[str, ParameterRamp] = {}
+
+    def stage(self, part: str, target: Any, ramp_time: float) -> None:
+        current = self.ramps[part].step(0.0) if part in self.ramps else self.applied.get(part, target)
+        self.ramps[part] = ParameterRamp(current, target, ramp_time)
+
+    def step(self, dt: float) -> list[tuple[str, Any]]:
+        out = []
+        for part in list(self.ramps):
+            ramp = self.ramps[part]
+            obj = ramp.step(dt)
+            self.applied[part] = obj
+            out.append((part, obj))
+            if ramp.done:
+                del self.ramps[part]
+        return out

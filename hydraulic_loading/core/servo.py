@@ -9,7 +9,8 @@ What industrial test controllers do, written on the controller's nominal model (
     U_fb   = (beta_1 / p_1) K_x (e + w_i int e)         velocity demand as flow (beta_1/p_1 ~ A_p/k_t)
     U_ad   = (beta_1 / p_1) (theta_v x_c' + theta_p P_L / P_s)     adapted feed-forward corrections
     theta' = gamma_ff [x_c', P_L / P_s] e,  |theta_i| <= 0.5          (gradient, projection; gamma_ff 0 by default,
-                                                                      1000 on the lagging-valve profiles)
+                                                                      1000 on the lagging-valve profiles; given at
+                                                                      T_s = 0.2 ms, scaled by 0.2 ms / T_s above it)
     u      = (U_ff + U_fb + U_ad - k_p sqrt(P_s) HP(P_L - (m_p x_c'' + B_p x_c') / A_p)) / sqrt(P_s - sign P_L)
              HP = s / (s + w_hp): the pressure feedback acts on what the commanded motion does not explain;
              it is a flow demand like the rest (k_p in V/Pa at P_L = 0), so the root's branch is the one the
@@ -44,6 +45,8 @@ from .loop_model import automatic_design
 from .observer import StateEstimate, load_flow_input
 from .params import InnerParams
 
+ADAPTATION_DESIGN_PERIOD = 2e-4  # s: the period gamma_ff is given at (the paper's T_s)
+
 
 class ClassicalPositionController:
     """``step(dt, position, estimate, raw_command, load_pressure, feedforward)`` -> ValveCommand
@@ -77,6 +80,9 @@ class ClassicalPositionController:
         w = p.command_filter_bandwidth  # the 4th derivative of x_c from the filter's own equation
         self._filter_gains = (w**4, 4 * w**3, 6 * w * w, 4 * w)
         self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)  # the pressure low-pass, per period
+        # gamma_ff is given at the design period; the error it learns from lags the command by the loop's delay,
+        # which grows with T_s, so a longer period adapts slower: bandwidth x delay stays as designed
+        self._adaptation = p.feedforward_adaptation * min(1.0, ADAPTATION_DESIGN_PERIOD / self._period)
         self._root_supply = math.sqrt(p.supply_pressure)  # k_p (V/Pa at P_L = 0) as a flow demand
 
     def set_params(self, params: InnerParams) -> None:
@@ -125,7 +131,7 @@ class ClassicalPositionController:
             # not in travel (the approach) nor braking or speeding up at its ends: no wind-up on the lag
             if abs(xc1) <= p.integral_speed_limit and abs(xc2) <= p.integral_acceleration_limit:
                 self.integral += dt * self.gain * p.position_integral * e
-            g = dt * p.feedforward_adaptation * e
+            g = dt * self._adaptation * e
             self.theta_velocity = min(0.5, max(-0.5, self.theta_velocity + g * xc1))
             self.theta_pressure = min(0.5, max(-0.5, self.theta_pressure + g * load_pressure / ps))
         return ValveCommand(u, load_flow_input(u, load_pressure, p.supply_pressure), saturated, xc, xc1)

@@ -13,7 +13,7 @@ from rclpy.task import Future
 
 from ..contract import PACING, sample_stamp_ns
 from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param, renamed
-from ..core.ramp import ParameterRamp
+from ..core.ramp import StagedChanges
 from . import inprocess
 from .inprocess import RigPublisher
 from .params import NodeParameters
@@ -56,8 +56,7 @@ class RigNode(Node):
                                        if n in RIG_NAMES and n not in own}
         self.params = NodeParameters(self, all_parts, self._cross_check)
         self.create_subscription(ParameterEvent, "/parameter_events", self._on_peer_event, 1000)
-        self._applied: dict[str, Any] = dict(self.params.values)
-        self._ramps: dict[str, ParameterRamp] = {}
+        self._staged = StagedChanges(self.params.values)
         self.exit_code = 0
         self.finished: Future | None = None  # set by the process's main: completing it ends the spin
         self._started = True
@@ -104,16 +103,12 @@ class RigNode(Node):
     def step_boundary(self, dt: float) -> None:
         """Apply accepted parameter changes: numeric ones ramp, the rest switch now."""
         ramp_time = self.params.values["node"].parameter_ramp_time
+        staged = self._staged
         for part, target in self.params.take_pending().items():
-            current = self._ramps[part].step(0.0) if part in self._ramps else self._applied.get(part, target)
-            self._ramps[part] = ParameterRamp(current, target, ramp_time)
-        for part in list(self._ramps):
-            ramp = self._ramps[part]
-            obj = ramp.step(dt)
-            self._applied[part] = obj
-            self.apply_params(part, obj)
-            if ramp.done:
-                del self._ramps[part]
+            staged.stage(part, target, ramp_time)
+        if staged.ramps:
+            for part, obj in staged.step(dt):
+                self.apply_params(part, obj)
 
     # -- watchdog ---------------------------------------------------------------------------
     def start_watchdog(self, inputs: list[str]) -> None:

@@ -43,13 +43,12 @@ def spin(nodes: list[Any], finished: Future | None = None) -> int:
         code = 1
     finally:
         for n in nodes:
-            exit_code = getattr(n, "exit_code", 0)
-            code = code or exit_code
             try:
                 ex.remove_node(n)
-                n.destroy_node()
+                n.destroy_node()  # a node may still settle how it ended here (the realtime controller's loop)
             except Exception:
                 pass
+            code = code or getattr(n, "exit_code", 0)
         rclpy.try_shutdown()
     return code
 

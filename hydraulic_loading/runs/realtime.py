@@ -72,3 +72,52 @@ def run_realtime(config: RigConfig, hardware: str | SystemInterface = "simulated
     result.metrics["detections"]["force_offset_n"] = core.outer_stage.law.tare.offset
     result.metrics["detections"]["force_noise_n"] = core.outer_stage.law.tare.sigma
     return result
+
+
+def run_realtime_node(config: RigConfig, scenario_path: Any, overrides: dict[str, Any], out: Any = None,
+                      hardware: str = "simulated", domain_id: int | None = None,
+                      on_start: Callable[[int], None] | None = None) -> RunResult:
+    """The ``realtime_controller`` executable in a ROS_DOMAIN_ID of its own (what ``run --pacing realtime`` does):
+    live parameters and monitoring on the domain while it runs; its bag and summary read back at the end."""
+    import json
+    import subprocess
+    import tempfile
+    from pathlib import Path
+
+    from ..bags.reader import bag_series, open_bag
+    from .launch import GraphError, node_command, reserved_domain, ros_env, tail, write_overrides
+
+    with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-rt-") as tmp:
+        base = Path(out) if out is not None else Path(tmp)
+        logs = base / "logs"
+        logs.mkdir(parents=True, exist_ok=True)
+        params = {**overrides, "hardware": hardware, "bag_path": str(base / "run")}
+        cmd = node_command("realtime_controller", Path(scenario_path), write_overrides(params, logs))
+        log = logs / "realtime_controller.log"
+        with log.open("w") as fh:
+            proc = subprocess.Popen(cmd, env=ros_env(domain), stdout=fh, stderr=subprocess.STDOUT,
+                                    stdin=subprocess.DEVNULL, start_new_session=True)
+        if on_start is not None:
+            on_start(domain)
+        try:
+            code = proc.wait(timeout=60.0 + 3.0 * config.run.duration)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+            raise GraphError(f"realtime_controller did not finish; its log ends:\n{tail(log)}") from None
+        except BaseException:
+            proc.send_signal(2)
+            proc.wait(timeout=10.0)
+            raise
+        metrics = base / "run" / "metrics.json"
+        if code not in (0, 3, 5) or not metrics.is_file():
+            raise GraphError(f"realtime_controller exited with {code}; its log ends:\n{tail(log)}")
+        summary = json.loads(metrics.read_text())
+        series, _ = bag_series(open_bag(base / "run" / "bag"), config.run.control_period)
+    # the metrics are the loop's own, over every tick it controlled (a skipped sample is a gap the bag reader would
+    # cut the series at; the series here is its longest gap-free stretch, for plots)
+    keys = ("headline", "events", "estimator", "observer", "sine", "contact", "valve", "detections", "headline_measured")
+    result = RunResult(config, series or {}, {k: summary[k] for k in keys}, float(summary.get("wall_time_s") or 0.0))
+    result.extra.update({k: summary[k] for k in ("realtime", "trips", "safety_action") if k in summary})
+    result.extra["bag"] = str(base / "run" / "bag") if out is not None else None
+    return result

@@ -1,0 +1,154 @@
+"""The realtime loop in a process of its own (no ROS in it): the ROS shell (nodes.realtime_controller) stays in
+the parent, so its executor never holds the interpreter the loop needs (one interpreter lock per process).
+
+Parent -> loop, over a pipe, read at step boundaries: ``("params", part, obj)`` an accepted parameter set (ramped
+in here over ``ramp_time``), ``("reset",)`` clear the latched safety action, ``("stop",)`` end the run (valve null).
+Loop -> parent, every ``monitor_every`` ticks after the command is out: ``("tick", Snapshot)``; at the end
+``("done", summary)``. The loop also ends when the parent dies (PR_SET_PDEATHSIG, then the pipe's end).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from ..core.loop import ControlCore, StepRecord
+from ..core.params import RigConfig
+from ..core.plant import GroundTruth
+from ..core.ramp import StagedChanges
+from ..hardware import HardwareError, load
+from ..series import row
+from .loop import FixedRateLoop, LoopParams, set_realtime_priority
+
+
+@dataclass
+class Snapshot:
+    """What the monitor publishes: the newest tick's values, and the loop's counters and timings since the last."""
+
+    k: int
+    sample: tuple[float, float, float, float, float] | None  # t, x_p, F_1, P_A, P_B
+    command: tuple[float, float, float, float, float]  # x_c raw, feed-forward r1..r3, valve enable
+    force_reference: float
+    estimate: tuple[float, float, float]
+    valve: tuple[float, float, float, float, float]  # u, U, saturated, x_c, x_c'
+    counters: dict[str, int]
+    latency: list[float] = field(default_factory=list)
+    lateness: list[float] = field(default_factory=list)
+    action: str = "none"
+    trips: list[dict[str, Any]] = field(default_factory=list)  # the new ones
+
+
+def _die_with_parent() -> None:
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6").prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn: Any, monitor_every: int,
+                 ramp_time: float, bag_path: str = "") -> None:
+    """The child's main: run the loop, talk over ``conn``, write the bag, send the summary."""
+    _die_with_parent()
+    stop = {"flag": False}
+    signal.signal(signal.SIGTERM, lambda *_: stop.update(flag=True))
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides (it sends stop)
+    try:
+        hw = load(hardware)
+        hw.configure(config)
+    except HardwareError as exc:
+        conn.send(("done", {"realtime": {"stop_reason": f"hardware failed: {exc}"}, "trips": [],
+                            "safety_action": "none"}))
+        return
+    core = ControlCore(config)
+    staged = StagedChanges({})
+    rows: list[tuple[float, ...]] = []
+    sent = {"latency": 0, "trips": 0}
+    nan_truth = GroundTruth(*([float("nan")] * 8))
+    loop: FixedRateLoop
+
+    def apply(part: str, obj: Any) -> None:
+        if part in ("outer", "estimator", "spectrum", "safety"):
+            core.outer_stage.set_params(part, obj)
+        elif part == "observer":
+            core.observer.observer.set_params(obj)
+        elif part == "inner":
+            core.inner_stage.set_params(obj)
+        elif part in ("plant", "sensors", "valve") and getattr(hw, "bench", None) is not None:
+            hw.bench.set_params(part, obj)  # type: ignore[attr-defined]
+        elif part == "realtime":
+            loop.params = obj
+
+    def on_tick(k: int, hs: Any, out: Any, est: Any, valve: Any) -> None:
+        sample = hs.raw or hs.sample
+        if sample is not None:
+            rows.append(row(StepRecord(sample, hs.truth or nan_truth, out, est, valve)))
+        if k % monitor_every == 0:
+            st, sup = loop.stats, core.outer_stage.supervisor
+            snap = Snapshot(
+                k, None if sample is None else (sample.time, sample.position, sample.force, sample.pressure_a,
+                                                sample.pressure_b),
+                (out.position_command, out.feedforward[0], out.feedforward[1], out.feedforward[2],
+                 0.0 if core.stopped else 1.0), out.force_reference,
+                (est.position, est.velocity, est.acceleration),
+                (valve.voltage, valve.flow_input, float(valve.saturated), valve.position_command, valve.velocity_command),
+                {"ticks": st.ticks, "deadline_misses": st.misses, "skipped_samples": st.skipped_samples,
+                 "max_consecutive_misses": st.max_consecutive_misses, "overrun_trips": st.overrun_trips},
+                st.latency[sent["latency"]:], st.lateness[sent["latency"]:], str(sup.action),
+                [asdict(t) for t in sup.trips[sent["trips"]:]])
+            sent["latency"], sent["trips"] = len(st.latency), len(sup.trips)
+            conn.send(("tick", snap))
+            while conn.poll():
+                msg = conn.recv()
+                if msg[0] == "params":
+                    staged.stage(msg[1], msg[2], ramp_time)
+                elif msg[0] == "reset":
+                    core.outer_stage.supervisor.reset()
+                    core.outer_stage.law.set_action("none", k * config.run.control_period,
+                                                    core.outer_stage.safety.unload_rate)
+                elif msg[0] == "stop":
+                    stop["flag"] = True
+        if staged.ramps:
+            for part, obj in staged.step(config.run.control_period):
+                apply(part, obj)
+
+    loop = FixedRateLoop(hw, core, loop_params, on_tick)
+    loop.should_stop = lambda: stop["flag"]
+    fifo = set_realtime_priority(loop_params.priority)
+    try:
+        loop.run(config.run.duration)
+    except HardwareError as exc:
+        loop.stop_reason = f"hardware failed: {exc}"
+    sup = core.outer_stage.supervisor
+    summary: dict[str, Any] = {"realtime": {**loop.stats.summary(), "hardware": hardware, "sched_fifo": fifo,
+                                            "stop_reason": loop.stop_reason},
+                               "trips": [asdict(t) for t in sup.trips], "safety_action": str(sup.action)}
+    if fifo:
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    if bag_path:
+        try:
+            summary["bag"] = str(_write_bag(config, rows, summary, bag_path, loop.stats.wall_time))
+        except OSError as exc:
+            summary["bag_error"] = f"the bag could not be written to {bag_path}: {exc}"
+    try:
+        conn.send(("done", summary))
+    except (BrokenPipeError, OSError):
+        pass
+
+
+def _write_bag(config: RigConfig, rows: list[tuple[float, ...]], summary: dict[str, Any], path: str,
+               wall: float) -> Any:
+    from pathlib import Path
+
+    from ..bags.offline_bag import write_run
+    from ..core.run_metrics import run_metrics
+    from ..runs.offline import RunResult
+    from ..series import to_series
+
+    series = to_series(rows)
+    result = RunResult(config, series, run_metrics(config, series), wall)
+    result.extra.update(summary)
+    return write_run(result, Path(path))

@@ -1,0 +1,61 @@
+"""The realtime_controller executable: live parameters checked against the whole rig, a reset, a signal that ends
+the run early with its bag and an exit code that says so; `run --pacing realtime` through it."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+
+from ros.helpers import ROOT, SCENARIOS, env_for, stop, wait_until
+
+
+def _cli(domain: int, *argv: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "hydraulic_loading", *argv], env=env_for(domain),
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
+    bag = tmp_path / "rt"
+    cmd = [sys.executable, "-m", "hydraulic_loading.nodes.realtime_controller", "--ros-args", "--params-file",
+           str(SCENARIOS / "constant_force.yaml"), "-p", "duration:=100.0", "-p", f"bag_path:={bag}",
+           "-p", "monitor_rate:=50.0"]
+    proc = subprocess.Popen(cmd, env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert wait_until(lambda: _cli(domain, "param", "get", "realtime_controller", "duration").returncode == 0, 30)
+        wait = ("--timeout", "30")  # the loop takes a core at realtime priority: the shell may answer late under load
+        refused = _cli(domain, "param", "set", "realtime_controller", "inner.k_1", "100000.0", *wait)
+        accepted = _cli(domain, "param", "set", "realtime_controller", "outer.scheduled_bandwidth", "100.0", *wait)
+        startup = _cli(domain, "param", "set", "realtime_controller", "hardware", "topics", *wait)
+        got = _cli(domain, "param", "get", "realtime_controller", "outer.scheduled_bandwidth", *wait)
+        reset = _cli(domain, "reset", "--node", "realtime_controller", *wait)
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=60)
+    finally:
+        stop(proc)
+    # one authority holds the whole configuration: the gain is refused against the period it runs at
+    assert "Setting parameter failed" in refused.stderr and "stability limit" in refused.stderr, refused.stderr
+    assert accepted.stdout.strip() == "Set parameter successful", accepted.stderr
+    assert "at start" in startup.stderr
+    assert got.stdout.strip() == "Double value is: 100.0"
+    assert reset.returncode == 0, reset.stderr
+    # SIGINT: the loop nulled the valve and wrote its bag; the exit code says the run ended early
+    assert proc.returncode == 3, out[-2000:]
+    assert "ended early" in out and "Traceback" not in out
+    summary = json.loads((bag / "metrics.json").read_text())
+    rt = summary["realtime"]
+    assert rt["stop_reason"] == "stopped by request" and rt["ticks"] > 1000
+    assert (bag / "bag" / "metadata.yaml").is_file()
+
+
+def test_run_with_realtime_pacing_runs_the_realtime_controller(tmp_path, domain):
+    p = _cli(domain, "run", "constant_force", "--pacing", "realtime", "--duration", "0.5", "--json",
+             "--out", str(tmp_path / "o"))
+    assert p.returncode in (0, 5), p.stderr[-2000:]
+    s = json.loads(p.stdout)
+    rt = s["realtime"]
+    assert rt["hardware"] == "simulated" and rt["ticks"] + rt["skipped_samples"] == 2500
+    assert (p.returncode == 5) == (s["safety_action"] in ("hold", "unload"))
+    assert s["headline"]["impact_velocity_m_s"] is not None
+    assert (tmp_path / "o" / "run" / "bag" / "metadata.yaml").is_file() and ROOT.is_dir()
