@@ -1,10 +1,11 @@
 """Realtime report (issue 29): the realtime controller on the wall clock, beside two CPU hogs, against the goals.
 
-Each run: the simulated hardware in the process, R1 sensors + the 150 Hz valve, a 1 s pre-test zero, the run's
-scenario; then the same configuration offline (lockstep), side by side. Prints ticks on time, deadline misses,
-skipped samples, sample -> command latency and the read -> write cycle (p99), the run's metrics beside offline's,
-and a 50 ms SIGSTOP of the controller (detection, action, peak true force against the overload limit). Runs
-with SCHED_FIFO where the OS permits (root / CAP_SYS_NICE). Not a test.
+Each run: the realtime_controller executable (its loop process with the simulated hardware, its ROS shell, the bag
+written at the end: what `run --pacing realtime` runs), R1 sensors + the 150 Hz valve, a 1 s pre-test zero; then
+the same configuration offline (lockstep), side by side. Prints ticks on time, deadline misses, skipped samples,
+sample -> command latency and the read -> write cycle (p99), the run's metrics beside offline's, and a 50 ms
+SIGSTOP of the loop process (detection, action, peak true force against the overload limit). Runs with
+SCHED_FIFO where the OS permits (root / CAP_SYS_NICE). Not a test.
 
     python bench/realtime.py --duration 10            # 0.2 ms, constant_force and sine, two hogs
     python bench/realtime.py --duration 60 --periods 0.0002,0.0005,0.001 --json
@@ -16,17 +17,13 @@ import argparse
 import json
 import multiprocessing as mp
 import os
-import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.runs.realtime import run_realtime
 from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, sensor_profile, valve_profile
 
 SLOW_GAINS = {"observer.bandwidth": 250.0, "inner.k_1": 250.0, "inner.k_2": 250.0, "inner.k_3": 375.0}  # issue 29's
@@ -47,28 +44,56 @@ def config_for(scenario: str, period: float, duration: float, seed: int = 0) -> 
     return load_scenario(scenario, over)[0]
 
 
+def _stall_loop_process(log_dir: Path, stall: float, after: float) -> None:
+    """SIGSTOP the loop process (its pid from the shell's log) for ``stall`` s, ``after`` s into the run."""
+    import re
+    import signal
+    import time
+
+    deadline = time.monotonic() + 60.0
+    pid = None
+    while pid is None and time.monotonic() < deadline:
+        log = log_dir / "realtime_controller.log"
+        found = re.search(r"loop process (\d+)", log.read_text()) if log.is_file() else None
+        pid = int(found.group(1)) if found else None
+        time.sleep(0.05)
+    if pid is None:
+        return
+    time.sleep(after)
+    os.kill(pid, signal.SIGSTOP)
+    time.sleep(stall)
+    os.kill(pid, signal.SIGCONT)
+
+
 def one(scenario: str, period: float, duration: float, stall: float = 0.0) -> dict[str, Any]:
+    import tempfile
+    import threading
+
+    from hydraulic_loading.runs.realtime import run_realtime_node
+    from hydraulic_loading.scenarios import load_scenario as load
+
     try:
         cfg = config_for(scenario, period, duration)
     except ScenarioError as exc:
         return {"scenario": scenario, "period_s": period, "refused": str(exc)}
-    killer = None
-    if stall > 0.0:  # SIGSTOP this process for `stall` s, 2 s into the programme
-        killer = subprocess.Popen(["sh", "-c", f"sleep 2.5; kill -STOP {os.getpid()}; sleep {stall}; "
-                                   f"kill -CONT {os.getpid()}"])
-    r = run_realtime(cfg)
-    if killer is not None:
-        killer.wait()
+    over: dict[str, Any] = {**sensor_profile("realistic"), **valve_profile("realistic"), "duration": duration,
+                            "control_period": period}
+    over = pre_test_zero(scenario, over, 1.0, {})
+    _, path = load(scenario, over)
+    with tempfile.TemporaryDirectory(prefix="hl-bench-rt-") as tmp:
+        if stall > 0.0:
+            threading.Thread(target=_stall_loop_process, args=(Path(tmp) / "logs", stall, 3.5), daemon=True).start()
+        r = run_realtime_node(cfg, path, over, Path(tmp))
     s = r.summary()
     rt = s["realtime"]
     try:
         off = simulate(cfg).summary()["headline"]
     except FloatingPointError as exc:
         off = {"diverged": str(exc)}
-    true_force = np.maximum(r.series["stiffness_true"] * (r.series["position"] - r.series["contact_position_true"]), 0)
+    peak = s.get("peak_true_force_n")
     return {"scenario": scenario, "period_s": period, "stall_s": stall, "realtime": rt, "headline": s["headline"],
             "offline": off, "trips": [(t["time"], t["source"], t["action"]) for t in s["trips"]],
-            "safety_action": s["safety_action"], "peak_true_force_n": float(true_force.max(initial=0.0)),
+            "safety_action": s["safety_action"], "peak_true_force_n": peak,
             "overload_limit_n": cfg.safety.contact_force_high}
 
 
@@ -85,7 +110,7 @@ def main() -> None:
         h.start()
     try:
         rows = [one(sc, float(p), a.duration) for p in a.periods.split(",") for sc in a.scenarios.split(",")]
-        rows.append(one("constant_force", 2e-4, 4.0, stall=0.05))
+        rows.append(one("constant_force", 2e-4, 6.0, stall=0.05))
     finally:
         for h in hogs:
             h.terminate()
@@ -117,8 +142,8 @@ def main() -> None:
     for r in rows:
         if r.get("stall_s"):
             overrun = [t for t in r["trips"] if t[1] == "overrun"]
-            print(f"\n50 ms SIGSTOP at 2.5 s: overrun trips {overrun}, latched {r['safety_action']}, peak true force "
-                  f"{r['peak_true_force_n']:.1f} N (limit {r['overload_limit_n']:.0f} N)")
+            print(f"\n50 ms SIGSTOP of the loop process: overrun trips {overrun}, latched {r['safety_action']}, peak true "
+                  f"force {r['peak_true_force_n']:.1f} N (limit {r['overload_limit_n']:.0f} N)")
     ok = [r for r in rows if "refused" not in r and not r["stall_s"] and r["period_s"] <= 2.1e-4]
     goals = [("0.2 ms: >= 99.9 % of ticks on time", all(r["realtime"]["on_time_pct"] >= 99.9 for r in ok)),
              ("0.2 ms: deadline misses < 0.1 %", all(r["realtime"]["deadline_miss_pct"] < 0.1 for r in ok)),

@@ -116,6 +116,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(dumps(summary))
     else:
         print(run_table(summary))
+        print("\n".join(outcome_lines(summary)))
         if out is not None:
             print(f"\nwrote {out}")
     return _diverged(summary)
@@ -232,6 +233,13 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def outcome_lines(summary: dict[str, Any]) -> list[str]:
+    """How a run ended, for a person: every trip, then the latched safety action."""
+    lines = [f"trip at t = {tr['time']:.4f} s: {tr['source']} -> {tr['action']} ({tr['message']})"
+             for tr in summary.get("trips") or []]
+    return [*lines, f"latched safety action: {summary.get('safety_action') or 'none'}"]
+
+
 def realtime_lines(summary: dict[str, Any]) -> list[str]:
     """What a person reads after a realtime run: the rate held, misses, latency, trips and the latched action."""
     rt = summary["realtime"]
@@ -241,9 +249,7 @@ def realtime_lines(summary: dict[str, Any]) -> list[str]:
              f"{rt['skipped_samples']} skipped samples; latency p50 {rt['latency_p50_s'] * us:.0f} us, p99 "
              f"{rt['latency_p99_s'] * us:.0f} us; cycle p99 {rt['cycle_p99_s'] * us:.0f} us"
              + ("" if rt["sched_fifo"] else " (no SCHED_FIFO: run as root or with CAP_SYS_NICE)")]
-    for trip in summary.get("trips") or []:
-        lines.append(f"trip at t = {trip['time']:.4f} s: {trip['source']} -> {trip['action']} ({trip['message']})")
-    lines.append(f"latched safety action: {summary.get('safety_action', 'none')}")
+    lines += outcome_lines(summary)
     if rt.get("stop_reason"):
         lines.append(f"the run ended early: {rt['stop_reason']}")
     return lines
@@ -331,6 +337,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(dumps(summary))
     else:
         print(run_table(summary))
+        print("\n".join(outcome_lines(summary)))
         if summary.get("bag"):
             print(f"bag: {summary['bag']}")
         if summary.get("ended_early_at_s") is not None:

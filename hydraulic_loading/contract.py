@@ -56,6 +56,7 @@ class Topic:
     qos: str
     fields: dict[str, str]
     optional: bool = False
+    realtime_qos: str | None = None  # the subscriptions' QoS in realtime pacing, where it differs (sensor data)
 
 
 def contract_path() -> Path:
@@ -80,7 +81,7 @@ def load_contract() -> dict[str, Any]:
     doc = yaml.safe_load(contract_path().read_text())
     doc["topics"] = [
         Topic(t["name"], t["type"], t["publisher"], tuple(t.get("subscribers") or ()), t["qos"],
-              dict(t.get("fields") or {}), bool(t.get("optional", False)))
+              dict(t.get("fields") or {}), bool(t.get("optional", False)), t.get("realtime_qos"))
         for t in doc["topics"]
     ]
     return doc

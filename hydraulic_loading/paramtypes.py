@@ -79,9 +79,13 @@ def value_of(text: str, source: str) -> Any:
 
 def flatten_nodes(node: yaml.MappingNode, path: Path, prefix: str = "") -> dict[str, tuple[Any, int]]:
     out: dict[str, tuple[Any, int]] = {}
+    seen: dict[str, int] = {}
     for key, val in node.value:
         name = f"{prefix}{key.value}"
         line = key.start_mark.line + 1
+        if key.value in seen:  # YAML leaves the last one; a tuning file that says two things is a mistake
+            raise ValueTypeError(f"{path}:{line}: {name}: given twice (first on line {seen[key.value]}); keep one")
+        seen[key.value] = line
         if isinstance(val, yaml.MappingNode):
             out.update(flatten_nodes(val, path, name + "."))
         else:

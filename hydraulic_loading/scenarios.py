@@ -35,6 +35,9 @@ def scenario_names() -> list[str]:
 def resolve(name_or_path: str) -> Path:
     """A scenario name (from config/scenarios) or a path -> the file's path."""
     p = Path(name_or_path)
+    if p.is_dir():
+        raise ScenarioError(f"'{p}' is a directory; give a scenario file (.yaml) or a scenario name "
+                            f"({', '.join(scenario_names())})")
     if p.suffix in (".yaml", ".yml") or os.sep in name_or_path:
         if not p.is_file():
             raise ScenarioError(f"scenario file '{p}' does not exist")

@@ -9,6 +9,9 @@ qos:
   control:   {reliability: reliable, durability: volatile, history: keep_last, depth: 1000}
   latched:   {reliability: reliable, durability: transient_local, history: keep_last, depth: 1}
   clock:     {reliability: reliable, durability: volatile, history: keep_last, depth: 1000}  # a lagging recorder loses none
+  # a realtime subscriber of sensor data (realtime_qos): best effort matches a SensorDataQoS driver (best effort, what
+  # hardware drivers publish) and a reliable one; a late sample is worth nothing in realtime, so the newest few are kept
+  sensor_data: {reliability: best_effort, durability: volatile, history: keep_last, depth: 5}
 topics:
   - name: /clock
     type: rosgraph_msgs/msg/Clock
@@ -21,24 +24,28 @@ topics:
     publisher: bench_simulator
     subscribers: [impedance_controller, rbf_observer, position_controller]
     qos: control
+    realtime_qos: sensor_data
     fields: {header.stamp: "t_k", name: "[piston]", position: "[x_p] LVDT (m)"}
   - name: /rig/load_cell
     type: geometry_msgs/msg/WrenchStamped
     publisher: bench_simulator
     subscribers: [impedance_controller]
     qos: control
+    realtime_qos: sensor_data
     fields: {header.stamp: "t_k", wrench.force.x: "F_1 contact force (N)"}
   - name: /rig/pressure_a
     type: sensor_msgs/msg/FluidPressure
     publisher: bench_simulator
     subscribers: [position_controller, impedance_controller]
     qos: control
+    realtime_qos: sensor_data
     fields: {header.stamp: "t_k", fluid_pressure: "P_A cap-side chamber (Pa)"}
   - name: /rig/pressure_b
     type: sensor_msgs/msg/FluidPressure
     publisher: bench_simulator
     subscribers: [position_controller, impedance_controller]
     qos: control
+    realtime_qos: sensor_data
     fields: {header.stamp: "t_k", fluid_pressure: "P_B rod-side chamber (Pa)"}
   - name: /rig/ground_truth
     type: sensor_msgs/msg/JointState

@@ -87,3 +87,20 @@ def test_a_bad_pre_test_zero_is_refused_with_a_reason(over, seconds, needle):
 
     with pytest.raises(ScenarioError, match=needle):
         pre_test_zero("constant_force", over, seconds)
+
+
+def test_a_key_given_twice_in_a_params_file_is_refused_with_both_lines(tmp_path):
+    f = tmp_path / "twice.yaml"
+    f.write_text("/**:\n  ros__parameters:\n    outer:\n      approach_speed: 0.5\n      approach_speed: 0.9\n")
+    with pytest.raises(ScenarioError, match=r"twice.yaml:5: outer.approach_speed: given twice \(first on line 4\)"):
+        load_scenario(str(f))
+
+
+def test_a_directory_as_scenario_says_it_is_a_directory(tmp_path):
+    with pytest.raises(ScenarioError, match="is a directory"):
+        load_scenario(str(tmp_path))
+
+
+def test_a_negative_latency_fault_is_refused():
+    with pytest.raises(ParameterError, match=r"fault.magnitude: a latency fault's magnitude \(a delay in s\) must be >= 0"):
+        RigConfig().with_values({"fault.kind": "latency", "fault.magnitude": -0.002})

@@ -57,6 +57,11 @@ class ControlCore:
         self.feedback = Feedback()
         self.stopped = False
 
+    def skip(self, periods: int) -> None:
+        """``periods`` samples were taken by the hardware but never given to the controller (a late loop)."""
+        if not self.observer._first:
+            self.observer.skip(self.dt, periods)
+
     def step(self, t: float, y: SensorSample | None) -> tuple[OuterOutput, StateEstimate, ValveCommand]:
         dt = self.dt
         sample = None if y is None else (y.position, y.force, y.pressure_a, y.pressure_b)

@@ -116,6 +116,19 @@ class RBFObserver:
         ea = [exp(-(a - c) * (a - c) * ia) for c in self._a_centres]
         return [x * y for x in ev for y in ea]
 
+    def predict(self, dt: float, flow_input: float) -> None:
+        """One period without a measurement (a sample the controller never got): the model alone, x_hat(k+1) =
+        Phi x_hat(k) + Gamma (W^T h + p_1 U); the weights hold."""
+        p = self.params
+        if dt != self._period:
+            self._phi, self._gamma, self._gain = discrete_observer(p, dt)
+            self._period = dt
+        nn = sum(map(mul, self.weights, self.basis(self.x2, self.x3)))
+        drive = nn + p.input_gain * flow_input
+        x = (self.x1, self.x2, self.x3)
+        self.x1, self.x2, self.x3 = (sum(a * xi for a, xi in zip(row, x, strict=True)) + g * drive
+                                     for row, g in zip(self._phi, self._gamma, strict=True))
+
     def step(self, dt: float, position: float, flow_input: float) -> StateEstimate:
         """Advance one period with the newest position sample and the U applied over it."""
         if not (math.isfinite(position) and math.isfinite(flow_input)):

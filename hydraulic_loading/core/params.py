@@ -527,6 +527,9 @@ def coerce(obj: Any, values: dict[str, Any], prefix: str = "", check: bool = Tru
     return new
 
 
+NON_NEGATIVE_FAULTS = {"latency": "a delay in s", "noise_burst": "a noise std", "supply_loss": "a supply factor"}
+
+
 def cross_check(obj: Any, prefix: str = "") -> None:
     """Checks that involve more than one field of a part."""
     if isinstance(obj, InnerParams):
@@ -560,6 +563,9 @@ def cross_check(obj: Any, prefix: str = "") -> None:
                 raise ParameterError(f"{prefix}segment_durations", "every duration must be positive")
         if obj.kind == "csv" and not obj.csv_path:
             raise ParameterError(f"{prefix}csv_path", "a csv spectrum needs csv_path")
+    if isinstance(obj, FaultParams) and obj.kind in NON_NEGATIVE_FAULTS and not obj.magnitude >= 0.0:
+        raise ParameterError(f"{prefix}magnitude", f"a {obj.kind} fault's magnitude ({NON_NEGATIVE_FAULTS[obj.kind]}) "
+                             f"must be >= 0, got {obj.magnitude:g}")
 
 
 def describe(obj_type: type) -> list[dict[str, Any]]:

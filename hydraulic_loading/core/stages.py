@@ -98,16 +98,31 @@ class ObserverStage:
         self.observer = RBFObserver(params)
         self.last_voltage = 0.0
         self.last_load_pressure = 0.0
+        self.last_position = 0.0
+        self.invalid_inputs = 0
         self._first = True
 
     def step(self, dt: float, position: float) -> StateEstimate:
-        """Estimate at this sample from x_p and the input applied over the last period."""
+        """Estimate at this sample from x_p and the input applied over the last period; an invalid x_p (not finite,
+        outside the sensor's physical range) is not given to the observer: the last valid one is, and it is counted."""
+        if not -1.0 <= position <= 1.0:  # NaN fails too
+            self.invalid_inputs += 1
+            position = self.last_position
+        self.last_position = position
         if self._first:
             self.observer.x1 = position
             self._first = False
         p = self.observer.params
         flow = load_flow_input(self.last_voltage, self.last_load_pressure, p.supply_pressure)
         return self.observer.step(dt, position, flow)
+
+    def skip(self, dt: float, periods: int) -> None:
+        """``periods`` samples the controller never got (a late loop): the estimate runs on the model with the
+        input that was held meanwhile, so the next sample does not look like a jump over one period."""
+        p = self.observer.params
+        flow = load_flow_input(self.last_voltage, self.last_load_pressure, p.supply_pressure)
+        for _ in range(periods):
+            self.observer.predict(dt, flow)
 
     def applied(self, voltage: float, load_pressure: float) -> None:
         """Remember the valve voltage applied from this sample on, and P_L measured at it."""

@@ -12,6 +12,7 @@ run as a bag when it ends. ``~/reset`` clears a latched safety action. Exit code
 
 from __future__ import annotations
 
+import os
 import sys
 from collections import deque
 from dataclasses import dataclass
@@ -43,7 +44,7 @@ from ..core.sensors import SensorParams
 from ..core.valve import ValveParams
 from ..jsonio import dumps
 from ..realtime.loop import LoopParams
-from ..realtime.process import Snapshot, loop_process
+from ..realtime.process import Snapshot, loop_process, unframe
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint
 from ..ros.node import NodeParams, RigNode
 from ..ros.qos import for_topic
@@ -73,12 +74,17 @@ class RealtimeController(RigNode):
 
         ctx = mp.get_context("spawn")  # a fresh interpreter: no ROS, no lock shared with this executor
         self.conn, child = ctx.Pipe()
+        monitor_r, monitor_w = ctx.Pipe(duplex=False)
         every = max(1, int(round(1.0 / (node.monitor_rate * self.period))))
         self.proc = ctx.Process(target=loop_process, name="realtime_loop", daemon=True,
-                                args=(config, node.hardware, self.part("realtime"), child, every,
+                                args=(config, node.hardware, self.part("realtime"), child, monitor_w, every,
                                       node.parameter_ramp_time, node.bag_path))
         self.proc.start()
         child.close()
+        monitor_w.close()
+        self._monitor = monitor_r
+        os.set_blocking(monitor_r.fileno(), False)
+        self._frames = bytearray()
         self.snapshot: Snapshot | None = None
         self.trips: list[dict[str, Any]] = []
         self.action = "none"
@@ -120,11 +126,19 @@ class RealtimeController(RigNode):
         for part, obj in self.params.take_pending().items():  # accepted (checked against the whole rig)
             self._send(("params", part, obj))
         try:
+            while True:
+                chunk = os.read(self._monitor.fileno(), 65536)
+                if not chunk:
+                    break
+                self._frames += chunk
+        except BlockingIOError:
+            pass
+        for snap in unframe(self._frames):
+            self._take(snap)
+        try:
             while self.conn.poll():
                 kind, body = self.conn.recv()
-                if kind == "tick":
-                    self._take(body)
-                else:
+                if kind == "done":
                     self.result = body
         except (EOFError, OSError):
             if self.result is None:

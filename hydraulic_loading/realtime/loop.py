@@ -32,7 +32,7 @@ from ..hardware.interface import HardwareError, HardwareSample, SystemInterface
 class LoopParams:
     """The realtime loop's own settings (ROS parameters ``realtime.*``)."""
 
-    spin_margin: float = param(1e-4, "sleep until this long before a deadline, then spin to it", "s", 0.0, 0.01)
+    spin_margin: float = param(5e-5, "sleep until this long before a deadline, then spin to it", "s", 0.0, 0.01)
     overrun_misses: int = param(5, "this many consecutive deadline misses trip the overrun action", "", 1, 10**6)
     stall_time: float = param(0.01, "a read this long after the previous one (a stalled loop) trips the overrun "
                               "action", "s", 1e-4, 10.0)
@@ -130,8 +130,8 @@ class FixedRateLoop:
         gc.collect()
         enabled = gc.isenabled()
         gc.disable()
+        hw.activate(0.0)  # before the clock starts: a driver may wait for its device here
         t0 = clock()
-        hw.activate(0.0)
         k, run_misses = 0, 0
         try:
             while k < n:
@@ -151,6 +151,7 @@ class FixedRateLoop:
                 if hs.periods > 1:
                     st.skipped_samples += hs.periods - 1
                     k += hs.periods - 1  # the hardware sampled on: control the newest sample
+                    core.skip(hs.periods - 1)
                     if hs.periods * T >= p.stall_time - 1e-12:
                         self._overrun(k * T, "stalled", hs.periods)
                 out, est, valve = core.step(k * T, hs.sample)

@@ -3,8 +3,10 @@ the parent, so its executor never holds the interpreter the loop needs (one inte
 
 Parent -> loop, over a pipe, read at step boundaries: ``("params", part, obj)`` an accepted parameter set (ramped
 in here over ``ramp_time``), ``("reset",)`` clear the latched safety action, ``("stop",)`` end the run (valve null).
-Loop -> parent, every ``monitor_every`` ticks after the command is out: ``("tick", Snapshot)``; at the end
-``("done", summary)``. The loop also ends when the parent dies (PR_SET_PDEATHSIG, then the pipe's end).
+Loop -> parent, every ``monitor_every`` ticks after the command is out: a Snapshot on a pipe of its own written
+without blocking (frames below PIPE_BUF are written whole or not at all: a shell that does not read, or is
+stopped, costs the loop nothing, and the dropped snapshots are counted); at the end ``("done", summary)``. The loop
+also ends when the parent dies (PR_SET_PDEATHSIG).
 """
 
 from __future__ import annotations
@@ -40,6 +42,35 @@ class Snapshot:
     trips: list[dict[str, Any]] = field(default_factory=list)  # the new ones
 
 
+FRAME_MAX = 4096  # PIPE_BUF on Linux: a write this size or smaller to a pipe is atomic
+
+
+def frame(snap: Snapshot) -> bytes:
+    """A length-prefixed pickled snapshot no longer than FRAME_MAX (its timing lists keep their newest values)."""
+    import pickle
+
+    while True:
+        data = pickle.dumps(snap, protocol=pickle.HIGHEST_PROTOCOL)
+        if len(data) + 4 <= FRAME_MAX or not snap.latency:
+            return len(data).to_bytes(4, "little") + data
+        keep = len(snap.latency) // 2
+        snap.latency, snap.lateness = snap.latency[-keep:] if keep else [], snap.lateness[-keep:] if keep else []
+
+
+def unframe(buffer: bytearray) -> list[Snapshot]:
+    """The complete snapshots at the start of ``buffer`` (removed from it)."""
+    import pickle
+
+    out = []
+    while len(buffer) >= 4:
+        n = int.from_bytes(buffer[:4], "little")
+        if len(buffer) < 4 + n:
+            break
+        out.append(pickle.loads(bytes(buffer[4:4 + n])))
+        del buffer[:4 + n]
+    return out
+
+
 def _die_with_parent() -> None:
     try:
         import ctypes
@@ -49,10 +80,13 @@ def _die_with_parent() -> None:
         pass
 
 
-def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn: Any, monitor_every: int,
-                 ramp_time: float, bag_path: str = "") -> None:
-    """The child's main: run the loop, talk over ``conn``, write the bag, send the summary."""
+def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn: Any, monitor: Any,
+                 monitor_every: int, ramp_time: float, bag_path: str = "") -> None:
+    """The child's main: run the loop, take commands on ``conn``, write snapshots to ``monitor`` (a write-only
+    Connection used as a raw non-blocking pipe), write the bag, send the summary on ``conn``."""
     _die_with_parent()
+    monitor_fd = monitor.fileno()
+    os.set_blocking(monitor_fd, False)
     stop = {"flag": False}
     signal.signal(signal.SIGTERM, lambda *_: stop.update(flag=True))
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides (it sends stop)
@@ -66,7 +100,7 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
     core = ControlCore(config)
     staged = StagedChanges({})
     rows: list[tuple[float, ...]] = []
-    sent = {"latency": 0, "trips": 0}
+    sent = {"latency": 0, "trips": 0, "dropped": 0}
     nan_truth = GroundTruth(*([float("nan")] * 8))
     loop: FixedRateLoop
 
@@ -96,11 +130,15 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
                 (est.position, est.velocity, est.acceleration),
                 (valve.voltage, valve.flow_input, float(valve.saturated), valve.position_command, valve.velocity_command),
                 {"ticks": st.ticks, "deadline_misses": st.misses, "skipped_samples": st.skipped_samples,
-                 "max_consecutive_misses": st.max_consecutive_misses, "overrun_trips": st.overrun_trips},
+                 "max_consecutive_misses": st.max_consecutive_misses, "overrun_trips": st.overrun_trips,
+                 "monitor_dropped": sent["dropped"]},
                 st.latency[sent["latency"]:], st.lateness[sent["latency"]:], str(sup.action),
                 [asdict(t) for t in sup.trips[sent["trips"]:]])
-            sent["latency"], sent["trips"] = len(st.latency), len(sup.trips)
-            conn.send(("tick", snap))
+            try:
+                os.write(monitor_fd, frame(snap))
+                sent["latency"], sent["trips"] = len(st.latency), len(sup.trips)
+            except BlockingIOError:
+                sent["dropped"] += 1  # the shell is behind: its trips and timings come with the next one
             while conn.poll():
                 msg = conn.recv()
                 if msg[0] == "params":
@@ -128,7 +166,14 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
                                "trips": [asdict(t) for t in sup.trips], "safety_action": str(sup.action)}
     if fifo:
         os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
-    if bag_path:
+    if rows:  # the specimen's worst moment, where the hardware knows the truth (the simulated bench)
+        import math
+
+        peak = max(max(0.0, r[10] * (r[6] - r[11])) for r in rows)  # K_m (x_p - x_e): SERIES_FIELDS 10, 6, 11
+        summary["peak_true_force_n"] = peak if math.isfinite(peak) else None
+    if bag_path and not rows:
+        summary["bag_error"] = "no sample was controlled: nothing to write as a bag"
+    elif bag_path:
         try:
             summary["bag"] = str(_write_bag(config, rows, summary, bag_path, loop.stats.wall_time))
         except OSError as exc:

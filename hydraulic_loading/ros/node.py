@@ -11,13 +11,13 @@ from rclpy.node import Node
 from rclpy.parameter import parameter_value_to_python
 from rclpy.task import Future
 
-from ..contract import PACING, sample_stamp_ns
+from ..contract import PACING, sample_stamp_ns, topic
 from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param, renamed
 from ..core.ramp import StagedChanges
 from . import inprocess
 from .inprocess import RigPublisher
 from .params import NodeParameters
-from .qos import for_topic
+from .qos import for_topic, profile
 
 NAMESPACE = "rig"
 
@@ -166,7 +166,15 @@ class RigNode(Node):
         if bus is not None and bus.local(topic_name):
             bus.subscribe(topic_name, callback)
             return None
-        return self.create_subscription(msg_type, self.relative(topic_name), callback, for_topic(topic_name))
+        return self.create_subscription(msg_type, self.relative(topic_name), callback, self.subscription_qos(topic_name))
+
+    def subscription_qos(self, topic_name: str) -> Any:
+        """The contract's QoS; in realtime pacing a sensor topic's ``realtime_qos`` (best effort: a driver with
+        SensorDataQoS connects, and a lost sample is not waited for)."""
+        t = topic(topic_name)
+        if t.realtime_qos and self.params.values["node"].pacing == "realtime":
+            return profile(t.realtime_qos)
+        return for_topic(topic_name)
 
     def in_process_subscribers(self, topic_name: str) -> int:
         """Subscribers of ``topic_name`` in this process that the DDS graph does not show."""

@@ -33,6 +33,7 @@ class FaultCase:
     max_excursion_n: float  # the true force may exceed the programme's highest level by at most this
     onset: float = T0
     note: str = ""
+    read_cost: tuple[float, int, float] | None = None  # realtime on a virtual clock: each of n reads from onset costs s
 
 
 P = 2e-4
@@ -72,6 +73,12 @@ CASES: list[FaultCase] = [
               "velocity high", "hold", 0.1, "hold", False, 5.0, onset=0.0, note="the approach is at 1 m/s"),
     FaultCase("limit: chamber pressure above 6 MPa", "constant_force", {"safety.pressure_high": 6.0e6},
               "pressure A high", "indicate", 0.3, "indicate", False, 5.0, onset=0.0, note="P_A reaches 6.06 MPa"),
+    FaultCase("control loop stalled 50 ms (realtime: SIGSTOP, a higher-priority hog)", "constant_force", {},
+              "overrun", "unload", 0.05 + 2 * P, "unload", False, 5.0, read_cost=(0.05, 1, T0),
+              note="overrun policy: a read 10 ms or more after the last"),
+    FaultCase("control loop 1.2 periods late for 10 ticks (realtime)", "constant_force", {},
+              "overrun", "unload", 0.01, "unload", False, 5.0, read_cost=(1.2 * P, 10, T0),
+              note="overrun policy: 5 consecutive deadline misses"),
     FaultCase("limit: valve saturated > 20 ms (the paper's fixed law, old start e(0) = 0)", "constant_force",
               {"outer.damping_mode": "fixed", "outer.initial_state": "reference", "safety.approach_protection": False,
                "safety.saturation_time_limit": 0.02}, "valve saturation", "hold",
@@ -94,7 +101,15 @@ class Measured:
 
 def run_case(case: FaultCase, duration: float = 4.0) -> Measured:
     config, _ = load_scenario(case.scenario, {"duration": max(duration, case.onset + 1.5), **case.overrides})
-    res = simulate(config)
+    if case.read_cost is not None:  # the realtime loop on a virtual clock: the stall acts on the plant as on a rig
+        from ..realtime.virtual import late_loop_kwargs
+        from .realtime import run_realtime
+
+        cost, n, at = case.read_cost
+        first = int(round(at / config.run.control_period))
+        res = run_realtime(config, **late_loop_kwargs(lambda k: cost if first <= k < first + n else 0.0))
+    else:
+        res = simulate(config)
     s = res.series
     trips = res.extra["trips"]
     first = next((tr for tr in trips if tr["action"] != "indicate" or case.detector is not None), None)
@@ -104,9 +119,11 @@ def run_case(case: FaultCase, duration: float = 4.0) -> Measured:
     after = s["time"] >= case.onset
     excursion = float(np.max(true_force[after]) - np.max(s["force_reference"])) if np.any(after) else 0.0
     n = config.run.steps
+    # realtime: samples the late loop never read are gaps in its series, not an early end
+    ended = res.extra["realtime"]["stop_reason"] is not None if "realtime" in res.extra else len(s["time"]) < n
     return Measured(
         case.name, first["source"] if first else None, first["action"] if first else None, res.extra["safety_action"],
-        (first["time"] - case.onset) if first else None, len(s["time"]) < n, float(s["time"][-1]), excursion, trips,
+        (first["time"] - case.onset) if first else None, ended, float(s["time"][-1]), excursion, trips,
     )
 
 

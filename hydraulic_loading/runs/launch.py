@@ -31,6 +31,22 @@ class GraphError(RuntimeError):
     """The node graph could not run (a child died, timed out, ...); the message names the culprit."""
 
 
+def lock_directory() -> Path:
+    """The domain locks' directory: private to this user (0700, owned by us, not a link), in /dev/shm where Fast DDS
+    keeps its own shared memory (so a run with another TMPDIR still sees the same locks), else the temp directory."""
+    import stat
+
+    base = Path("/dev/shm") if os.access("/dev/shm", os.W_OK) else Path(tempfile.gettempdir())
+    path = base / f"hydraulic_loading-{os.getuid()}"
+    with contextlib.suppress(FileExistsError):
+        os.mkdir(path, 0o700)
+    st = os.lstat(path)
+    if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.getuid() or st.st_mode & 0o077:
+        raise GraphError(f"{path} is not a private directory of this user (a link, another owner, or open to "
+                         "others): remove it, or set TMPDIR to a directory of your own")
+    return path
+
+
 @contextlib.contextmanager
 def reserved_domain(preferred: int | None = None) -> Iterator[int]:
     """An exclusive ROS_DOMAIN_ID for this run (a lock file per ID), released at exit."""
@@ -39,19 +55,23 @@ def reserved_domain(preferred: int | None = None) -> Iterator[int]:
                          "0-101 is safe on every OS)")
     ids = [preferred] if preferred is not None else list(DOMAIN_RANGE)
     start = os.getpid() % len(ids)
+    locks = lock_directory()
     for i in range(len(ids)):
         dom = ids[(start + i) % len(ids)]
-        fh = open(Path(tempfile.gettempdir()) / f"hydraulic_loading_domain_{dom}.lock", "w")
-        try:
-            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        try:  # never follows a link, never truncates: a planted symlink is not written through
+            fd = os.open(locks / f"domain_{dom}.lock", os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o600)
         except OSError:
-            fh.close()
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)
             continue
         try:
             yield dom
         finally:
-            fcntl.flock(fh, fcntl.LOCK_UN)
-            fh.close()
+            fcntl.flock(fd, fcntl.LOCK_UN)
+            os.close(fd)
         return
     if preferred is not None:
         raise GraphError(f"ROS_DOMAIN_ID {preferred} is busy: another run of this package holds it; choose another "

@@ -60,6 +60,8 @@ def run_realtime(config: RigConfig, hardware: str | SystemInterface = "simulated
     finally:
         if realtime_os["sched_fifo"]:
             os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    if not rows:
+        raise HardwareError(f"no sample was controlled ({loop.stop_reason or 'the hardware gave none'})")
     series = to_series(rows)
     result = RunResult(config, series, run_metrics(config, series, spectrum), stats.wall_time)
     sup = core.outer_stage.supervisor
@@ -118,6 +120,7 @@ def run_realtime_node(config: RigConfig, scenario_path: Any, overrides: dict[str
     # cut the series at; the series here is its longest gap-free stretch, for plots)
     keys = ("headline", "events", "estimator", "observer", "sine", "contact", "valve", "detections", "headline_measured")
     result = RunResult(config, series or {}, {k: summary[k] for k in keys}, float(summary.get("wall_time_s") or 0.0))
-    result.extra.update({k: summary[k] for k in ("realtime", "trips", "safety_action") if k in summary})
+    result.extra.update({k: summary[k] for k in ("realtime", "trips", "safety_action", "peak_true_force_n")
+                         if k in summary})
     result.extra["bag"] = str(base / "run" / "bag") if out is not None else None
     return result

@@ -97,3 +97,25 @@ def test_basis_is_bounded_and_peaks_at_centres():
     h = obs.basis(0.0, 0.0)
     assert max(h) == pytest.approx(1.0)
     assert all(0.0 <= x <= 1.0 for x in obs.basis(50.0, -1e4))
+
+
+def test_samples_never_given_to_the_observer_are_predicted_not_jumped():
+    """A late loop hands the observer a sample n periods after the last: predicted over the gap it stays near
+    the true velocity; stepped once it reads the n-period move as one period's (n times the velocity)."""
+    from hydraulic_loading.core.params import ObserverParams
+    from hydraulic_loading.core.stages import ObserverStage
+
+    dt, v, n = 2e-4, 0.5, 10
+    p = ObserverParams(nominal_beta_1=0.0, nominal_beta_2=0.0)  # a free mass, driven by nothing: x = v t
+
+    def run(skip: bool) -> float:
+        st = ObserverStage(p)
+        st.observer.x2 = v
+        for k in range(200):
+            st.step(dt, v * k * dt)
+        if skip:
+            st.skip(dt, n - 1)
+        return st.step(dt, v * (200 + n - 1) * dt).velocity
+
+    assert abs(run(True) - v) < 0.05 * v
+    assert abs(run(False) - v) > 0.5 * v

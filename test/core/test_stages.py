@@ -42,3 +42,20 @@ def test_outer_stage_keeps_the_last_valid_sample_and_stops_on_repeated_invalid_o
     assert outer.supervisor.invalid_samples == 1
     runs = [outer.step(DT, (k + 2) * DT, None, Feedback())[2] for k in range(40)]  # a dropout: the watchdog
     assert outer.stopped and runs[-1] is False
+
+
+def test_the_observer_stage_holds_the_last_valid_position_over_a_nan():
+    """The graph's observer takes x_p straight from the sensor topic: a NaN must not reach the observer (it raised
+    ObserverInputError and ended the composed process)."""
+    import math
+
+    from hydraulic_loading.core.params import ObserverParams
+    from hydraulic_loading.core.stages import ObserverStage
+
+    st = ObserverStage(ObserverParams())
+    for k in range(10):
+        st.step(2e-4, 0.01)
+    est = st.step(2e-4, math.nan)
+    assert math.isfinite(est.position) and st.invalid_inputs == 1 and st.last_position == 0.01
+    st.step(2e-4, 5.0)  # outside the LVDT's physical range
+    assert st.invalid_inputs == 2

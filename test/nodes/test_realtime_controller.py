@@ -59,3 +59,25 @@ def test_run_with_realtime_pacing_runs_the_realtime_controller(tmp_path, domain)
     assert (p.returncode == 5) == (s["safety_action"] in ("hold", "unload"))
     assert s["headline"]["impact_velocity_m_s"] is not None
     assert (tmp_path / "o" / "run" / "bag" / "metadata.yaml").is_file() and ROOT.is_dir()
+
+
+def test_a_stopped_shell_costs_the_loop_nothing(tmp_path, domain):
+    """SIGSTOP of the ROS shell for 3 s: the loop process runs on to its end (its snapshots are dropped, counted)."""
+    import os
+    import time
+
+    bag = tmp_path / "rt"
+    cmd = [sys.executable, "-m", "hydraulic_loading.nodes.realtime_controller", "--ros-args", "--params-file",
+           str(SCENARIOS / "constant_force.yaml"), "-p", "duration:=6.0", "-p", f"bag_path:={bag}"]
+    proc = subprocess.Popen(cmd, env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert wait_until(lambda: _cli(domain, "param", "get", "realtime_controller", "duration").returncode == 0, 30)
+        os.kill(proc.pid, signal.SIGSTOP)
+        time.sleep(3.0)
+        os.kill(proc.pid, signal.SIGCONT)
+        out, _ = proc.communicate(timeout=60)
+    finally:
+        stop(proc)
+    rt = json.loads((bag / "metrics.json").read_text())["realtime"]
+    assert rt["stop_reason"] is None and rt["ticks"] + rt["skipped_samples"] == 30000, out[-1500:]
+    assert proc.returncode in (0, 5), out[-1500:]

@@ -12,35 +12,10 @@ from hydraulic_loading.core.params import RigConfig
 from hydraulic_loading.hardware import HardwareError
 from hydraulic_loading.hardware.simulated import SimulatedHardware
 from hydraulic_loading.realtime.loop import FixedRateLoop, LoopParams
+from hydraulic_loading.realtime.virtual import LateHardware as SlowHardware
+from hydraulic_loading.realtime.virtual import VirtualClock
 
 T = 2e-4
-
-
-class VirtualClock:
-    """A clock that only moves when slept on, or by what ``cost(k)`` says tick k's read takes."""
-
-    def __init__(self) -> None:
-        self.now = 0.0
-
-    def __call__(self) -> float:
-        return self.now
-
-    def sleep(self, d: float) -> None:
-        self.now += d
-
-
-class SlowHardware(SimulatedHardware):
-    """The simulated bench whose read takes ``cost(k)`` seconds of the virtual clock at the k-th read."""
-
-    def __init__(self, clock: VirtualClock, cost: Callable[[int], float]) -> None:
-        super().__init__()
-        self.clock, self.cost, self.reads = clock, cost, 0
-
-    def read(self, t: float):  # type: ignore[no-untyped-def]
-        hs = super().read(t)
-        self.clock.now += self.cost(self.reads)
-        self.reads += 1
-        return hs
 
 
 def _run(cost: Callable[[int], float], duration: float = 0.2, **loop: object):
