@@ -53,7 +53,7 @@ def test_the_observer_stage_holds_the_last_valid_position_over_a_nan():
     from hydraulic_loading.core.stages import ObserverStage
 
     st = ObserverStage(ObserverParams())
-    for k in range(10):
+    for _ in range(10):
         st.step(2e-4, 0.01)
     est = st.step(2e-4, math.nan)
     assert math.isfinite(est.position) and st.invalid_inputs == 1 and st.last_position == 0.01

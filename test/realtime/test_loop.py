@@ -10,7 +10,6 @@ import pytest
 from hydraulic_loading.core.loop import ControlCore, RigLoop
 from hydraulic_loading.core.params import RigConfig
 from hydraulic_loading.hardware import HardwareError
-from hydraulic_loading.hardware.simulated import SimulatedHardware
 from hydraulic_loading.realtime.loop import FixedRateLoop, LoopParams
 from hydraulic_loading.realtime.virtual import LateHardware as SlowHardware
 from hydraulic_loading.realtime.virtual import VirtualClock
