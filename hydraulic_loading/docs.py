@@ -22,6 +22,7 @@ NODE_PARTS = {
     "rbf_observer": ["observer"],
     "position_controller": ["inner"],
     "impedance_controller": ["outer", "estimator", "spectrum", "safety"],
+    "realtime_controller": [*PART_TYPES, "realtime"],
 }
 
 
@@ -40,17 +41,23 @@ def _range(row: dict) -> str:
     return "" if lo is None else f"{_fmt(lo)} … {_fmt(hi)}"
 
 
+def _table(heading: str, nodes: str, cls: type, prefix: str) -> list[str]:
+    rows = [f"**{heading}** ({nodes})\n", "| parameter | default | unit | range | description |\n|---|---|---|---|---|"]
+    for row in describe(cls):
+        desc = row["description"].replace("|", "\\|")
+        rows.append(f"| `{prefix}{row['name']}` | {_fmt(row['default'])} | {row.get('unit') or ''} | {_range(row)} | {desc} |")
+    return [*rows, ""]
+
+
 def params_markdown() -> str:
+    from .realtime.loop import LoopParams, ShellParams
+
     out = []
     for part, cls in [("run", RunParams), *PART_TYPES.items()]:
         nodes = [n for n, parts in NODE_PARTS.items() if part in parts] or ["all nodes"]
-        prefix = "" if part == "run" else part + "."
-        out.append(f"**{part}** ({', '.join(nodes)})\n")
-        out.append("| parameter | default | unit | range | description |\n|---|---|---|---|---|")
-        for row in describe(cls):
-            desc = row["description"].replace("|", "\\|")
-            out.append(f"| `{prefix}{row['name']}` | {_fmt(row['default'])} | {row.get('unit') or ''} | {_range(row)} | {desc} |")
-        out.append("")
+        out += _table(part, ", ".join(nodes), cls, "" if part == "run" else part + ".")
+    out += _table("realtime", "realtime_controller", LoopParams, "realtime.")
+    out += _table("realtime_controller's own", "realtime_controller", ShellParams, "")
     return "\n".join(out).rstrip() + "\n"
 
 

@@ -6,8 +6,8 @@ from hydraulic_loading.core.params import ParameterError, RigConfig
 
 
 @pytest.mark.parametrize("values, field, hint", [
-    ({"control_period": 4.0e-4}, "control_period", "shorten the period"),
-    ({"observer.bandwidth": 2000.0, "control_period": 3.0e-4}, "control_period", "lower the bandwidth"),
+    ({"control_period": 6.0e-4}, "control_period", "shorten the period"),
+    ({"observer.bandwidth": 4000.0, "control_period": 4.0e-4}, "control_period", "lower the gains"),
     ({"estimator.initial_stiffness": 5.0e4, "estimator.stiffness_max": 3.0e4}, "estimator.initial_stiffness", "widen"),
     ({"inner.beta_1_initial": 5.0e6}, "inner.beta_1_initial", "widen the bounds"),
     ({"outer.damping_mode": "fixed", "outer.impedance_damping": 50.0}, "outer.impedance_damping", "raise it"),

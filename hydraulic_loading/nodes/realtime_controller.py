@@ -37,13 +37,12 @@ from ..core.params import (
     PlantParams,
     RigConfig,
     SpectrumParams,
-    param,
 )
 from ..core.safety import SafetyParams
 from ..core.sensors import SensorParams
 from ..core.valve import ValveParams
 from ..jsonio import dumps
-from ..realtime.loop import LoopParams
+from ..realtime.loop import LoopParams, ShellParams
 from ..realtime.process import Snapshot, loop_process, unframe
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint
 from ..ros.node import NodeParams, RigNode
@@ -54,11 +53,8 @@ STARTUP = ("hardware", "bag_path")
 
 
 @dataclass(frozen=True)
-class RealtimeNodeParams(NodeParams):
-    hardware: str = param("simulated", "hardware interface: simulated, topics, or a driver's entry-point name")
-    monitor_rate: float = param(100.0, "publish the newest sample of the contract's topics at this rate", "Hz", 0.1, 1e4)
-    bag_path: str = param("", "write the run as a bag into this new directory when it ends (empty: no bag)")
-    exit_at_end: bool = param(True, "exit when the run's duration is reached")
+class RealtimeNodeParams(NodeParams, ShellParams):
+    """Every node's parameters and the realtime controller's own (realtime.loop.ShellParams)."""
 
 
 class RealtimeController(RigNode):

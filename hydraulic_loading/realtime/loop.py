@@ -42,6 +42,17 @@ class LoopParams:
                           "", 0, 99)
 
 
+@dataclass(frozen=True)
+class ShellParams:
+    """The realtime controller's own node parameters (beside every node's)."""
+
+    hardware: str = param("simulated", "hardware interface: simulated, topics, or a driver's entry-point name")
+    monitor_rate: float = param(100.0, "publish the loop's newest tick on the contract's topics at this rate", "Hz",
+                                0.1, 1e4)
+    bag_path: str = param("", "write the run as a bag into this new directory when it ends (empty: no bag)")
+    exit_at_end: bool = param(True, "exit when the run's duration is reached")
+
+
 TickHandler = Callable[[int, HardwareSample, OuterOutput, StateEstimate, ValveCommand], None]
 
 
@@ -203,4 +214,4 @@ def action_in_force(core: ControlCore) -> str:
     return str(core.outer_stage.supervisor.action or SafetyAction.NONE)
 
 
-__all__ = ["FixedRateLoop", "LoopParams", "LoopStats", "action_in_force", "set_realtime_priority"]
+__all__ = ["FixedRateLoop", "LoopParams", "LoopStats", "ShellParams", "action_in_force", "set_realtime_priority"]

@@ -88,7 +88,9 @@ def test_live_tuning_takes_effect_without_a_bump():
         threading.Thread(target=work, daemon=True).start()
 
     run = run_on_graph(config, path, over, "lockstep", True, None, on_start=tuner)
-    assert results["bad"].returncode == 2 and "out of range" in results["bad"].stderr
+    # refused with the reason on stderr and exit code 0, as `ros2 param set` does
+    assert results["bad"].returncode == 0 and "Setting parameter failed" in results["bad"].stderr
+    assert "out of range" in results["bad"].stderr
     assert results["good"].returncode == 0, results["good"].stderr
     diff = np.abs(run.series["valve_voltage"] - ref.series["valve_voltage"])
     changed = np.flatnonzero(diff > 1e-9)
