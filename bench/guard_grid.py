@@ -37,29 +37,35 @@ SENSORS = ("ideal", "realistic")
 
 def overrides(period: float, gains: tuple[float, float, float], valve: str, sensors: str) -> dict[str, Any]:
     l0, k, k3 = gains
-    over: dict[str, Any] = {**sensor_profile(sensors), **valve_profile(valve), "duration": 1.5, "control_period": period,
-                            "observer.bandwidth": l0, "inner.k_1": k, "inner.k_2": k, "inner.k_3": k3}
-    if sensors != "ideal":
+    return {**sensor_profile(sensors), **valve_profile(valve), "duration": 1.5, "control_period": period,
+            "observer.bandwidth": l0, "inner.k_1": k, "inner.k_2": k, "inner.k_3": k3}
+
+
+def _load(over: dict[str, Any], zero: bool) -> Any:
+    if zero:
         over = pre_test_zero("constant_force", over, 1.0, {})
-    return over
+    return load_scenario("constant_force", over)[0]
 
 
 def judge(job: tuple[float, tuple[float, float, float], str, str]) -> dict[str, Any]:
     from hydraulic_loading.core.params import RigConfig
     from hydraulic_loading.runs.offline import simulate
 
-    over = overrides(*job)
+    over, zero = overrides(*job), job[3] != "ideal"
     try:
-        load_scenario("constant_force", over)
+        _load(over, zero)
         accepted, reason = True, ""
     except ScenarioError as exc:
         accepted, reason = False, str(exc)
+    check = RigConfig.check
     RigConfig.check = lambda self: None  # type: ignore[method-assign]  # what would it have done?
     try:
-        cfg, _ = load_scenario("constant_force", over)
+        cfg = _load(over, zero)
         r = simulate(cfg)
     except (FloatingPointError, ValueError, ScenarioError) as exc:
-        return {"job": job, "accepted": accepted, "reason": reason, "outcome": "diverged", "why": str(exc)[:120]}
+        return {"job": job, "accepted": accepted, "reason": reason[:160], "outcome": "diverged", "why": str(exc)[:120]}
+    finally:
+        RigConfig.check = check  # type: ignore[method-assign]  # the pool's worker judges the next job with it
     u = r.series["valve_voltage"]
     tail = u[-int(0.3 / cfg.run.control_period):]
     h = r.metrics["headline"]
