@@ -48,13 +48,18 @@ class CommandFilter:
         self.bandwidth = bandwidth
         self._dt = -1.0
 
+    def design(self, dt: float) -> None:
+        """Discretise for period ``dt`` now (``step`` does it at its first call otherwise)."""
+        if dt != self._dt:
+            self._phi, self._gamma = _zoh(self.bandwidth, dt)
+            self._dt = dt
+
     def step(
         self, dt: float, raw: float, d1: float = 0.0, d2: float = 0.0, d3: float = 0.0
     ) -> tuple[float, float, float, float]:
         """Advance one period with r and its fed-forward derivatives held; returns the state after it."""
         if dt != self._dt:
-            self._phi, self._gamma = _zoh(self.bandwidth, dt)
-            self._dt = dt
+            self.design(dt)
         s0, s1, s2, s3 = self.state
         ph, g = self._phi, self._gamma
         if d1 or d2 or d3:

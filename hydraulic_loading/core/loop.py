@@ -56,6 +56,11 @@ class ControlCore:
         self.inner_stage = InnerStage(config.inner, self.dt)
         self.feedback = Feedback()
         self.stopped = False
+        # discretise now for the period, not at the first step (a realtime loop's first tick would pay for it)
+        self.observer.observer.design(self.dt)
+        command_filter = getattr(self.inner_stage.law, "filter", None)
+        if command_filter is not None:
+            command_filter.design(self.dt)
 
     def skip(self, periods: int) -> None:
         """``periods`` samples were taken by the hardware but never given to the controller (a late loop)."""

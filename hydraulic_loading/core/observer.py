@@ -116,13 +116,17 @@ class RBFObserver:
         ea = [exp(-(a - c) * (a - c) * ia) for c in self._a_centres]
         return [x * y for x in ev for y in ea]
 
+    def design(self, dt: float) -> None:
+        """The sampled-data matrices for period ``dt`` (computed at the first step of a new period otherwise)."""
+        if dt != self._period:
+            self._phi, self._gamma, self._gain = discrete_observer(self.params, dt)
+            self._period = dt
+
     def predict(self, dt: float, flow_input: float) -> None:
         """One period without a measurement (a sample the controller never got): the model alone, x_hat(k+1) =
         Phi x_hat(k) + Gamma (W^T h + p_1 U); the weights hold."""
         p = self.params
-        if dt != self._period:
-            self._phi, self._gamma, self._gain = discrete_observer(p, dt)
-            self._period = dt
+        self.design(dt)
         nn = sum(map(mul, self.weights, self.basis(self.x2, self.x3)))
         drive = nn + p.input_gain * flow_input
         x = (self.x1, self.x2, self.x3)
@@ -139,8 +143,7 @@ class RBFObserver:
         w = self.weights
         nn = sum(map(mul, w, h))  # len(w) == len(h) == nodes_per_axis^2 by construction
         if dt != self._period:
-            self._phi, self._gamma, self._gain = discrete_observer(p, dt)
-            self._period = dt
+            self.design(dt)
         (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = self._phi
         b1, b2, b3 = self._gamma
         l1, l2, l3 = self._gain

@@ -95,6 +95,20 @@ class LoopStats:
         }
 
 
+def warm_up(core: ControlCore, steps: int = 200) -> None:
+    """Step a copy of the control stages on a sample at rest before the clock starts, so the first ticks do not pay
+    for first calls (caches, the observer's and filters' discretisation): measured, the first tick cost 0.5-1.4 ms,
+    5 late ticks in a row at 1 ms tripped the overrun policy at start."""
+    import copy
+
+    from ..core.plant import SensorSample
+
+    ghost = copy.deepcopy(core)
+    rest = SensorSample(0.0, 0.0, 0.0, 0.0, 0.0)
+    for k in range(steps):
+        ghost.step(k * core.dt, rest)
+
+
 def set_realtime_priority(priority: int) -> bool:
     """SCHED_FIFO at ``priority`` for this thread, if the OS permits (root or CAP_SYS_NICE); True if set."""
     if priority <= 0:
@@ -138,6 +152,7 @@ class FixedRateLoop:
         hw, core, st, p = self.hw, self.core, self.stats, self.params
         clock, sleep, margin = self.clock, self.sleep, p.spin_margin
         lat, late, cyc = st.latency, st.lateness, st.cycle
+        warm_up(core)
         gc.collect()
         enabled = gc.isenabled()
         gc.disable()
