@@ -35,3 +35,15 @@ def test_launch_file_names_installed_executables_and_files():
     assert (ROOT / "config" / "sensors" / "ideal.yaml").is_file()
     assert 'config/sensors/*.yaml' in setup
     assert (ROOT / "config" / "valve" / "ideal.yaml").is_file() and 'config/valve/*.yaml' in setup
+
+
+def test_launch_path_parts_are_single_substitutions():
+    """Jazzy's PathJoinSubstitution takes one substitution (or text) per path part: a nested list there fails with
+    "Failed to normalize given item of type list" (what the first launch file did). Checked on the syntax tree, since
+    `launch` has no wheel here; the file ran under the jazzy launch / launch_ros sources (docs/nodes.md)."""
+    tree = ast.parse((ROOT / "launch" / "rig.launch.py").read_text())
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "id", "") == "PathJoinSubstitution"]
+    assert calls
+    for call in calls:
+        (parts,) = call.args
+        assert isinstance(parts, ast.List) and not any(isinstance(p, ast.List) for p in parts.elts)

@@ -33,6 +33,10 @@ def open_bag(path: Path, topics: set[str] | None = None) -> BagContents:
     """All raw messages of a bag (rosbag2 directory or bare .mcap), grouped by topic."""
     path = Path(path)
     if not path.exists():
+        staged = path.with_name(path.name + ".recording")
+        if (staged / "recording.mcap").is_file():  # a recorder killed while it finalised left its journal here
+            raise BagError(f"no bag at '{path}', but an unfinished recording at '{staged}'; run "
+                           f"`hydraulic-loading bag recover {path}` to turn it into the bag")
         raise BagError(f"no bag at '{path}'")
     if path.is_dir() and not (path / "metadata.yaml").is_file():
         if (path / "recording.mcap").is_file():

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -83,7 +84,7 @@ def run_on_graph(
                         seen, quiet_since = len(collector.assembler.rows), time.monotonic()
                 diagnostics = dict(collector.diagnostics)
         finally:
-            graph.stop(timeout=60.0)
+            graph.stop(timeout=60.0, progress=_say if sys.stderr.isatty() else None)
             if collector is not None:
                 ex.remove_node(collector)
                 collector.destroy_node()
@@ -128,6 +129,10 @@ def run_on_graph(
         "invalid_samples": int(safety["invalid_samples"]) if "invalid_samples" in safety else None,
     }
     return result
+
+
+def _say(text: str) -> None:
+    print(f"\r{text}", end="", file=sys.stderr, flush=True)
 
 
 def _last_diagnostics(contents: Any) -> dict[str, str]:

@@ -92,6 +92,18 @@ def ros_env(domain: int) -> dict[str, str]:
     return env
 
 
+RECORDING_CHILDREN = ("bag_recorder", "composed")  # children that finalise a bag after SIGINT
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of ``pid`` (Linux /proc; 0 when it is gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 @dataclass
 class Child:
     name: str
@@ -106,14 +118,18 @@ class GraphRun:
     children: list[Child] = field(default_factory=list)
     exit_codes: dict[str, int | None] = field(default_factory=dict)
 
-    def stop(self, timeout: float = 5.0) -> None:
-        """SIGINT every child, SIGKILL what is still there after ``timeout``; reap all."""
+    def stop(self, timeout: float = 5.0, progress: Callable[[str], None] | None = None) -> None:
+        """SIGINT every child, SIGKILL what is still there after ``timeout``; reap all. A child that writes a bag
+        (the recorder, or the composed process with it) is not killed while it works: it finalises as long as its
+        CPU time advances, and is killed only after ``timeout`` without progress."""
         for c in self.children:
             if c.proc.poll() is None:
                 with contextlib.suppress(ProcessLookupError):
                     c.proc.send_signal(signal.SIGINT)
         deadline = time.monotonic() + timeout
         for c in self.children:
+            if c.name in RECORDING_CHILDREN:
+                self._wait_while_busy(c, timeout, progress)
             try:
                 c.proc.wait(max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
@@ -121,6 +137,19 @@ class GraphRun:
                     c.proc.kill()
                 c.proc.wait()
             self.exit_codes[c.name] = c.proc.returncode
+
+    @staticmethod
+    def _wait_while_busy(c: Child, idle: float, progress: Callable[[str], None] | None) -> None:
+        """Wait for ``c`` while its CPU time advances (a recorder finalising a long run's bag)."""
+        started = time.monotonic()
+        last_cpu, last_change = cpu_seconds(c.proc.pid), time.monotonic()
+        while c.proc.poll() is None and time.monotonic() - last_change < idle:
+            time.sleep(0.5)
+            cpu = cpu_seconds(c.proc.pid)
+            if cpu != last_cpu:
+                last_cpu, last_change = cpu, time.monotonic()
+            if progress is not None and time.monotonic() - started > 5.0:
+                progress(f"{c.name}: finalising the bag ({time.monotonic() - started:.0f} s)")
 
     def dead(self) -> list[Child]:
         return [c for c in self.children if c.proc.poll() is not None]
