@@ -100,7 +100,6 @@ def _prepare_out(path: str | None) -> Path | None:
 def cmd_simulate(args: argparse.Namespace) -> int:
     from .progress import Progress
     from .runs.offline import simulate
-    from .tables import run_table
 
     config, _, _ = _load(args.scenario, args)
     out = _prepare_out(args.out)
@@ -108,17 +107,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     result = simulate(config, progress=bar.update)
     bar.close()
     summary = result.summary()
-    if out is not None:
-        from .bags.offline_bag import write_run
-
-        summary["bag"] = str(write_run(result, out))
-    if args.json:
-        print(dumps(summary))
-    else:
-        print(run_table(summary))
-        print("\n".join(outcome_lines(summary)))
-        if out is not None:
-            print(f"\nwrote {out}")
+    _report(args, result, summary, out, outcome_lines(summary))
     return _diverged(summary)
 
 
@@ -233,6 +222,25 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def _report(args: argparse.Namespace, result: Any, summary: dict[str, Any], out: Path | None,
+            lines: list[str]) -> None:
+    """Write ``result`` as a bag into ``out`` (when it is the caller's to write), then print the summary: one JSON
+    object, or the run's table with ``lines`` under it."""
+    from .tables import run_table
+
+    if out is not None and result is not None:
+        from .bags.offline_bag import write_run
+
+        summary["bag"] = str(write_run(result, out))
+    if args.json:
+        print(dumps(summary))
+        return
+    print(run_table(summary))
+    print("\n".join(lines))
+    if out is not None:
+        print(f"\nwrote {out}")
+
+
 def outcome_lines(summary: dict[str, Any]) -> list[str]:
     """How a run ended, for a person: every trip, then the latched safety action."""
     lines = [f"trip at t = {tr['time']:.4f} s: {tr['source']} -> {tr['action']} ({tr['message']})"
@@ -260,7 +268,6 @@ def cmd_realtime(args: argparse.Namespace, config: Any = None) -> int:
     from .hardware import HardwareError
     from .runs.launch import GraphError
     from .runs.realtime import run_realtime
-    from .tables import run_table
 
     on_graph = config is not None  # from `run`: the realtime_controller executable on its own ROS domain
     if config is None:
@@ -287,17 +294,7 @@ def cmd_realtime(args: argparse.Namespace, config: Any = None) -> int:
     except (HardwareError, GraphError) as exc:
         raise CliError(str(exc)) from None
     summary = result.summary()
-    if out is not None and not on_graph:
-        from .bags.offline_bag import write_run
-
-        summary["bag"] = str(write_run(result, out))
-    if args.json:
-        print(dumps(summary))
-    else:
-        print(run_table(summary))
-        print("\n".join(realtime_lines(summary)))
-        if out is not None:
-            print(f"\nwrote {out}")
+    _report(args, None if on_graph else result, summary, out, realtime_lines(summary))
     code = _diverged(summary)
     if code == 0 and summary["realtime"]["stop_reason"]:
         print(f"hydraulic-loading: the run ended early: {summary['realtime']['stop_reason']}", file=sys.stderr)

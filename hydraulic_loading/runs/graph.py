@@ -48,8 +48,6 @@ def run_on_graph(
             os.environ[key] = env[key]
         extra = []
         if record:
-            import sys
-
             if not composed:  # composed, the recorder runs in the rig's process (in-process delivery)
                 extra.append(("bag_recorder", [sys.executable, "-m", "hydraulic_loading.nodes.bag_recorder",
                                                "--ros-args", "-p", f"bag_path:={bag}"]))
@@ -84,11 +82,13 @@ def run_on_graph(
                         seen, quiet_since = len(collector.assembler.rows), time.monotonic()
                 diagnostics = dict(collector.diagnostics)
         finally:
-            graph.stop(timeout=60.0, progress=_say if sys.stderr.isatty() else None)
-            if collector is not None:
-                ex.remove_node(collector)
-                collector.destroy_node()
-            rclpy.try_shutdown()
+            try:
+                graph.stop(timeout=60.0, progress=_say if sys.stderr.isatty() else None)
+                if collector is not None:
+                    ex.remove_node(collector)
+                    collector.destroy_node()
+            finally:
+                rclpy.try_shutdown()  # whatever failed above, the next run in this process can init
         if record:
             from ..bags.reader import bag_series, open_bag
 
