@@ -433,6 +433,9 @@ class RigConfig:
         check_damping(self.outer, self.estimator.initial_stiffness)
         check_force_integral(self.outer, self.inner)
         check_tracking_integral(self.run.control_period, self.outer, self.inner)
+        from .envelope import check_programme  # (imports spectra, which imports this module)
+
+        check_programme(self)
 
     def flat(self) -> dict[str, Any]:
         """All values as flat dotted names (run parameters without prefix)."""

@@ -34,6 +34,10 @@ class LoadSpectrum:
         """Times of discontinuities (steps) up to ``duration``, for the metrics."""
         return []
 
+    def bounds(self, duration: float) -> tuple[float, float]:
+        """The lowest and highest F_r over [0, ``duration``] (N): the test's envelope is checked against it."""
+        raise NotImplementedError
+
     def cyclic(self, t: float) -> tuple[float, float, float] | None:
         """(omega rad/s, phase rad, amplitude N) while F_r is a sine at t, else None: what a cyclic
         compensator (core.harmonic) locks to. The phase is that of the programme's own sin()."""
@@ -72,6 +76,10 @@ class Delayed(LoadSpectrum):
     def cyclic(self, t: float) -> tuple[float, float, float] | None:
         return None if t < self.start else self.programme.cyclic(t - self.start)
 
+    def bounds(self, duration: float) -> tuple[float, float]:
+        lo, hi = self.programme.bounds(max(0.0, duration - self.start))
+        return min(lo, 0.0), max(hi, 0.0)
+
 
 @dataclass(frozen=True)
 class Constant(LoadSpectrum):
@@ -79,6 +87,9 @@ class Constant(LoadSpectrum):
 
     def value(self, t: float) -> float:
         return self.level
+
+    def bounds(self, duration: float) -> tuple[float, float]:
+        return self.level, self.level
 
 
 @dataclass(frozen=True)
@@ -95,6 +106,10 @@ class Steps(LoadSpectrum):
     def event_times(self, duration: float) -> list[float]:
         return [t for t, a, b in zip(self.times[1:], self.values, self.values[1:], strict=False) if t < duration and a != b]
 
+    def bounds(self, duration: float) -> tuple[float, float]:
+        seen = [v for t, v in zip(self.times, self.values, strict=False) if t <= duration] or [self.values[0]]
+        return min(seen), max(seen)
+
 
 @dataclass(frozen=True)
 class Ramp(LoadSpectrum):
@@ -104,6 +119,10 @@ class Ramp(LoadSpectrum):
 
     def value(self, t: float) -> float:
         return self.start + self.rate * min(t, self.end_time)
+
+    def bounds(self, duration: float) -> tuple[float, float]:
+        ends = (self.start, self.value(duration))
+        return min(ends), max(ends)
 
     def derivatives(self, t: float) -> tuple[float, float, float, float]:
         return self.value(t), (self.rate if t < self.end_time else 0.0), 0.0, 0.0
@@ -122,6 +141,9 @@ class Sine(LoadSpectrum):
         if self.cycle_limit and self.frequency * t >= self.cycle_limit:
             return self.mean
         return self.mean + self.amplitude * math.sin(2.0 * math.pi * self.frequency * t)
+
+    def bounds(self, duration: float) -> tuple[float, float]:
+        return self.mean - abs(self.amplitude), self.mean + abs(self.amplitude)
 
     def cycles(self, t: float) -> float:
         n = math.floor(self.frequency * max(t, 0.0))
@@ -172,6 +194,13 @@ class BlockProgram(LoadSpectrum):
         self.total_duration = t
         self._end_level = level
         self._end_cycles = cyc
+
+    def bounds(self, duration: float) -> tuple[float, float]:
+        levels = [self._items[0][1]]
+        for seg, _ in self._items:
+            amp = abs(seg.amplitude) if seg.kind == "sine" else 0.0
+            levels += [seg.level - amp, seg.level + amp]
+        return min(levels), max(levels)
 
     def value(self, t: float) -> float:
         i = bisect.bisect_right(self._starts, t) - 1
@@ -263,6 +292,9 @@ class CsvPlayback(LoadSpectrum):
         if len(times) < 2:
             raise ParameterError("spectrum.csv_path", f"{path}: needs at least two rows")
         return cls(times, forces)
+
+    def bounds(self, duration: float) -> tuple[float, float]:
+        return min(self.forces), max(self.forces)
 
     def value(self, t: float) -> float:
         ts = self.times

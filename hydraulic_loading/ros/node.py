@@ -12,6 +12,7 @@ from rclpy.parameter import parameter_value_to_python
 from rclpy.task import Future
 
 from ..contract import PACING, sample_stamp_ns, topic
+from ..core.envelope import check_tightening
 from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param, renamed
 from ..core.ramp import StagedChanges
 from . import inprocess
@@ -57,6 +58,7 @@ class RigNode(Node):
         self.params = NodeParameters(self, all_parts, self._cross_check)
         self.create_subscription(ParameterEvent, "/parameter_events", self._on_peer_event, 1000)
         self._staged = StagedChanges(self.params.values)
+        self._envelope = self.params.values.get("safety")  # the test's limits at its start: live, only tighter
         self.exit_code = 0
         self.finished: Future | None = None  # set by the process's main: completing it ends the spin
         self._started = True
@@ -74,6 +76,8 @@ class RigNode(Node):
                 raise ParameterError("inner.valve_natural_frequency", "this change would switch inner.law auto from "
                                      f"{self.params.values['inner'].resolved_law} to {values['inner'].resolved_law}, "
                                      "which can only happen at start (restart the node with the new value)")
+        if self._started and "safety" in values:
+            check_tightening(self._envelope, values["safety"])
         flat = dict(self._peers)
         for part, obj in values.items():
             if part in PART_TYPES or part == "run":

@@ -28,6 +28,8 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
         refused = _cli(domain, "param", "set", "realtime_controller", "inner.k_1", "100000.0", *wait)
         accepted = _cli(domain, "param", "set", "realtime_controller", "outer.scheduled_bandwidth", "100.0", *wait)
         startup = _cli(domain, "param", "set", "realtime_controller", "hardware", "topics", *wait)
+        widen = _cli(domain, "param", "set", "realtime_controller", "safety.contact_force_high", "10000000.0", *wait)
+        off = _cli(domain, "param", "set", "realtime_controller", "safety.enforce", "false", *wait)
         got = _cli(domain, "param", "get", "realtime_controller", "outer.scheduled_bandwidth", *wait)
         reset = _cli(domain, "reset", "--node", "realtime_controller", *wait)
         proc.send_signal(signal.SIGINT)
@@ -39,6 +41,8 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
     assert accepted.stdout.strip() == "Set parameter successful", accepted.stderr
     assert "at start" in startup.stderr
     assert got.stdout.strip() == "Double value is: 100.0"
+    # the test's envelope is fixed at its start: no client widens a limit or switches the protections off
+    assert "tightened, not widened" in widen.stderr and "cannot be switched off" in off.stderr
     assert reset.returncode == 0, reset.stderr
     # SIGINT: the loop nulled the valve and wrote its bag; the exit code says the run ended early
     assert proc.returncode == 3, out[-2000:]
