@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import math
+import sys
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -328,6 +329,14 @@ class BenchSimulator(RigNode):
         if self.part("node").exit_at_end:
             # a grace period lets in-flight answers to the last sample reach recorders before exit
             self._t_exit = self.create_timer(0.5, lambda: self.finish_process(self._finish_code), clock=self._steady)
+
+    def destroy_node(self) -> None:
+        """A run that started and was ended before its end (a signal): the exit code says so (3), not 0."""
+        if self.started and getattr(self, "_finish_code", None) is None and self.k < self.n_steps:
+            self.exit_code = self.exit_code or 3
+            print(f"bench_simulator: the run ended early at step {self.k} of {self.n_steps} "
+                  f"({self.k * self.period:.4g} of {self.n_steps * self.period:.4g} s)", file=sys.stderr)
+        super().destroy_node()
 
     def publish_diagnostics(self) -> None:
         lat = sorted(self.latencies[-5000:])

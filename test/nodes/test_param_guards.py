@@ -80,7 +80,8 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
 
 
 def test_sigint_mid_run_leaves_no_fatal_or_traceback(tmp_path, domain):
-    """SIGINT to every node of a running graph (separate processes), three times: clean logs, exit 0."""
+    """SIGINT to every node of a running graph (separate processes), three times: clean logs; the simulator's exit
+    code says the run ended early."""
     from hydraulic_loading.runs.launch import ros_env, start_graph
 
     _, path = load_scenario("constant_force", {"duration": 100.0})
@@ -95,4 +96,8 @@ def test_sigint_mid_run_leaves_no_fatal_or_traceback(tmp_path, domain):
         for c in graph.children:
             text = c.log.read_text()
             assert "FATAL" not in text and "Traceback" not in text, (c.name, text[-2000:])
-            assert graph.exit_codes[c.name] == 0, (c.name, graph.exit_codes, text[-1000:])
+            # the simulator says the run ended early (3, and a line in its log); the other nodes end cleanly
+            want = 3 if c.name == "bench_simulator" else 0
+            assert graph.exit_codes[c.name] == want, (c.name, graph.exit_codes, text[-1000:])
+            if want:
+                assert "the run ended early at step" in text
