@@ -20,7 +20,7 @@ def test_a_best_effort_driver_matches_only_realtime_subscriptions(domain, pacing
         ctrl = PositionControllerNode()
         driver = rclpy.create_node("driver", namespace="rig")
         pub = driver.create_publisher(JointState, "joint_states", qos_profile_sensor_data)
-        deadline = time.monotonic() + 5.0
+        deadline = time.monotonic() + 3.0
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
             time.sleep(0.05)
         # the reliable subscription is discovered but never matched: wait the same time either way
