@@ -18,7 +18,6 @@ import itertools
 import json
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -26,7 +25,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.progress import Progress
+from hydraulic_loading.progress import pool_map
 from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, sensor_profile, valve_profile
 
 PERIODS = (1e-4, 2e-4, 3.5e-4, 5e-4, 7.5e-4, 1e-3, 1.5e-3, 2e-3, 3e-3)
@@ -88,13 +87,7 @@ def main() -> None:
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     jobs = list(itertools.product(PERIODS, GAINS, VALVES, SENSORS))
-    bar = Progress("guard grid", enabled=None if not a.json else False)
-    rows = []
-    with ProcessPoolExecutor(a.jobs) as pool:
-        for i, r in enumerate(pool.map(judge, jobs)):
-            rows.append(r)
-            bar.update(i + 1, len(jobs))
-    bar.close()
+    rows = pool_map(judge, jobs, "guard grid", a.jobs, enabled=False if a.json else None)
     false_accept = [r for r in rows if r["accepted"] and r["outcome"] in ("diverged", "limit-cycle")]
     refused = [r for r in rows if not r["accepted"]]
     false_refuse = [r for r in refused if r["outcome"] == "goals"]

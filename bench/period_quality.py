@@ -11,13 +11,12 @@ import argparse
 import json
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.progress import Progress
+from hydraulic_loading.progress import pool_map
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, sensor_profile, valve_profile
 
@@ -53,13 +52,7 @@ def main() -> None:
     a = ap.parse_args()
     periods = [float(p) for p in a.periods.split(",")]
     jobs = [(c, v, p, s) for c in CASES for v in a.valves.split(",") for p in periods for s in range(a.seeds)]
-    bar = Progress("period quality", enabled=None if not a.json else False)
-    out = []
-    with ProcessPoolExecutor(a.jobs) as pool:
-        for i, r in enumerate(pool.map(one, jobs)):
-            out.append(r)
-            bar.update(i + 1, len(jobs))
-    bar.close()
+    out = pool_map(one, jobs, "period quality", a.jobs, enabled=False if a.json else None)
     rows: dict[tuple[str, float], dict[str, Any]] = {}
     for r in out:
         case, valve, period, _ = r["job"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 import time
+from typing import Any
 
 
 class Progress:
@@ -31,3 +32,18 @@ class Progress:
         if self.enabled and self._shown:
             sys.stderr.write("\r" + " " * 60 + "\r")
             sys.stderr.flush()
+
+
+def pool_map(fn: Any, jobs: list[Any], label: str, workers: int | None = None, enabled: bool | None = None,
+             unit: str = "runs") -> list[Any]:
+    """``fn`` over ``jobs`` on a process pool (in order), with one progress line while it runs."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    bar = Progress(label, enabled)
+    out: list[Any] = []
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for i, r in enumerate(pool.map(fn, jobs), start=1):
+            out.append(r)
+            bar.update(i, len(jobs), unit)
+    bar.close()
+    return out
