@@ -95,6 +95,15 @@ def ros_env(domain: int) -> dict[str, str]:
 RECORDING_CHILDREN = ("bag_recorder", "composed")  # children that finalise a bag after SIGINT
 
 
+def die_with_parent() -> None:
+    """In a child before exec: SIGTERM when the run tool dies, even by SIGKILL (PR_SET_PDEATHSIG), so no orphan
+    keeps the run's domain busy or writes into the next run's bag."""
+    import ctypes
+
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)
+
+
 def cpu_seconds(pid: int) -> float:
     """User + system CPU time of ``pid`` (Linux /proc; 0 when it is gone)."""
     try:
@@ -188,7 +197,8 @@ def start_graph(
     for name, cmd in specs:
         log = log_dir / f"{name}.log"
         fh = log.open("w")
-        proc = subprocess.Popen(cmd, env=env, stdout=fh, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        proc = subprocess.Popen(cmd, env=env, stdout=fh, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                preexec_fn=die_with_parent)
         fh.close()
         run.children.append(Child(name, proc, log))
     return run

@@ -87,7 +87,7 @@ def run_realtime_node(config: RigConfig, scenario_path: Any, overrides: dict[str
     from pathlib import Path
 
     from ..bags.reader import bag_series, open_bag
-    from .launch import GraphError, node_command, reserved_domain, ros_env, tail, write_overrides
+    from .launch import GraphError, die_with_parent, node_command, reserved_domain, ros_env, tail, write_overrides
 
     with reserved_domain(domain_id) as domain, tempfile.TemporaryDirectory(prefix="hl-rt-") as tmp:
         base = Path(out) if out is not None else Path(tmp)
@@ -98,7 +98,7 @@ def run_realtime_node(config: RigConfig, scenario_path: Any, overrides: dict[str
         log = logs / "realtime_controller.log"
         with log.open("w") as fh:
             proc = subprocess.Popen(cmd, env=ros_env(domain), stdout=fh, stderr=subprocess.STDOUT,
-                                    stdin=subprocess.DEVNULL, start_new_session=True)
+                                    stdin=subprocess.DEVNULL, start_new_session=True, preexec_fn=die_with_parent)
         if on_start is not None:
             on_start(domain)
         try:
