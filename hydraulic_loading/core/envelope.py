@@ -17,7 +17,8 @@ if TYPE_CHECKING:
 UPPER = ("contact_force_high", "position_high", "velocity_limit", "pressure_high", "force_error_limit",
          "saturation_time_limit", "contact_overshoot_pct", "max_force_rate", "stuck_samples", "stuck_motion",
          "stale_periods", "stiffness_drop_pct", "fracture_drop_pct", "health_settle_time", "health_confirm_time",
-         "force_error_delay", "approach_speed", "approach_contact_speed", "approach_loading_speed")
+         "force_error_delay", "approach_speed", "approach_contact_speed", "approach_loading_speed", "chatter_limit",
+         "chatter_window")
 LOWER = ("contact_force_low", "position_low", "pressure_low", "unload_rate", "approach_deceleration")
 SWITCHES = ("enforce", "approach_protection")  # on at start: stay on
 

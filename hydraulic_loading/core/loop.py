@@ -77,7 +77,7 @@ class ControlCore:
         self.stopped = not run
         self.observer.applied(valve.voltage, p_l)
         fb = self.feedback  # what the supervisor of the next sample knows (updated in place: no allocation)
-        fb.velocity, fb.valve_saturated = est.velocity, valve.saturated
+        fb.velocity, fb.valve_saturated, fb.voltage = est.velocity, valve.saturated, valve.voltage
         return out, est, valve
 
 

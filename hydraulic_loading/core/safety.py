@@ -104,6 +104,11 @@ class SafetyParams:
     health_confirm_time: float = param(0.02, "a stiffness drop must last this long to trip", "s", 0.0, 1e3)
     force_error_delay: float = param(0.5, "the tracking-error limit is checked only this long after a jump of F_r",
                                      "s", 0.0, 1e3)
+    chatter_limit: float = param(1.0, "valve chatter (a limit cycle): RMS of the valve command's step-to-step change "
+                                 "above this", "V", 1e-3, 20.0)
+    chatter_window: float = param(0.05, "valve chatter: the RMS is taken over this long", "s", 1e-3, 10.0)
+    chatter_action: str = param("stop", "action on valve chatter (valve null: the position loop is unstable)",
+                                choices=ACTION_CHOICES)
     enforce: bool = param(True, "apply the actions (false: every trip only indicates, e.g. to run the paper's laws as "
                           "published)")
 
@@ -137,6 +142,7 @@ class SafetySignals:
     in_contact: bool
     cycles: float = 0.0
     force_noise: float = 0.0  # sigma_F measured by the tare, N: force limits are tested 5 sigma_F beyond the bound
+    valve_voltage: float = 0.0  # u of the previous sample, V (the chatter detector)
 
 
 @dataclass
@@ -163,6 +169,8 @@ class SafetySupervisor:
         self._frozen_at = 0.0
         self._drop_time = 0.0
         self._ref_jump = -math.inf
+        self._u_last: float | None = None
+        self._du2 = 0.0  # running mean of (u_k - u_k-1)^2 over chatter_window
 
     def reset(self) -> None:
         """Clear the latched action (the trips stay in the history)."""
@@ -253,6 +261,14 @@ class SafetySupervisor:
                 self._range(t, name, value, p.pressure_low, p.pressure_high, p.pressure_action, self.cycles_at(t))
         if self.cycle_counter is not None:
             c = None  # computed on demand below
+        u = s.valve_voltage
+        if self._u_last is not None:
+            self._du2 += min(1.0, dt / p.chatter_window) * ((u - self._u_last) ** 2 - self._du2)
+            if self._du2 > p.chatter_limit * p.chatter_limit:
+                self.trip(t, "valve chatter", math.sqrt(self._du2), p.chatter_limit, p.chatter_action, self._c(t, c),
+                          f"the valve command changes by {math.sqrt(self._du2):.2f} V RMS a sample: the position loop "
+                          "limit-cycles")
+        self._u_last = u
         self._sat_time = self._sat_time + dt if s.valve_saturated else 0.0
         if self._sat_time > p.saturation_time_limit:
             self.trip(t, "valve saturation", self._sat_time, p.saturation_time_limit, p.saturation_action, self._c(t, c),

@@ -136,6 +136,7 @@ class Feedback:
 
     velocity: float = 0.0  # x2_hat, m/s
     valve_saturated: bool = False
+    voltage: float = 0.0  # u, V
 
 
 class OuterStage:
@@ -172,7 +173,7 @@ class OuterStage:
         out = self.law.step(dt, t, x, f)
         run = sup.action != SafetyAction.STOP
         sig = SafetySignals(t, out.force, out.force_reference, x, feedback.velocity, pa, pb, feedback.valve_saturated,
-                            out.stiffness, out.in_contact, force_noise=out.force_noise)
+                            out.stiffness, out.in_contact, force_noise=out.force_noise, valve_voltage=feedback.voltage)
         action = sup.step(dt, sig)
         self.law.set_action(action, t, self.safety.unload_rate)
         return out, used, run

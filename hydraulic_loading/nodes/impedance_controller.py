@@ -32,13 +32,13 @@ class ImpedanceControllerNode(RigNode):
         self.stage = OuterStage(self.part("outer"), self.part("estimator"), self.part("spectrum"), self.part("safety"))
         self.supervisor = self.stage.supervisor
         self.core = self.stage.law
-        self._latest: dict[str, Any] = {"velocity": 0.0, "saturated": False}
+        self._latest: dict[str, Any] = {"velocity": 0.0, "saturated": False, "voltage": 0.0}
         self._n_trips = 0
         self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(Trigger, "~/reset", self.on_reset)
         self.sub(JointState, "/rig/state_estimate", lambda m: self._set("velocity", named_values(m, ESTIMATE_NAMES)[1]))
-        self.sub(JointState, "/rig/valve_command", lambda m: self._set("saturated", named_values(m, VALVE_NAMES)[2] > 0.5))
+        self.sub(JointState, "/rig/valve_command", self.on_valve)
         self.next_k = 0
         # sample k's four sensors: the step waits for all of them (the supervisor checks the pressures of the
         # sample it steps on, as offline; the simulator sends the pressures first, so this costs no wait)
@@ -98,12 +98,16 @@ class ImpedanceControllerNode(RigNode):
     def _set(self, key: str, value: Any) -> None:
         self._latest[key] = value
 
+    def on_valve(self, msg: JointState) -> None:
+        v = named_values(msg, VALVE_NAMES)
+        self._latest["saturated"], self._latest["voltage"] = v[2] > 0.5, v[0]
+
     def step(self, k: int, sample: tuple[float, float, float, float]) -> None:
         """Sample k = (x_p, F_1, P_A, P_B) with the previous sample's estimate and valve state."""
         dt = self.period
         self.step_boundary(dt)
         lat = self._latest
-        out, _, run = self.stage.step(dt, k * dt, sample, Feedback(lat["velocity"], lat["saturated"]))
+        out, _, run = self.stage.step(dt, k * dt, sample, Feedback(lat["velocity"], lat["saturated"], lat["voltage"]))
         ns = self.stamp_ns(k)
         self.p_cmd.publish((out.position_command, *out.feedforward, 1.0 if run else 0.0), ns)
         self.p_ref.msg.wrench.force.x = out.force_reference

@@ -43,3 +43,17 @@ def test_invalid_samples_are_refused():
     assert sup.sample_ok(0.0, 0.1, 10.0, 5e6, 5e6)
     assert not sup.sample_ok(DT, math.nan, 10.0, 5e6, 5e6)
     assert not sup.sample_ok(2 * DT, 0.1, 10.0, math.inf, 5e6)
+
+
+def test_the_chatter_detector_trips_on_a_limit_cycle_not_on_a_step():
+    from hydraulic_loading.core.safety import SafetyParams, SafetySignals, SafetySupervisor
+
+    def run(voltages):
+        sup = SafetySupervisor(SafetyParams())
+        for k, u in enumerate(voltages):
+            sup.step(2e-4, SafetySignals(k * 2e-4, 0.0, 0.0, 0.0, 0.0, 5e6, 5e6, False, 2e4, False, valve_voltage=u))
+        return [t.source for t in sup.trips]
+
+    assert run([0.0] * 10 + [9.5] * 500) == []  # the approach's jump to the rail
+    assert run([0.1 * ((-1) ** k) for k in range(2000)]) == []  # 0.2 V of chatter: below the 1 V limit
+    assert run([5.0 * ((-1) ** k) for k in range(2000)]) == ["valve chatter"]  # rail to rail
