@@ -96,8 +96,9 @@ def test_sigint_mid_run_leaves_no_fatal_or_traceback(tmp_path, domain):
         for c in graph.children:
             text = c.log.read_text()
             assert "FATAL" not in text and "Traceback" not in text, (c.name, text[-2000:])
-            # the simulator says the run ended early (3, and a line in its log); the other nodes end cleanly
-            want = 3 if c.name == "bench_simulator" else 0
+            # the simulator says a run it had started ended early (3, and a line in its log); the other nodes, and a
+            # simulator stopped before its graph was complete, end cleanly
+            want = 3 if c.name == "bench_simulator" and "graph complete: starting" in text else 0
             assert graph.exit_codes[c.name] == want, (c.name, graph.exit_codes, text[-1000:])
             if want:
                 assert "the run ended early at step" in text

@@ -10,6 +10,11 @@ import sys
 
 from ros.helpers import ROOT, SCENARIOS, env_for, stop, wait_until
 
+# R1 + the 150 Hz valve at 1 ms (a law designed for the period): the loop takes a fifth of the CPU it takes at 0.2 ms,
+# so the shell and the tools answer promptly on a busy 2-core machine
+PROFILES = ["--params-file", str(ROOT / "config" / "sensors" / "realistic.yaml"), "--params-file",
+            str(ROOT / "config" / "valve" / "realistic.yaml"), "-p", "control_period:=0.001"]
+
 
 def _cli(domain: int, *argv: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "hydraulic_loading", *argv], env=env_for(domain),
@@ -19,13 +24,13 @@ def _cli(domain: int, *argv: str) -> subprocess.CompletedProcess[str]:
 def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
     bag = tmp_path / "rt"
     cmd = [sys.executable, "-m", "hydraulic_loading.nodes.realtime_controller", "--ros-args", "--params-file",
-           str(SCENARIOS / "constant_force.yaml"), "-p", "duration:=100.0", "-p", f"bag_path:={bag}",
+           str(SCENARIOS / "constant_force.yaml"), *PROFILES, "-p", "duration:=100.0", "-p", f"bag_path:={bag}",
            "-p", "monitor_rate:=50.0"]
     proc = subprocess.Popen(cmd, env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         assert wait_until(lambda: _cli(domain, "param", "get", "realtime_controller", "duration").returncode == 0, 30)
         wait = ("--timeout", "30")  # the loop takes a core at realtime priority: the shell may answer late under load
-        refused = _cli(domain, "param", "set", "realtime_controller", "inner.k_1", "100000.0", *wait)
+        refused = _cli(domain, "param", "set", "realtime_controller", "inner.position_integral", "40.0", *wait)
         accepted = _cli(domain, "param", "set", "realtime_controller", "outer.scheduled_bandwidth", "100.0", *wait)
         startup = _cli(domain, "param", "set", "realtime_controller", "hardware", "topics", *wait)
         widen = _cli(domain, "param", "set", "realtime_controller", "safety.contact_force_high", "10000000.0", *wait)
@@ -36,8 +41,8 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
         out, _ = proc.communicate(timeout=60)
     finally:
         stop(proc)
-    # one authority holds the whole configuration: the gain is refused against the period it runs at
-    assert "Setting parameter failed" in refused.stderr and "stability limit" in refused.stderr, refused.stderr
+    # one authority holds the whole configuration: the integral is refused against the valve and the period
+    assert "Setting parameter failed" in refused.stderr and "no position gain" in refused.stderr, refused.stderr
     assert accepted.stdout.strip() == "Set parameter successful", accepted.stderr
     assert "at start" in startup.stderr
     assert got.stdout.strip() == "Double value is: 100.0"
@@ -49,7 +54,7 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
     assert "ended early" in out and "Traceback" not in out
     summary = json.loads((bag / "metrics.json").read_text())
     rt = summary["realtime"]
-    assert rt["stop_reason"] == "stopped by request" and rt["ticks"] > 1000
+    assert rt["stop_reason"] == "stopped by request" and rt["ticks"] > 200
     assert (bag / "bag" / "metadata.yaml").is_file()
 
 
@@ -72,7 +77,7 @@ def test_a_stopped_shell_costs_the_loop_nothing(tmp_path, domain):
 
     bag = tmp_path / "rt"
     cmd = [sys.executable, "-m", "hydraulic_loading.nodes.realtime_controller", "--ros-args", "--params-file",
-           str(SCENARIOS / "constant_force.yaml"), "-p", "duration:=6.0", "-p", f"bag_path:={bag}"]
+           str(SCENARIOS / "constant_force.yaml"), *PROFILES, "-p", "duration:=6.0", "-p", f"bag_path:={bag}"]
     proc = subprocess.Popen(cmd, env=env_for(domain), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         assert wait_until(lambda: _cli(domain, "param", "get", "realtime_controller", "duration").returncode == 0, 30)
@@ -83,5 +88,5 @@ def test_a_stopped_shell_costs_the_loop_nothing(tmp_path, domain):
     finally:
         stop(proc)
     rt = json.loads((bag / "metrics.json").read_text())["realtime"]
-    assert rt["stop_reason"] is None and rt["ticks"] + rt["skipped_samples"] == 30000, out[-1500:]
+    assert rt["stop_reason"] is None and rt["ticks"] + rt["skipped_samples"] == 6000, out[-1500:]
     assert proc.returncode in (0, 5), out[-1500:]
