@@ -104,7 +104,7 @@ class SafetyParams:
     health_confirm_time: float = param(0.02, "a stiffness drop must last this long to trip", "s", 0.0, 1e3)
     force_error_delay: float = param(0.5, "the tracking-error limit is checked only this long after a jump of F_r",
                                      "s", 0.0, 1e3)
-    chatter_limit: float = param(1.0, "valve chatter (a limit cycle): RMS of the valve command's step-to-step change "
+    chatter_limit: float = param(3.0, "valve chatter (a limit cycle): RMS of the valve command's step-to-step change "
                                  "above this", "V", 1e-3, 20.0)
     chatter_window: float = param(0.05, "valve chatter: the RMS is taken over this long", "s", 1e-3, 10.0)
     chatter_action: str = param("stop", "action on valve chatter (valve null: the position loop is unstable)",
