@@ -24,7 +24,7 @@ from ..core.loop import ControlCore
 from ..core.observer import StateEstimate
 from ..core.outer import OuterOutput
 from ..core.params import param
-from ..core.safety import ACTION_CHOICES, SafetyAction
+from ..core.safety import ACTION_CHOICES
 from ..hardware.interface import HardwareError, HardwareSample, SystemInterface
 
 
@@ -224,9 +224,4 @@ class FixedRateLoop:
         return st
 
 
-def action_in_force(core: ControlCore) -> str:
-    """The supervisor's latched action (``none`` when nothing tripped)."""
-    return str(core.outer_stage.supervisor.action or SafetyAction.NONE)
-
-
-__all__ = ["FixedRateLoop", "LoopParams", "LoopStats", "ShellParams", "action_in_force", "set_realtime_priority"]
+__all__ = ["FixedRateLoop", "LoopParams", "LoopStats", "ShellParams", "set_realtime_priority"]
