@@ -20,12 +20,16 @@ from typing import Any
 import numpy as np
 
 from ..core.inner import ValveCommand
-from ..core.loop import ControlCore
+from ..core.loop import ControlCore, StepRecord
 from ..core.observer import StateEstimate
 from ..core.outer import OuterOutput
 from ..core.params import param
+from ..core.plant import GroundTruth
 from ..core.safety import ACTION_CHOICES
 from ..hardware.interface import HardwareError, HardwareSample, SystemInterface
+from ..series import row
+
+_NO_TRUTH = GroundTruth(*([float("nan")] * 8))
 
 
 @dataclass(frozen=True)
@@ -51,6 +55,14 @@ class ShellParams:
                                 0.1, 1e4)
     bag_path: str = param("", "write the run as a bag into this new directory when it ends (empty: no bag)")
     exit_at_end: bool = param(True, "exit when the run's duration is reached")
+
+
+def tick_row(hs: HardwareSample, out: OuterOutput, est: StateEstimate, valve: ValveCommand) -> tuple[float, ...] | None:
+    """One controlled tick as a series row (the truth NaN where the hardware does not know it; None for a dropout)."""
+    sample = hs.raw or hs.sample
+    if sample is None:
+        return None
+    return row(StepRecord(sample, hs.truth or _NO_TRUTH, out, est, valve))
 
 
 TickHandler = Callable[[int, HardwareSample, OuterOutput, StateEstimate, ValveCommand], None]
@@ -224,4 +236,4 @@ class FixedRateLoop:
         return st
 
 
-__all__ = ["FixedRateLoop", "LoopParams", "LoopStats", "ShellParams", "set_realtime_priority"]
+__all__ = ["FixedRateLoop", "LoopParams", "LoopStats", "ShellParams", "set_realtime_priority", "tick_row"]

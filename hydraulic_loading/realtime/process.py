@@ -16,13 +16,11 @@ import signal
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from ..core.loop import ControlCore, StepRecord
+from ..core.loop import ControlCore
 from ..core.params import RigConfig
-from ..core.plant import GroundTruth
 from ..core.ramp import StagedChanges
 from ..hardware import HardwareError, load
-from ..series import row
-from .loop import FixedRateLoop, LoopParams, set_realtime_priority
+from .loop import FixedRateLoop, LoopParams, set_realtime_priority, tick_row
 
 
 @dataclass
@@ -101,7 +99,6 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
     staged = StagedChanges({})
     rows: list[tuple[float, ...]] = []
     sent = {"latency": 0, "trips": 0, "dropped": 0}
-    nan_truth = GroundTruth(*([float("nan")] * 8))
     loop: FixedRateLoop
 
     def apply(part: str, obj: Any) -> None:
@@ -118,8 +115,9 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
 
     def on_tick(k: int, hs: Any, out: Any, est: Any, valve: Any) -> None:
         sample = hs.raw or hs.sample
-        if sample is not None:
-            rows.append(row(StepRecord(sample, hs.truth or nan_truth, out, est, valve)))
+        r = tick_row(hs, out, est, valve)
+        if r is not None:
+            rows.append(r)
         if k % monitor_every == 0:
             st, sup = loop.stats, core.outer_stage.supervisor
             snap = Snapshot(

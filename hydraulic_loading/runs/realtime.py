@@ -4,24 +4,20 @@ plus what the loop held (``realtime`` in the summary)."""
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any
 
-from ..core.loop import ControlCore, StepRecord
+from ..core.loop import ControlCore
 from ..core.params import RigConfig
-from ..core.plant import GroundTruth
 from ..core.run_metrics import run_metrics
 from ..core.spectra import LoadSpectrum, build_spectrum
 from ..hardware import HardwareError, load
 from ..hardware.interface import HardwareSample, SystemInterface
-from ..realtime.loop import FixedRateLoop, LoopParams, set_realtime_priority
-from ..series import row, to_series
+from ..realtime.loop import FixedRateLoop, LoopParams, set_realtime_priority, tick_row
+from ..series import to_series
 from .offline import RunResult
-
-_NO_TRUTH = GroundTruth(*([math.nan] * 8))
 
 
 def run_realtime(config: RigConfig, hardware: str | SystemInterface = "simulated",
@@ -37,10 +33,9 @@ def run_realtime(config: RigConfig, hardware: str | SystemInterface = "simulated
     append = rows.append
 
     def on_tick(k: int, hs: HardwareSample, out: Any, est: Any, valve: Any) -> None:
-        sample = hs.raw or hs.sample
-        if sample is None:
-            return  # a dropout: nothing measured to record
-        append(row(StepRecord(sample, hs.truth or _NO_TRUTH, out, est, valve)))
+        r = tick_row(hs, out, est, valve)
+        if r is not None:  # None: a dropout, nothing measured to record
+            append(r)
 
     lp = loop_params or LoopParams()
     kw: dict[str, Any] = {}
