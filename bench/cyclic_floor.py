@@ -24,7 +24,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.metrics import true_force
+from hydraulic_loading.core.analysis.metrics import true_force
 from hydraulic_loading.core.params import PlantParams
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate

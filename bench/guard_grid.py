@@ -4,7 +4,7 @@ one that then diverges or limit-cycles, or refuse one that would have met the go
 Grid: control period 0.1-3 ms x four observer / gain sets x the static, 150 Hz and 100 Hz valve x ideal and R1
 sensors (216 configurations; R1 with a 1 s pre-test zero). Each runs constant_force for 1.5 s of programme with
 every check switched off, then is judged: diverged (a stop or a non-finite force), limit-cycling (the valve
-command's step-to-step change has a std above 0.05 V over the last 0.3 s, the criterion of core/stability.py), or
+command's step-to-step change has a std above 0.05 V over the last 0.3 s, the criterion of core/validation/stability.py), or
 within the goals (4.1: overshoot <= 0.1 %, settling <= 0.25 s, no trip).
 
     python bench/guard_grid.py            # the table and the two counts
@@ -47,7 +47,7 @@ def _load(over: dict[str, Any], zero: bool) -> Any:
 
 
 def judge(job: tuple[float, tuple[float, float, float], str, str]) -> dict[str, Any]:
-    from hydraulic_loading.core.params import RigConfig
+    from hydraulic_loading.core.config import RigConfig
     from hydraulic_loading.runs.offline import simulate
 
     over, zero = overrides(*job), job[3] != "ideal"

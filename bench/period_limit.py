@@ -1,6 +1,6 @@
 """The control-period limit of the paper's loop (backstepping + the sampled-data RBF observer), by bisection.
 
-The criterion of core/stability.py: on the ideal bench's constant-force case (0.6 s), the valve command chatters
+The criterion of core/validation/stability.py: on the ideal bench's constant-force case (0.6 s), the valve command chatters
 when the std of its step-to-step change over the last 0.3 s exceeds 0.05 V, or the run is stopped (an estimate
 diverged). Each row is bisected between 0.1 ms and 10 ms to 2 %. Prints the limits beside the guard's. Not a test.
 
@@ -23,8 +23,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import hydraulic_loading.core.params as params_module
-from hydraulic_loading.core.params import RigConfig
-from hydraulic_loading.core.stability import control_period_limit
+from hydraulic_loading.core.config import RigConfig
+from hydraulic_loading.core.validation.stability import control_period_limit
 from hydraulic_loading.runs.offline import simulate
 
 ROWS = [(1000.0, 1000.0, 1500.0), (500.0, 1000.0, 1500.0), (2000.0, 1000.0, 1500.0), (1000.0, 1000.0, 3000.0),

@@ -17,11 +17,12 @@ from __future__ import annotations
 import math
 import time
 
-from hydraulic_loading.core.command import _zoh
-from hydraulic_loading.core.observer import discrete_observer
-from hydraulic_loading.core.outer import TARE_GROSS, TARE_MIN_SAMPLES
-from hydraulic_loading.core.params import RigConfig, series_stiffness
-from hydraulic_loading.core.spectra import build_spectrum
+from hydraulic_loading.core.config import RigConfig
+from hydraulic_loading.core.control.force.controller import TARE_GROSS, TARE_MIN_SAMPLES
+from hydraulic_loading.core.control.position.command import _zoh
+from hydraulic_loading.core.control.position.observer import discrete_observer
+from hydraulic_loading.core.control.spectra import build_spectrum
+from hydraulic_loading.core.params import series_stiffness
 
 
 def check_supported(config: RigConfig) -> None:
@@ -123,7 +124,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     l0 = ob.bandwidth
     eta = ob.learning_rate_scale * l0**4
     ob_gain, ob_leak, ob_ps = ob.input_gain, ob.leakage_rate, ob.supply_pressure
-    # the sampled-data observer's matrices (designed once for the period, as core.observer does)
+    # the sampled-data observer's matrices (designed once for the period, as core.control.position.observer does)
     obs_phi, obs_gamma, obs_gain = discrete_observer(ob, dt)
     (o11, o12, o13), (o21, o22, o23), (o31, o32, o33) = obs_phi
     (b1o, b2o, b3o), (l1o, l2o, l3o) = obs_gamma, obs_gain
@@ -158,7 +159,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         # 2. outer: tare, contact, RLS, scheduled impedance
         force = f_true - tare_off
         on = c_thr if c_thr > c_sig * sigma else c_sig * sigma
-        judging = tare_frozen or tare_n >= TARE_MIN_SAMPLES  # core/outer.py: the tare's warm-up
+        judging = tare_frozen or tare_n >= TARE_MIN_SAMPLES  # core/control/force/controller.py: the tare's warm-up
         if judging:
             crossing = force < 0.5 * on if in_contact else force > on
             c_count = c_count + 1 if crossing else 0
@@ -203,7 +204,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
             gk, gb = pp0 / den, pp1 / den
             k_fit = min(max(k_fit + gk * err, k_min), k_max)
             b += gb * err
-            a00, a10, a11 = 1.0 - gk * phi0, -gb * phi0, 1.0 - gb  # Joseph form (core.estimator)
+            a00, a10, a11 = 1.0 - gk * phi0, -gb * phi0, 1.0 - gb  # Joseph form (core.control.force.estimator)
             j00, j01 = a00 * p00 - gk * p10, a00 * p01 - gk * p11
             j10, j11 = a10 * p00 + a11 * p10, a10 * p01 + a11 * p11
             rr = lam * rs * rs
@@ -235,7 +236,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         w_int = op.integral_bandwidth * scale * scale
         if integrating:
             i_pos += dt * w_int * f_e / kk
-        # cyclic compensation (core.harmonic; ideal sensors: F_r seen as it is)
+        # cyclic compensation (core.control.force.harmonic; ideal sensors: F_r seen as it is)
         cyc = cyclic(t) if ffwd else None
         x_c = i_pos
         if cyc is None or n_harm == 0:

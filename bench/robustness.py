@@ -18,7 +18,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.metrics import LoadEvent, event_metrics
+from hydraulic_loading.core.analysis.metrics import LoadEvent, event_metrics
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario

@@ -34,7 +34,7 @@ class _Refused(dict):
 def headline(case: str, **over: object) -> dict:
     try:
         config, _ = load_scenario(case, dict(over))
-    except ScenarioError as exc:  # e.g. a force integral the command filter cannot carry (core.stability)
+    except ScenarioError as exc:  # e.g. a force integral the command filter cannot carry (core.validation.stability)
         REFUSED.append(f"{case} {over}: {exc}")
         return _Refused()
     return simulate(config).metrics["headline"]

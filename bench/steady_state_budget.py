@@ -1,6 +1,6 @@
 """Where the 4.1 steady-state error at R1 + a lagging valve comes from, seed by seed (issue 14).
 
-The metric (core.metrics) is mean |F_r - F_1| over the last second. Over that window the error e = F_r - F_1 is
+The metric (core.analysis.metrics) is mean |F_r - F_1| over the last second. Over that window the error e = F_r - F_1 is
 its mean m plus a jitter j (what a 20 ms moving mean removes: the LVDT and the pressure sensors through the
 position loop). Since F_1 = F_meas - n - o (n the load cell's noise, o its offset, 0 on the bench) and the loop
 sees F_meas - o_hat (o_hat the tare's offset), the window's mean splits exactly into three measured parts:
@@ -42,7 +42,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.metrics import STEADY_WINDOW, true_force
+from hydraulic_loading.core.analysis.metrics import STEADY_WINDOW, true_force
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, pre_test_zero, sensor_profile, valve_profile

@@ -28,7 +28,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from hydraulic_loading.core.metrics import true_force
+from hydraulic_loading.core.analysis.metrics import true_force
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile

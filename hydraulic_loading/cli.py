@@ -10,12 +10,12 @@ from typing import Any
 
 from .bags.finalize import BagError
 from .contract import PACING, Pacing
-from .core.estimator import EstimatorInputError
-from .core.inner import ControllerInputError
-from .core.observer import ObserverInputError
-from .core.outer import OuterInputError
+from .core.bench.plant import PlantInputError
+from .core.control.force.controller import OuterInputError
+from .core.control.force.estimator import EstimatorInputError
+from .core.control.position.law import ControllerInputError
+from .core.control.position.observer import ObserverInputError
 from .core.params import OuterParams, ParameterError, choices_of
-from .core.plant import PlantInputError
 from .jsonio import dumps
 from .runs.graph import run_on_graph
 from .runs.launch import GraphError

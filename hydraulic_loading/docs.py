@@ -12,7 +12,8 @@ import sys
 from pathlib import Path
 
 from .contract import topics
-from .core.params import PART_TYPES, RunParams, describe
+from .core.config import PART_TYPES
+from .core.params import RunParams, describe
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"

@@ -29,7 +29,7 @@ EXTRA_ROWS = ("contact_time_s", "impact_velocity_m_s", "peak_contact_overshoot_n
               "contact_position_error_mm")
 
 # the runs `paper` makes: the paper's laws as published (no protection acts), the same laws with the default
-# protections (approach to contact at limited speed, core.approach), and ours
+# protections (approach to contact at limited speed, core.control.force.approach), and ours
 PAPER_RUNS = ("fixed", "variable", "fixed_protected", "variable_protected", "scheduled")
 
 

@@ -7,7 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .core.params import ParameterError, RigConfig
+from .core.config import RigConfig
+from .core.params import ParameterError
 
 PACKAGE = "hydraulic_loading"
 

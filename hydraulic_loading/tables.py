@@ -1,4 +1,4 @@
-"""Plain-text and markdown tables of metrics (numerics stay in core.metrics)."""
+"""Plain-text and markdown tables of metrics (numerics stay in core.analysis.metrics)."""
 
 from __future__ import annotations
 

@@ -8,7 +8,7 @@ import itertools
 import numpy as np
 import pytest
 
-from hydraulic_loading.core.metrics import LoadEvent, event_metrics
+from hydraulic_loading.core.analysis.metrics import LoadEvent, event_metrics
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 

@@ -12,7 +12,8 @@ import math
 
 import pytest
 
-from hydraulic_loading.core.safety import SafetyParams, SafetySignals, SafetySupervisor
+from hydraulic_loading.core.control.safety import SafetySignals, SafetySupervisor
+from hydraulic_loading.core.params import SafetyParams
 from hydraulic_loading.runs.fault_matrix import CASES, run_case
 
 

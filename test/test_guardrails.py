@@ -2,7 +2,8 @@
 
 import pytest
 
-from hydraulic_loading.core.params import ParameterError, RigConfig
+from hydraulic_loading.core.config import RigConfig
+from hydraulic_loading.core.params import ParameterError
 
 
 @pytest.mark.parametrize("values, field, hint", [

@@ -68,7 +68,7 @@ def _fundamental_of_true_error(r, since: float) -> float:
     """Amplitude of the 1 Hz component of F_r - F_true from ``since`` on (the sine programme's fundamental)."""
     import numpy as np
 
-    from hydraulic_loading.core.metrics import true_force
+    from hydraulic_loading.core.analysis.metrics import true_force
 
     s = r.series
     keep = s["time"] >= since
@@ -77,7 +77,7 @@ def _fundamental_of_true_error(r, since: float) -> float:
 
 
 def test_cyclic_compensation_removes_the_sine_s_periodic_error():
-    """4.4 for 4 s: the cyclic compensation (core.harmonic) takes the 1 Hz error of the true force in the 4th
+    """4.4 for 4 s: the cyclic compensation (core.control.force.harmonic) takes the 1 Hz error of the true force in the 4th
     second from 0.012 N to < 10 % of that on the ideal bench; at R1 (3 seeds) it at least halves it (what is
     left there is the coefficients' own noise, sigma_F sqrt(gamma dt / 2) = 0.02 N each)."""
     def fundamental(profile: str, gain: float, seed: int) -> float:
@@ -100,7 +100,7 @@ def _fundamental_r1(job):
 
 def _band_rms_of_true_error(job) -> float:
     """RMS of F_r - F_true between 1.5 and 5 Hz from t = 1 s on (constant force, R1, static valve)."""
-    from hydraulic_loading.core.metrics import band_rms, true_force
+    from hydraulic_loading.core.analysis.metrics import band_rms, true_force
 
     bandwidth, seed = job
     s = _run("constant_force", "realistic", **{"duration": 5.0, "plant.seed": seed,
@@ -167,7 +167,7 @@ def test_a_static_programme_averages_the_load_cell_and_a_sine_keeps_its_bandwidt
     bandwidths pass about sqrt(0.1) = 0.32 of the noise; measured 0.33)."""
     import numpy as np
 
-    from hydraulic_loading.core.metrics import true_force
+    from hydraulic_loading.core.analysis.metrics import true_force
     from hydraulic_loading.scenarios import pre_test_zero, valve_profile
 
     off = {"outer.hold_bandwidth_scale": 1.0, "outer.tracking_integral_bandwidth": 0.0}

@@ -5,16 +5,9 @@ import math
 import pytest
 import yaml
 
-from hydraulic_loading.core.params import (
-    PART_TYPES,
-    InnerParams,
-    ObserverParams,
-    ParameterError,
-    RigConfig,
-    RunParams,
-    describe,
-)
-from hydraulic_loading.core.stability import control_period_limit
+from hydraulic_loading.core.config import PART_TYPES, RigConfig
+from hydraulic_loading.core.params import InnerParams, ObserverParams, ParameterError, RunParams, describe
+from hydraulic_loading.core.validation.stability import control_period_limit
 from hydraulic_loading.paper import CASES
 from hydraulic_loading.scenarios import ScenarioError, load_scenario, parameters_of, resolve, scenario_names
 

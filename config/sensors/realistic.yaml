@@ -30,7 +30,7 @@
       noise_reference: 0.1  # the classical law's position integral rejects the flow disturbance on the LVDT, so the
       # force loop can pass less load-cell noise (R1, 6 seeds, 150 Hz valve: 4.4 0.375/0.083/0.093 N -> 0.24/0.057/0.060 N)
       harmonic_tracking_gain: 0.5  # the cyclic compensation learns at 5 1/s, then averages the load-cell noise down to
-      # 0.5 1/s, its floor raised only while the periodic error moves (core/harmonic.py): its coefficients' noise,
+      # 0.5 1/s, its floor raised only while the periodic error moves (core/control/force/harmonic.py): its coefficients' noise,
       # sigma_F sqrt(gamma dt / 2), made the 4.4 max's tail (R1 + 1 s zero, 40 seeds, 150 Hz valve: 0.177/0.038/0.039 N
       # at a fixed 2 1/s -> 0.147/0.037/0.038 N; 100 Hz 0.172 -> 0.145 N; the weak 100 Hz valve's median max 0.120 ->
       # 0.128 N, where a fixed 0.5 gives 0.168 N); the RLS follows a specimen that softens (5 % mid-sine: as fast as at 2)

@@ -1,1 +1,1 @@
-"""Analysis of bags: metrics (core.metrics), plots, reports, comparisons."""
+"""Analysis of bags: metrics (core.analysis.metrics), plots, reports, comparisons."""

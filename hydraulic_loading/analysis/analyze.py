@@ -9,8 +9,9 @@ from typing import Any
 from ..bags.finalize import BagError
 from ..bags.reader import bag_series, open_bag
 from ..contract import SERIES_TOPICS
-from ..core.params import ParameterError, RigConfig
-from ..core.run_metrics import run_metrics
+from ..core.analysis.run_metrics import run_metrics
+from ..core.config import RigConfig
+from ..core.params import ParameterError
 from ..jsonio import dumps
 from ..tables import UNITS, fmt, grid
 

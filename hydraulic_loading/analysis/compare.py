@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ..core.metrics import HEADLINE_KEYS
+from ..core.analysis.metrics import HEADLINE_KEYS
 from ..paper import relative_change
 from ..tables import fmt, grid
 from .analyze import analyze_bag

@@ -1,4 +1,4 @@
-"""Plots of a run's series (matplotlib, Agg backend: no display needed). Numerics stay in core.metrics."""
+"""Plots of a run's series (matplotlib, Agg backend: no display needed). Numerics stay in core.analysis.metrics."""
 
 from __future__ import annotations
 

@@ -20,7 +20,7 @@ BAG_NAME = "bag"
 
 
 def flow_input(voltage: np.ndarray, load_pressure: np.ndarray, supply_pressure: float) -> np.ndarray:
-    """U = u sqrt(P_s - sign(u) P_L) of the applied u (core.observer.load_flow_input, vectorised)."""
+    """U = u sqrt(P_s - sign(u) P_L) of the applied u (core.control.position.observer.load_flow_input, vectorised)."""
     arg = np.where(voltage >= 0.0, supply_pressure - load_pressure, supply_pressure + load_pressure)
     return np.where(arg > 0.0, voltage * np.sqrt(np.maximum(arg, 0.0)), 0.0)
 

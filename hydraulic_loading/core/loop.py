@@ -17,13 +17,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from .inner import ValveCommand
-from .observer import StateEstimate
-from .outer import ImpedanceController, OuterOutput
-from .params import RigConfig
-from .plant import BenchPlant, GroundTruth, SensorSample
-from .safety import SafetySupervisor
-from .spectra import LoadSpectrum, build_spectrum
+from .bench.plant import BenchPlant, GroundTruth, SensorSample
+from .config import RigConfig
+from .control.force.controller import ImpedanceController, OuterOutput
+from .control.position.law import ValveCommand
+from .control.position.observer import StateEstimate
+from .control.safety import SafetySupervisor
+from .control.spectra import LoadSpectrum, build_spectrum
 from .stages import BenchStage, Feedback, InnerStage, ObserverStage, OuterStage
 
 __all__ = ["ControlCore", "ObserverStage", "RigLoop", "StepRecord"]
@@ -84,8 +84,8 @@ class ControlCore:
 class RigLoop:
     """The four stages wired in the canonical order; ``step()`` runs one control period.
 
-    Around the canonical order sit the protections (core.safety, in the outer stage): injected sensor
-    faults (core.faults) are applied to the samples; a missing or invalid sample is not given to the
+    Around the canonical order sit the protections (core.control.safety, in the outer stage): injected sensor
+    faults (core.bench.faults) are applied to the samples; a missing or invalid sample is not given to the
     controllers (they keep the last valid one) and counts toward the watchdog; the supervisor's latched
     action goes to the outer loop (hold / unload) and, for ``stop``, the valve goes to null and the run ends.
     """

@@ -17,16 +17,27 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .faults import FaultParams, PlantFaultSchedule, SensorFaults
-from .inner import ControllerInputError, ValveCommand, build_position_controller
-from .observer import RBFObserver, StateEstimate, load_flow_input
-from .outer import ImpedanceController, OuterOutput
-from .params import EstimatorParams, InnerParams, ObserverParams, OuterParams, PlantParams, SpectrumParams
-from .plant import BenchPlant, GroundTruth, SensorSample
-from .safety import SafetyAction, SafetyParams, SafetySignals, SafetySupervisor
-from .sensors import SensorParams
-from .spectra import LoadSpectrum, build_spectrum
-from .valve import ValveParams
+from .bench.faults import PlantFaultSchedule, SensorFaults
+from .bench.plant import BenchPlant, GroundTruth, SensorSample
+from .control.force.controller import ImpedanceController, OuterOutput
+from .control.position.factory import build_position_controller
+from .control.position.law import ControllerInputError, ValveCommand
+from .control.position.observer import RBFObserver, StateEstimate, load_flow_input
+from .control.safety import SafetySignals, SafetySupervisor
+from .control.spectra import LoadSpectrum, build_spectrum
+from .params import (
+    EstimatorParams,
+    FaultParams,
+    InnerParams,
+    ObserverParams,
+    OuterParams,
+    PlantParams,
+    SafetyAction,
+    SafetyParams,
+    SensorParams,
+    SpectrumParams,
+    ValveParams,
+)
 
 
 class BenchStage:

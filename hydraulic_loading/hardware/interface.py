@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
-    from ..core.params import RigConfig
-    from ..core.plant import GroundTruth, SensorSample
+    from ..core.bench.plant import GroundTruth, SensorSample
+    from ..core.config import RigConfig
 
 
 class HardwareError(RuntimeError):

@@ -17,7 +17,7 @@ from ..core.stages import BenchStage
 from .interface import HardwareError, HardwareSample
 
 if TYPE_CHECKING:
-    from ..core.params import RigConfig
+    from ..core.config import RigConfig
 
 # a read this close below a sample time counts as at it (clock rounding, not a missed sample)
 _EPS = 1e-6

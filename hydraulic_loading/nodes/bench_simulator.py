@@ -32,11 +32,8 @@ from ..contract import (
     stamp_ns,
     topics,
 )
-from ..core.faults import FaultParams
-from ..core.params import PlantParams, param
-from ..core.sensors import SensorParams
+from ..core.params import FaultParams, PlantParams, SensorParams, ValveParams, param
 from ..core.stages import BenchStage
-from ..core.valve import ValveParams
 from ..ros import inprocess
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
 from ..ros.node import NodeParams, RigNode

@@ -11,8 +11,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_srvs.srv import Trigger
 
 from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, IMPEDANCE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
-from ..core.params import EstimatorParams, OuterParams, SpectrumParams
-from ..core.safety import SafetyParams
+from ..core.params import EstimatorParams, OuterParams, SafetyParams, SpectrumParams
 from ..core.stages import Feedback, OuterStage
 from ..jsonio import dumps
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, stamp
@@ -91,7 +90,7 @@ class ImpedanceControllerNode(RigNode):
     def _cross_check(self, values: dict[str, Any]) -> None:
         super()._cross_check(values)
         if self._started and "outer" in values:
-            from ..core.stability import check_damping
+            from ..core.validation.stability import check_damping
 
             check_damping(values["outer"], self.core.estimator.stiffness)  # against the current estimate
 

@@ -7,7 +7,7 @@ from typing import Any
 from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
-from ..core.observer import StateEstimate
+from ..core.control.position.observer import StateEstimate
 from ..core.params import InnerParams
 from ..core.stages import InnerStage
 from ..ros.messages import NamedValuesPublisher

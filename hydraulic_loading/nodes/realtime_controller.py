@@ -26,21 +26,20 @@ from sensor_msgs.msg import FluidPressure, JointState
 from std_srvs.srv import Trigger
 
 from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, VALVE_NAMES
-from ..core.faults import FaultParams
+from ..core.config import PART_TYPES, RigConfig
 from ..core.params import (
-    PART_TYPES,
     EstimatorParams,
+    FaultParams,
     InnerParams,
     ObserverParams,
     OuterParams,
     ParameterError,
     PlantParams,
-    RigConfig,
+    SafetyParams,
+    SensorParams,
     SpectrumParams,
+    ValveParams,
 )
-from ..core.safety import SafetyParams
-from ..core.sensors import SensorParams
-from ..core.valve import ValveParams
 from ..jsonio import dumps
 from ..realtime.loop import LoopParams, ShellParams
 from ..realtime.process import Snapshot, loop_process, unframe

@@ -19,13 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from ..core.inner import ValveCommand
+from ..core.bench.plant import GroundTruth
+from ..core.control.force.controller import OuterOutput
+from ..core.control.position.law import ValveCommand
+from ..core.control.position.observer import StateEstimate
 from ..core.loop import ControlCore, StepRecord
-from ..core.observer import StateEstimate
-from ..core.outer import OuterOutput
-from ..core.params import param
-from ..core.plant import GroundTruth
-from ..core.safety import ACTION_CHOICES
+from ..core.params import ACTION_CHOICES, param
 from ..hardware.interface import HardwareError, HardwareSample, SystemInterface
 from ..series import row
 
@@ -113,7 +112,7 @@ def warm_up(core: ControlCore, steps: int = 200) -> None:
     5 late ticks in a row at 1 ms tripped the overrun policy at start."""
     import copy
 
-    from ..core.plant import SensorSample
+    from ..core.bench.plant import SensorSample
 
     ghost = copy.deepcopy(core)
     rest = SensorSample(0.0, 0.0, 0.0, 0.0, 0.0)

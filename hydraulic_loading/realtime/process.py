@@ -16,9 +16,9 @@ import signal
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from ..core.config import RigConfig
+from ..core.control.ramp import StagedChanges
 from ..core.loop import ControlCore
-from ..core.params import RigConfig
-from ..core.ramp import StagedChanges
 from ..hardware import HardwareError, load
 from .loop import FixedRateLoop, LoopParams, set_realtime_priority, tick_row
 
@@ -105,7 +105,7 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
         if part in ("outer", "estimator", "spectrum", "safety"):
             core.outer_stage.set_params(part, obj)
         elif part == "observer":
-            core.observer.observer.set_params(obj)
+            core.control.position.observer.observer.set_params(obj)
         elif part == "inner":
             core.inner_stage.set_params(obj)
         elif part in ("plant", "sensors", "valve") and getattr(hw, "bench", None) is not None:
@@ -187,7 +187,7 @@ def _write_bag(config: RigConfig, rows: list[tuple[float, ...]], summary: dict[s
     from pathlib import Path
 
     from ..bags.offline_bag import write_run
-    from ..core.run_metrics import run_metrics
+    from ..core.analysis.run_metrics import run_metrics
     from ..runs.offline import RunResult
     from ..series import to_series
 

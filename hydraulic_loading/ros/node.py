@@ -12,9 +12,10 @@ from rclpy.parameter import parameter_value_to_python
 from rclpy.task import Future
 
 from ..contract import PACING, sample_stamp_ns, topic
-from ..core.envelope import check_tightening
-from ..core.params import PART_TYPES, ParameterError, RigConfig, RunParams, param, renamed
-from ..core.ramp import StagedChanges
+from ..core.config import PART_TYPES, RigConfig
+from ..core.control.ramp import StagedChanges
+from ..core.params import ParameterError, RunParams, param, renamed
+from ..core.validation.envelope import check_tightening
 from . import inprocess
 from .inprocess import RigPublisher
 from .params import NodeParameters

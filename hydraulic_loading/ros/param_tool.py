@@ -12,7 +12,7 @@ import rclpy
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
-from ..ros.node import NAMESPACE
+from .node import NAMESPACE
 
 
 class ParamToolError(RuntimeError):

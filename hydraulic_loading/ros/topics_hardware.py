@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..contract import VALVE_NAMES, sample_index, stamp_ns
-from ..core.plant import SensorSample
+from ..core.bench.plant import SensorSample
 from ..hardware.interface import HardwareError, HardwareSample
 
 CHANNELS = ("position", "force", "pressure_a", "pressure_b")

@@ -12,7 +12,7 @@ or on the node graph (recorded as a bag).
 
 Each position-loop frequency is an independent run from rest (a process pool runs them side by side); the bench is the
 scenario's, with its sensors and valve, so the plant may differ from the controller's nominal model
-(``--set plant.valve_flow_gain=...`` keeps the controller's). Numbers come from core.freqresp.
+(``--set plant.valve_flow_gain=...`` keeps the controller's). Numbers come from core.analysis.freqresp.
 """
 
 from __future__ import annotations
@@ -24,11 +24,11 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from ..core.freqresp import bandwidth, log_frequencies, loop_margins, measurement_window, phasor
-from ..core.inner import build_position_controller
+from ..core.analysis.freqresp import bandwidth, log_frequencies, loop_margins, measurement_window, phasor
+from ..core.bench.plant import BenchPlant
+from ..core.config import RigConfig
+from ..core.control.position.factory import build_position_controller
 from ..core.loop import ObserverStage
-from ..core.params import RigConfig
-from ..core.plant import BenchPlant
 
 FREE_POSITION = 0.05  # m: the piston's mid-stroke for the position-loop test
 FREE_CONTACT = 0.9  # m: the specimen moved out of reach
@@ -117,7 +117,7 @@ def force_response(series: dict[str, Any], windows: list[tuple], trips: list[dic
     the rest are not measured."""
     import numpy as np
 
-    from ..core.metrics import true_force
+    from ..core.analysis.metrics import true_force
 
     t = np.asarray(series["time"])
     force, ref = true_force(series), np.asarray(series["force_reference"])

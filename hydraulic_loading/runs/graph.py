@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..contract import trip_of
-from ..core.run_metrics import run_metrics
+from ..core.analysis.run_metrics import run_metrics
 from ..series import to_series
 from .launch import GraphError, reserved_domain, ros_env, start_graph, supervise
 from .offline import RunResult

@@ -9,10 +9,10 @@ from typing import Any
 
 import numpy as np
 
+from ..core.analysis.run_metrics import run_events, run_metrics
+from ..core.config import RigConfig
+from ..core.control.spectra import LoadSpectrum, build_spectrum
 from ..core.loop import RigLoop
-from ..core.params import RigConfig
-from ..core.run_metrics import run_events, run_metrics
-from ..core.spectra import LoadSpectrum, build_spectrum
 from ..series import SERIES_FIELDS, row, to_series
 
 __all__ = ["SERIES_FIELDS", "RunResult", "run_events", "run_metrics", "simulate", "to_series"]

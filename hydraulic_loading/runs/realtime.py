@@ -9,10 +9,10 @@ from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any
 
+from ..core.analysis.run_metrics import run_metrics
+from ..core.config import RigConfig
+from ..core.control.spectra import LoadSpectrum, build_spectrum
 from ..core.loop import ControlCore
-from ..core.params import RigConfig
-from ..core.run_metrics import run_metrics
-from ..core.spectra import LoadSpectrum, build_spectrum
 from ..hardware import HardwareError, load
 from ..hardware.interface import HardwareSample, SystemInterface
 from ..realtime.loop import FixedRateLoop, LoopParams, set_realtime_priority, tick_row

@@ -5,8 +5,8 @@ import math
 
 import pytest
 
+from hydraulic_loading.core.config import RigConfig
 from hydraulic_loading.core.loop import RigLoop
-from hydraulic_loading.core.params import RigConfig
 
 
 def _config(**values):

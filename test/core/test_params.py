@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from hydraulic_loading.core.params import PART_TYPES, InnerParams, ParameterError, RigConfig, coerce, describe
+from hydraulic_loading.core.config import PART_TYPES, RigConfig
+from hydraulic_loading.core.params import InnerParams, ParameterError, coerce, describe
 from hydraulic_loading.core.schema import param
 
 

@@ -2,13 +2,19 @@
 
 import math
 
-from hydraulic_loading.core.faults import FaultParams
-from hydraulic_loading.core.observer import StateEstimate
-from hydraulic_loading.core.params import EstimatorParams, InnerParams, OuterParams, PlantParams, SpectrumParams
-from hydraulic_loading.core.safety import SafetyParams
-from hydraulic_loading.core.sensors import SensorParams
+from hydraulic_loading.core.control.position.observer import StateEstimate
+from hydraulic_loading.core.params import (
+    EstimatorParams,
+    FaultParams,
+    InnerParams,
+    OuterParams,
+    PlantParams,
+    SafetyParams,
+    SensorParams,
+    SpectrumParams,
+    ValveParams,
+)
 from hydraulic_loading.core.stages import BenchStage, Feedback, InnerStage, OuterStage
-from hydraulic_loading.core.valve import ValveParams
 
 DT = 2e-4
 

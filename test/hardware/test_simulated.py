@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from hydraulic_loading.core.config import RigConfig
 from hydraulic_loading.core.loop import ControlCore, RigLoop
-from hydraulic_loading.core.params import RigConfig
 from hydraulic_loading.hardware import HardwareError, available, load
 from hydraulic_loading.hardware.simulated import SimulatedHardware
 

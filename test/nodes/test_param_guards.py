@@ -57,7 +57,7 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
         assert got[key].returncode == 0 and "Setting parameter failed" in err and "stability limit" in err, err
     # the bench's valve slower than the running backstepping law tolerates: refused by the bench with the reason
     assert got["valve"].returncode == 0 and "limit-cycles" in got["valve"].stderr, got["valve"].stderr
-    # the force integral against the position command's bandwidth (core.stability), from either side: the
+    # the force integral against the position command's bandwidth (core.validation.stability), from either side: the
     # impedance controller checks against the position controller's filter and the other way round; the integral
     # runs at most at the impedance bandwidth (150 rad/s), so 400 alone is accepted and the impedance's 400 not
     assert got["integral"].returncode == 0, got["integral"].stderr

@@ -7,8 +7,8 @@ from collections.abc import Callable
 
 import pytest
 
+from hydraulic_loading.core.config import RigConfig
 from hydraulic_loading.core.loop import ControlCore, RigLoop
-from hydraulic_loading.core.params import RigConfig
 from hydraulic_loading.hardware import HardwareError
 from hydraulic_loading.realtime.loop import FixedRateLoop, LoopParams
 from hydraulic_loading.realtime.virtual import LateHardware as SlowHardware

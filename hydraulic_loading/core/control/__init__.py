@@ -1,0 +1,1 @@
+"""hydraulic_loading.core.control."""

@@ -1,0 +1,91 @@
+"""Damping laws of the outer loop, one object each, chosen once by name (``outer.damping_mode``).
+
+    fixed      B_d = impedance_damping                                             eq. (28)
+    variable   B_d = B_i + f_x(F_E') B_h exp(-F_E^2 / sigma), f_x = [|F_E'| > D_max]  eqs. (38)-(39), E14;
+               the documented fix: F_E' filtered and thresholded in units of its own noise
+               (``damping_rate_sigmas``; 0 = the paper's law as published)
+    scheduled  ours: the impedance scheduled from K_m_hat (m_d = K_m_hat / w_i^2, B_d = 2 zeta K_m_hat / w_i),
+               acting on the force error the environment model does not explain (core.control.force.controller)
+
+Each law says what the rest of the outer loop needs to know about it: which estimator ``auto`` means for it,
+whether the load programme's derivatives are fed forward, whether the approach protection of the paper's
+laws applies, and which parameter the damping floor (core.validation.stability) checks.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ...params import OuterParams
+
+
+def rate_noise(sigma: float, dt: float, tau: float) -> float:
+    """Standard deviation of the filtered derivative of white force noise sigma: y_k = y_k-1 +
+    a ((n_k - n_k-1) / dt - y_k-1), a = dt / (tau + dt), has variance sigma^2 a^2 / dt^2 * 2 / (2 - a)."""
+    a = dt / (tau + dt)
+    return sigma * a / dt * math.sqrt(2.0 / (2.0 - a))
+
+
+@dataclass(frozen=True)
+class DampingLaw:
+    """The fixed law (the base: B_d constant)."""
+
+    name: str = "fixed"
+    estimator: str = "gradient"  # what estimator.method auto means with this law: eq. (34)
+    scheduled: bool = False  # the impedance is scheduled from K_m_hat (its own outer-loop step)
+    reference_feedforward: bool = False  # the load programme's derivatives may be fed forward
+    approach_guard: bool = True  # the approach protection of the paper's laws applies
+    floor_parameter: str | None = "impedance_damping"  # the B_d the damping-ratio floor checks
+
+    def floor_value(self, p: OuterParams) -> float:
+        return getattr(p, self.floor_parameter) if self.floor_parameter else math.inf
+
+    def rate_filter(self, p: OuterParams, sigma: float, dt: float) -> tuple[float, float]:
+        """(time constant of the filtered F_E', switching threshold beyond D_max) for force noise sigma."""
+        return p.error_rate_time_constant, 0.0
+
+    def damping(self, p: OuterParams, force_error: float, force_error_rate: float, rate_threshold: float) -> float:
+        """B_d at this sample."""
+        return p.impedance_damping
+
+
+@dataclass(frozen=True)
+class VariableDamping(DampingLaw):
+    name: str = "variable"
+    floor_parameter: str | None = "damping_initial"
+
+    def rate_filter(self, p: OuterParams, sigma: float, dt: float) -> tuple[float, float]:
+        """Documented fix of (39): filter F_E' slowly enough that its noise stays damping_rate_sigmas below D_max
+        (sigma_F' ~ sigma_F / tau), and never switch on less than that many sigmas of it."""
+        tau = p.error_rate_time_constant
+        if not (p.damping_rate_sigmas > 0.0 and p.damping_rate_threshold > 0.0):
+            return tau, 0.0  # the paper's law as published
+        tau = max(tau, p.damping_rate_sigmas * sigma / p.damping_rate_threshold)
+        return tau, p.damping_rate_sigmas * rate_noise(sigma, dt, tau)
+
+    def damping(self, p: OuterParams, force_error: float, force_error_rate: float, rate_threshold: float) -> float:
+        """B_d(t) of eqs. (38)-(39); the switch needs |F_E'| above D_max and above ``rate_threshold``."""
+        if abs(force_error_rate) > max(p.damping_rate_threshold, rate_threshold):
+            return p.damping_initial + p.damping_range * math.exp(-force_error * force_error / p.damping_sigma)
+        return p.damping_initial
+
+
+@dataclass(frozen=True)
+class ScheduledImpedance(DampingLaw):
+    name: str = "scheduled"
+    estimator: str = "rls"
+    scheduled: bool = True
+    reference_feedforward: bool = True
+    approach_guard: bool = False  # it shapes its own approach
+    floor_parameter: str | None = None
+
+
+DAMPING_LAWS: dict[str, DampingLaw] = {law.name: law for law in (DampingLaw(), VariableDamping(), ScheduledImpedance())}
+
+
+def damping_law(name: str) -> DampingLaw:
+    """The law registered under ``name`` (outer.damping_mode's choices are these names)."""
+    return DAMPING_LAWS[name]

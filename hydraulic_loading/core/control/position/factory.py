@@ -1,0 +1,15 @@
+"""The one factory of the position laws: backstepping (eqs. 18-25) or classical (ours)."""
+
+from __future__ import annotations
+
+from ...params import InnerParams
+from .backstepping import BacksteppingController
+from .classical import ClassicalPositionController
+from .law import PositionLaw
+
+
+def build_position_controller(params: InnerParams, period: float) -> PositionLaw:
+    """The position law ``params.law`` names (resolved once; core.control.position.classical for ``classical``)."""
+    if params.resolved_law == "classical":
+        return ClassicalPositionController(params, period)
+    return BacksteppingController(params)

@@ -1,0 +1,270 @@
+"""Parameters of the controllers: the observer, the position law, the environment estimator, the force law and
+the load programme. Symbols and equation numbers refer to the seed paper; ERRATA items are cited as E<n>."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..schema import param
+from .bench import PlantParams
+
+_NOMINAL = PlantParams()
+_NOMINAL_BETA = _NOMINAL.nominal_beta()
+
+
+@dataclass(frozen=True)
+class ObserverParams:
+    """RBF neural-network state observer, eqs. (13)-(17), E5-E6."""
+
+    bandwidth: float = param(1000.0, "l_0, observer bandwidth (section 4); error poles at (s + l_0)^3", "rad/s", 1.0, 1e5)
+    omega_1: float = param(3.0, "omega_1 of eq. (13)", "", 0.0, 100.0)
+    omega_2: float = param(3.0, "omega_2 of eq. (13)", "", 0.0, 100.0)
+    omega_3: float = param(1.0, "omega_3 of eq. (13)", "", 0.0, 100.0)
+    input_gain: float = param(_NOMINAL.input_gain(), "p_1, nominal valve input gain of model (7)", "m/(s^3 V sqrt(Pa))", 1e-6, 1e6)
+    supply_pressure: float = param(10e6, "P_s known to the observer (for U of the applied u)", "Pa", 1e5, 1e8)
+    nominal_beta_1: float = param(_NOMINAL_BETA[0], "beta_1 of the nominal model the network corrects", "1/s^2", 0.0, 1e8)
+    nominal_beta_2: float = param(_NOMINAL_BETA[1], "beta_2 of the nominal model the network corrects (E2)", "1/s", 0.0, 1e6)
+    velocity_range: float = param(1.2, "RBF centres span +-this piston velocity", "m/s", 1e-3, 100.0)
+    acceleration_range: float = param(200.0, "RBF centres span +-this piston acceleration", "m/s^2", 1e-3, 1e5)
+    nodes_per_axis: int = param(3, "RBF centres per input axis (grid over velocity x acceleration)", "", 1, 15)
+    learning_rate_scale: float = param(
+        0.05, "eta_1 / l_0^4 (eq. 17); the integral loop is stable below ~0.9", "", 0.0, 0.8
+    )
+    leakage_rate: float = param(1000.0, "rho_1, sigma-modification of eq. (17)", "1/(m s)", 0.0, 1e9)
+
+
+@dataclass(frozen=True)
+class InnerParams:
+    """Adaptive backstepping position controller, eqs. (18)-(25), E7-E10, gains of section 4."""
+
+    k_1: float = param(1000.0, "k_1, eq. (19)", "1/s", 1.0, 1e5)
+    k_2: float = param(1000.0, "k_2, eq. (20)", "1/s", 1.0, 1e5)
+    k_3: float = param(1500.0, "k_3, eq. (23)", "1/s", 1.0, 1e5)
+    beta_1_min: float = param(1e4, "lower bound of beta_1 (section 4)", "1/s^2", 0.0, 1e8)
+    beta_1_max: float = param(1e6, "upper bound of beta_1", "1/s^2", 0.0, 1e8)
+    beta_2_min: float = param(1e2, "lower bound of beta_2", "1/s", 0.0, 1e8)
+    beta_2_max: float = param(5e5, "upper bound of beta_2", "1/s", 0.0, 1e8)
+    beta_1_initial: float = param(1e5, "beta_1_hat(0)", "1/s^2", 0.0, 1e8)
+    beta_2_initial: float = param(1e3, "beta_2_hat(0)", "1/s", 0.0, 1e8)
+    gamma_1: float = param(5e-3, "adaptation rate of beta_1 (Gamma, E7)", "", 0.0, 1e6)
+    gamma_2: float = param(1e-2, "adaptation rate of beta_2 (Gamma, E7)", "", 0.0, 1e6)
+    lambda_1: float = param(8e-5, "lambda_1, adaptation rate of Delta_1_hat (eq. 25)", "1/s", 0.0, 1e6)
+    input_gain: float = param(_NOMINAL.input_gain(), "p_1, nominal valve input gain of model (7)", "m/(s^3 V sqrt(Pa))", 1e-6, 1e6)
+    supply_pressure: float = param(10e6, "P_s known to the controller", "Pa", 1e5, 1e8)
+    valve_input_limit: float = param(10.0, "|u| limit of the valve command", "V", 0.1, 100.0)
+    command_filter_bandwidth: float = param(
+        750.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
+    )
+    law: str = param(
+        "auto", "position law: backstepping (the paper's, eqs. 18-25); classical (ours, core.control.position.classical: P+I with model and "
+        "spool-lag feed-forward and load-pressure feedback, for a lagging valve); auto: backstepping for a static "
+        "valve model, classical otherwise", "", choices=("auto", "backstepping", "classical"))
+    valve_natural_frequency: float = param(
+        math.inf, "the controller's model of the servo valve: spool natural frequency (data sheet; inf: static)",
+        "Hz", 1.0, math.inf)
+    valve_damping_ratio: float = param(0.7, "the controller's model of the servo valve: spool damping ratio", "",
+                                       0.05, 5.0)
+    position_gain: float = param(
+        0.0, "classical: K_x, position-loop gain (velocity demand per position error; 0: the largest with 12 dB / "
+        "65 deg modelled margins, core.control.position.loop_model)", "1/s", 0.0, 1e4)
+    feedforward_extra_lead: float = param(0.0, "classical: feed-forward lead beyond the zero-order hold's T/2 (which the "
+                                          "law takes from control_period), e.g. the sensors' lag", "s", 0.0, 0.01)
+    feedforward_adaptation: float = param(
+        0.0, "classical: gamma_ff, feed-forward adaptation rate at T_s 0.2 ms, scaled by 0.2 ms / T_s above it (0: fixed)",
+        "1/(m s)", 0.0, 5e4)
+    position_integral: float = param(10.0, "classical: w_i, integral corner of the position loop: rejects the slow "
+                                     "flow disturbance on the LVDT, which is far less noisy in force units than the "
+                                     "load cell (0: none; the outer loop's force integral then does it)",
+                                     "rad/s", 0.0, 1e3)
+    integral_speed_limit: float = param(
+        0.5, "classical: the position integral holds while the command moves faster than this (travel such as "
+        "the approach, which the velocity feed-forward and theta_v carry; inf: never holds)", "m/s", 0.0, math.inf)
+    integral_acceleration_limit: float = param(
+        20.0, "classical: the position integral also holds while the command accelerates harder than this (braking "
+        "at the end of a rise or a step, where the piston catches up its lag; inf: never holds)", "m/s^2", 0.0,
+        math.inf)
+    pressure_feedback: float = param(-1.0, "classical: k_p, high-passed load-pressure feedback (hydraulic damping; "
+                                     "< 0: designed with position_gain from the loop model, core.control.position.loop_model)",
+                                     "V/Pa", -1.0, 1e-4)
+    pressure_highpass: float = param(150.0, "classical: w_hp, corner of the load-pressure feedback's high-pass",
+                                     "rad/s", 0.01, 1e4)
+    nominal_beta_1: float = param(_NOMINAL_BETA[0], "classical: beta_1 of the nominal model (7) it inverts",
+                                  "1/s^2", 1.0, 1e8)
+    nominal_beta_2: float = param(_NOMINAL_BETA[1], "classical: beta_2 of the nominal model (7) it inverts (E2)",
+                                  "1/s", 0.0, 1e6)
+    piston_area: float = param(4.71e-4, "classical: A_p of the nominal model (load pressure from acceleration)",
+                               "m^2", 1e-6, 1.0)
+    piston_mass: float = param(10.0, "classical: m_p of the nominal model", "kg", 0.1, 1e4)
+
+    @property
+    def resolved_law(self) -> str:
+        """backstepping or classical (``auto``: backstepping for a static valve model)."""
+        if self.law != "auto":
+            return self.law
+        return "backstepping" if math.isinf(self.valve_natural_frequency) else "classical"
+
+
+@dataclass(frozen=True)
+class EstimatorParams:
+    """Environment estimator, eq. (34), gated on contact (E12)."""
+
+    gamma_3: float = param(5e-5, "gamma_3 of eq. (34)", "", 1e-12, 1e6)
+    gamma_4: float = param(0.5, "gamma_4 of eq. (34)", "", 1e-12, 1e6)
+    initial_stiffness: float = param(2.0e4, "K_m_hat(0) (section 4: true 23 077)", "N/m", 1.0, 1e10)
+    initial_contact_position: float = param(0.095, "x_e_hat(0)", "m", -1.0, 1.0)
+    stiffness_min: float = param(1e2, "lower bound of K_m_hat", "N/m", 1e-3, 1e10)
+    stiffness_max: float = param(1e8, "upper bound of K_m_hat", "N/m", 1e-3, 1e10)
+    contact_force_threshold: float = param(1.0, "contact: the tared force must exceed this (and contact_sigmas "
+                                           "sigma_F) for the estimator to run (E12)", "N", 0.0, 1e4)
+    contact_sigmas: float = param(5.0, "contact: threshold in units of the measured load-cell noise sigma_F "
+                                  "(core.control.force.contact; 0: the paper's fixed threshold)", "", 0.0, 1e3)
+    contact_persistence: int = param(3, "contact: samples in a row beyond the threshold to enter / leave contact",
+                                     "", 1, 10**4)
+    method: str = param(
+        "auto", "gradient: eq. (34); rls: recursive least squares; auto: (34) for fixed/variable, rls for scheduled",
+        choices=("auto", "gradient", "rls"),
+    )
+    rls_memory: float = param(0.5, "RLS forgetting time constant", "s", 1e-3, 1e6)
+    rls_reset_force: float = param(2.0, "RLS: the smoothed innovation must exceed this (and rls_change_sigmas of its "
+                                   "noise) to count as a change", "N", 1e-3, 1e6)
+    rls_change_time: float = param(1e-3, "RLS: time constant of the smoothed innovation (change detection)", "s",
+                                   1e-5, 10.0)
+    rls_change_sigmas: float = param(8.0, "RLS: change threshold in standard deviations of the smoothed "
+                                     "innovation's noise", "", 1.0, 1e3)
+    rls_refractory: float = param(0.05, "RLS: at most one change detection per this time", "s", 0.0, 1e3)
+    rls_confidence: float = param(0.01, "RLS: K_m_hat is given out only while its std is below this fraction of "
+                                  "it (else the last confident value is held)", "", 1e-6, 10.0)
+    rls_stiffness_prior: float = param(1e4, "RLS: prior standard deviation of K_m after a reset", "N/m", 1.0, 1e12)
+    rls_force_prior: float = param(1e4, "RLS: prior standard deviation of the force at x_ref after a reset", "N",
+                                   1e-3, 1e12)
+    rls_drift_limit: float = param(0.0003, "RLS: forgetting stops while the std of K_m_hat exceeds this fraction of it "
+                                   "(bounded covariance)", "", 1e-6, 10.0)
+    rls_noise_floor: float = param(0.1, "RLS: floor of the force noise sigma in its gain and confidence (the model "
+                                   "error of an ideal bench)", "N", 1e-9, 1e3)
+
+
+@dataclass(frozen=True)
+class OuterParams:
+    """Position-based impedance loop, eqs. (28)-(31), (38)-(39)."""
+
+    damping_mode: str = param(
+        "scheduled", "damping law: fixed B_d or variable (eqs. 38-39) as the paper; scheduled (ours, see docs/results.md)", "",
+        choices=("fixed", "variable", "scheduled"),
+    )
+    initial_state: str = param(
+        "measured", "impedance state at the first sample (and after a reset): measured: e(0) = x_p(0) - x_r(0), "
+        "e'(0) = 0, so the command starts where the piston is (bumpless); reference: e(0) = 0, the command steps "
+        "to x_r (the literal reading of eq. 28)", "", choices=("measured", "reference"),
+    )
+    tare_time: float = param(1.0, "load-cell tare: offset and sigma_F measured in free space until the first "
+                             "contact, at most this long (0: no tare; the run must start out of contact)", "s", 0.0, 1e3)
+    force_noise_floor: float = param(0.0, "sigma_F is never taken below this (a known load-cell noise)", "N", 0.0, 1e3)
+    impedance_mass: float = param(50.0, "m_d, eq. (28)", "kg", 1e-3, 1e6)
+    impedance_damping: float = param(5000.0, "B_d for the fixed law, eq. (28)", "N s/m", 0.0, 1e8)
+    impedance_stiffness: float = param(1000.0, "K_d, eq. (28)", "N/m", 0.0, 1e8)
+    damping_initial: float = param(1000.0, "B_i, eq. (38)", "N s/m", 0.0, 1e8)
+    damping_range: float = param(2e5, "B_h, eq. (38)", "N s/m", 0.0, 1e9)
+    damping_sigma: float = param(100.0, "sigma, eq. (38)", "N^2", 1e-6, 1e9)
+    damping_rate_threshold: float = param(200.0, "D_max, eq. (39): switch on |dF_E/dt| (E14)", "N/s", 0.0, 1e9)
+    damping_rate_sigmas: float = param(
+        5.0, "variable law, documented fix: the switch of (39) needs |dF_E/dt| above this many standard deviations "
+        "of the filtered derivative's noise too (0: the paper's law as published)", "", 0.0, 1e3)
+    error_rate_time_constant: float = param(1e-3, "time constant of the filtered derivative of F_E", "s", 0.0, 1.0)
+    scheduled_bandwidth: float = param(
+        150.0, "scheduled: impedance bandwidth w_i; m_d = K_m_hat / w_i^2, B_d = 2 zeta K_m_hat / w_i", "rad/s",
+        1.0, 1e4,
+    )
+    scheduled_damping_ratio: float = param(1.0, "scheduled: damping ratio zeta of the force-error dynamics", "", 0.05, 10.0)
+    approach_speed: float = param(
+        1.0, "scheduled: the position command moves no faster than this (valve top speed ~1.15 m/s)", "m/s", 1e-4, 10.0
+    )
+    loading_speed: float = param(
+        math.inf, "scheduled: in contact the position command moves no faster than this either (a loaded valve has "
+        "less pressure drop, so the same speed needs more voltage; inf: approach_speed alone)", "m/s", 1e-4,
+        math.inf)
+    approach_deceleration: float = param(
+        40.0, "scheduled: the command brakes at most this hard where it nears its target", "m/s^2", 1e-3, 1e5
+    )
+    integral_bandwidth: float = param(
+        100.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error); "
+        "noise-scheduled with noise_reference and never above the impedance bandwidth it corrects", "rad/s",
+        0.0, 1e4,
+    )
+    noise_reference: float = param(
+        0.27, "scheduled: above this measured load-cell noise sigma_F the impedance bandwidth falls as "
+        "noise_reference / sigma_F and the integral bandwidth as its square (inf: never)", "N", 1e-6, math.inf)
+    integral_band: float = param(2.0, "scheduled: the integral runs only while |F_E| is below this", "N", 0.0, 1e6)
+    hold_time: float = param(
+        0.5, "scheduled: a static hold begins once the reference has stayed unchanged and the force within the "
+        "integral's band this long (a step, a moving reference, a force twice the band away, e.g. a stiffness "
+        "change, or an unload ends it); the tracking integral runs only in a hold (inf: never)", "s", 0.0, math.inf)
+    hold_bandwidth_scale: float = param(
+        1.0, "scheduled: while the load programme is static (F_r unchanged, its derivatives zero; a reference "
+        "streamed live: unchanged for hold_time) the impedance's and the force integral's bandwidths are this "
+        "fraction of their noise-scheduled values, so they average the load cell's noise over longer while the "
+        "model carries a step; a moving programme (a sine) keeps them (1: the same everywhere)", "", 1e-3, 1.0)
+    tracking_integral_bandwidth: float = param(
+        0.0, "scheduled: w_x, in a static hold, bandwidth of the integral of the piston's deviation from the force "
+        "loop's position target (x_t - x_p, on the LVDT): it takes the position loop's own slow error (the flow "
+        "disturbance) out of the force with the LVDT's noise instead of the load cell's (0: none)", "rad/s",
+        0.0, 1e3)
+    harmonic_gain: float = param(
+        5.0, "scheduled: gamma, learning rate of the cyclic compensation of a sine programme (adaptive feed-forward "
+        "cancellation of F_E at its harmonics, core.control.force.harmonic; 0: off)", "1/s", 0.0, 100.0)
+    harmonic_tracking_gain: float = param(
+        math.inf, "scheduled: gamma_t, the cyclic compensation's learning rate falls from gamma as the running mean's "
+        "2 / (time adapted) down to a floor of this (averages the load-cell noise out once converged), which rises "
+        "towards gamma while the periodic error moves more than the load cell's noise explains (inf: gamma "
+        "throughout)",
+        "1/s", 0.0, math.inf)
+    harmonic_adaptive_floor: bool = param(
+        True, "scheduled: raise the cyclic compensation's floor above harmonic_tracking_gain while its error moves "
+        "(false: the floor stays at harmonic_tracking_gain)")
+    force_sensor_bandwidth: float = param(
+        math.inf, "scheduled: the controller's model of its load cell's -3 dB bandwidth (data sheet; first order; inf: "
+        "none): the cyclic compensation compares F_1 with F_r through it, so it zeroes the error of the true force, "
+        "not of its lagged reading", "Hz", 1.0, math.inf)
+    harmonics: int = param(1, "scheduled: harmonics of the sine the cyclic compensation learns (1: the fundamental; "
+                           "each more passes as much noise again)", "", 0, 10)
+    reference_feedforward: bool = param(
+        True, "scheduled: feed the load programme's derivatives forward (false: a reference streamed live)"
+    )
+
+    def scheduled_bandwidths(self, scale: float) -> tuple[float, float]:
+        """The scheduled law's (impedance, force-integral) bandwidths in rad/s at noise scale ``scale``
+        (min(1, noise_reference / sigma_F); 1 with a quiet load cell): the impedance falls as the scale, the
+        integral as its square and never above the impedance it corrects."""
+        w = self.scheduled_bandwidth * scale
+        return w, min(self.integral_bandwidth * scale * scale, w)
+
+
+@dataclass(frozen=True)
+class SpectrumParams:
+    """Load spectrum F_r(t): one of the kinds in ``spectra.py``."""
+
+    kind: str = param(
+        "constant", "kind of load spectrum", "",
+        choices=("constant", "steps", "ramp", "sine", "block", "csv"),
+    )
+    level: float = param(1000.0, "constant level, ramp start, sine mean", "N", -1e7, 1e7)
+    ramp_rate: float = param(0.0, "ramp slope", "N/s", -1e9, 1e9)
+    ramp_end: float = param(math.inf, "ramp ends (then holds) at this time", "s", 0.0, math.inf)
+    amplitude: float = param(0.0, "sine amplitude", "N", 0.0, 1e7)
+    frequency: float = param(1.0, "sine frequency", "Hz", 0.0, 1e4)
+    cycles: int = param(0, "sine cycle count, then hold the mean (0: unlimited)", "", 0, 2**31 - 1)
+    step_times: tuple = param((0.0,), "step spectrum: times at which each level starts", "s")
+    step_values: tuple = param((1000.0,), "step spectrum: the levels", "N")
+    segment_kinds: tuple = param(("dwell",), "block program: ramp | dwell | sine per segment")
+    segment_durations: tuple = param((1.0,), "block program: segment durations", "s")
+    segment_levels: tuple = param((1000.0,), "block program: ramp end level / dwell level / sine mean", "N")
+    segment_amplitudes: tuple = param((0.0,), "block program: sine amplitudes", "N")
+    segment_frequencies: tuple = param((1.0,), "block program: sine frequencies", "Hz")
+    segment_repeats: tuple = param((1,), "block program: repeat count per segment")
+    program_repeats: int = param(1, "block program: repeats of the whole program", "", 1, 2**31 - 1)
+    csv_path: str = param("", "CSV playback: file with two columns, time (s) and force (N)")
+    start_time: float = param(
+        0.0, "pre-test zero: the programme starts at this bench time; until then F_r = 0 and the outer loop holds "
+        "the actuator where it is while the tare averages the load cell (all of it, however short outer.tare_time; "
+        "outer.tare_time 0 turns the tare off, this zero included; the headline time and sine_start count from "
+        "here, the plant's own times from the bench's 0)", "s", 0.0, 1e6)
