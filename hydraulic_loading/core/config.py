@@ -27,9 +27,7 @@ from .params import (
 from .validation.envelope import check_programme
 from .validation.stability import (
     check_control_period,
-    check_damping,
-    check_force_integral,
-    check_tracking_integral,
+    check_force_law,
     check_valve,
 )
 
@@ -88,9 +86,7 @@ class RigConfig:
         # the law against the controller's valve model and, where it is slower, the bench's valve
         for frequency in sorted({self.inner.valve_natural_frequency, self.valve.natural_frequency}):
             check_valve(self.run.control_period, self.observer, self.inner, frequency)
-        check_damping(self.outer, self.estimator.initial_stiffness)
-        check_force_integral(self.outer, self.inner)
-        check_tracking_integral(self.run.control_period, self.outer, self.inner)
+        check_force_law(self.run.control_period, self.outer, self.inner, self.estimator.initial_stiffness)
         check_programme(self.run, self.plant, self.outer, self.spectrum, self.safety)
 
     def flat(self) -> dict[str, Any]:

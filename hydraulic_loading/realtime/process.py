@@ -105,7 +105,7 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
         if part in ("outer", "estimator", "spectrum", "safety"):
             core.outer_stage.set_params(part, obj)
         elif part == "observer":
-            core.control.position.observer.observer.set_params(obj)
+            core.observer.observer.set_params(obj)
         elif part == "inner":
             core.inner_stage.set_params(obj)
         elif part in ("plant", "sensors", "valve") and getattr(hw, "bench", None) is not None:

@@ -57,8 +57,8 @@ class InnerParams:
         750.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
     )
     law: str = param(
-        "auto", "position law: backstepping (the paper's, eqs. 18-25); classical (ours, core.control.position.classical: P+I with model and "
-        "spool-lag feed-forward and load-pressure feedback, for a lagging valve); auto: backstepping for a static "
+        "auto", "position law: backstepping (the paper's, eqs. 18-25); classical (ours, core.control.position.classical: "
+        "P+I with model and spool-lag feed-forward and load-pressure feedback, for a lagging valve); auto: backstepping for a static "
         "valve model, classical otherwise", "", choices=("auto", "backstepping", "classical"))
     valve_natural_frequency: float = param(
         math.inf, "the controller's model of the servo valve: spool natural frequency (data sheet; inf: static)",
@@ -230,13 +230,6 @@ class OuterParams:
     reference_feedforward: bool = param(
         True, "scheduled: feed the load programme's derivatives forward (false: a reference streamed live)"
     )
-
-    def scheduled_bandwidths(self, scale: float) -> tuple[float, float]:
-        """The scheduled law's (impedance, force-integral) bandwidths in rad/s at noise scale ``scale``
-        (min(1, noise_reference / sigma_F); 1 with a quiet load cell): the impedance falls as the scale, the
-        integral as its square and never above the impedance it corrects."""
-        w = self.scheduled_bandwidth * scale
-        return w, min(self.integral_bandwidth * scale * scale, w)
 
 
 @dataclass(frozen=True)

@@ -151,11 +151,11 @@ def force_integral_limit(inner: InnerParams) -> float:
 def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
     """Reject a scheduled-law force integral at or above the position command's -3 dB bandwidth. With a quiet
     load cell it runs at outer.integral_bandwidth, capped at the impedance bandwidth outer.scheduled_bandwidth
-    (OuterParams.scheduled_bandwidths), so that capped value is what is checked."""
-    if outer.damping_mode != "scheduled":
-        return
+    (core.control.force.scheduled.scheduled_bandwidths), so that capped value is what is checked."""
+    from ..control.force.scheduled import scheduled_bandwidths
+
     limit = force_integral_limit(inner)
-    quiet = outer.scheduled_bandwidths(1.0)[1]
+    quiet = scheduled_bandwidths(outer, 1.0)[1]
     if quiet >= limit:
         capped = outer.integral_bandwidth > outer.scheduled_bandwidth
         name = "outer.scheduled_bandwidth" if capped else "outer.integral_bandwidth"
@@ -189,7 +189,7 @@ def check_tracking_integral(period: float, outer: OuterParams, inner: InnerParam
     bandwidth w_x around the position loop, which rings as w_x nears that loop's crossover. Measured (R1 + 100 Hz
     valve, modelled crossover 97 rad/s, 4.1 steady state, 2 seeds): 50 rad/s 0.021 N, 100 0.024 N, 200 0.036 N,
     400 6.0 N, 800 9.2 N."""
-    if outer.damping_mode != "scheduled" or outer.tracking_integral_bandwidth <= 0.0:
+    if outer.tracking_integral_bandwidth <= 0.0:
         return
     limit = tracking_integral_limit(period, inner)
     if outer.tracking_integral_bandwidth >= limit:
@@ -207,10 +207,10 @@ def check_damping(outer: OuterParams, stiffness: float) -> None:
     """Reject impedance damping below a floor for the stiffness estimate: the fixed law's
     m_d e'' + B_d e' + (K_d + K_m) e = ... needs zeta = B_d / (2 sqrt(m_d (K_d + K_m))) >= 0.1,
     and the variable law's B_i is its damping whenever it does not switch."""
-    from ..control.force.damping import damping_law
+    from ..control.force.damping import DAMPING_LAWS
 
-    law = damping_law(outer.damping_mode)
-    if law.floor_parameter is None:
+    law = DAMPING_LAWS.get(outer.damping_mode)
+    if law is None:  # a law that schedules its own damping (scheduled)
         return
     k = outer.impedance_stiffness + stiffness
     floor = 2.0 * MIN_DAMPING_RATIO * math.sqrt(outer.impedance_mass * k)
@@ -221,3 +221,15 @@ def check_damping(outer: OuterParams, stiffness: float) -> None:
             f"{value:g} N s/m gives a damping ratio below {MIN_DAMPING_RATIO} with m_d = {outer.impedance_mass:g} kg "
             f"and K_d + K_m_hat = {k:.0f} N/m; raise it to at least {floor:.0f} N s/m or lower outer.impedance_mass",
         )
+
+
+def check_force_law(period: float, outer: OuterParams, inner: InnerParams, stiffness: float) -> None:
+    """The checks of the force law ``outer.damping_mode`` names: the paper's laws their damping floor (at the
+    stiffness estimate ``stiffness``), the scheduled law its force and tracking integrals."""
+    from ..control.force.controller import FORCE_LAWS
+
+    if FORCE_LAWS[outer.damping_mode].name == "paper":
+        check_damping(outer, stiffness)
+    else:
+        check_force_integral(outer, inner)
+        check_tracking_integral(period, outer, inner)

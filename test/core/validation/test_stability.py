@@ -85,7 +85,7 @@ def test_an_integral_too_fast_for_the_valve_is_refused_not_designed_around():
 
 def test_the_force_integral_is_refused_at_the_position_commands_bandwidth():
     from hydraulic_loading.core.params import OuterParams
-    from hydraulic_loading.core.validation.stability import check_force_integral, force_integral_limit
+    from hydraulic_loading.core.validation.stability import check_force_integral, check_force_law, force_integral_limit
 
     inner = InnerParams(command_filter_bandwidth=500.0)
     limit = force_integral_limit(inner)
@@ -94,7 +94,7 @@ def test_the_force_integral_is_refused_at_the_position_commands_bandwidth():
     with pytest.raises(ParameterError, match=r"outer\.integral_bandwidth") as err:
         check_force_integral(OuterParams(integral_bandwidth=limit, scheduled_bandwidth=1e3), inner)
     assert "217 rad/s" in str(err.value) and "inner.command_filter_bandwidth" in str(err.value)
-    check_force_integral(OuterParams(damping_mode="fixed", integral_bandwidth=1e3), inner)  # no integral there
+    check_force_law(2e-4, OuterParams(damping_mode="fixed", integral_bandwidth=1e3), inner, 2e4)  # none there
     # capped at the impedance bandwidth (150 rad/s by default): any integral setting runs at most there
     check_force_integral(OuterParams(integral_bandwidth=1e3), inner)
     with pytest.raises(ParameterError, match=r"outer\.scheduled_bandwidth: .*capped at") as err:
@@ -131,7 +131,12 @@ def test_the_tracking_integral_is_refused_at_the_position_loops_crossover():
     """The tracking integral closes a first-order loop around the position loop: with the classical law the limit
     is its modelled gain crossover (97 rad/s with the 100 Hz valve, 157 with the 150 Hz one), with backstepping the
     command filter's -3 dB point; the fixed law has no tracking integral to check."""
-    from hydraulic_loading.core.validation.stability import check_tracking_integral, force_integral_limit, tracking_integral_limit
+    from hydraulic_loading.core.validation.stability import (
+        check_force_law,
+        check_tracking_integral,
+        force_integral_limit,
+        tracking_integral_limit,
+    )
     from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
 
     c100, _ = load_scenario("constant_force", {**sensor_profile("realistic"), **valve_profile("100hz")})
@@ -145,4 +150,4 @@ def test_the_tracking_integral_is_refused_at_the_position_loops_crossover():
     with pytest.raises(ParameterError, match=r"outer\.tracking_integral_bandwidth") as err:
         check_tracking_integral(2e-4, OuterParams(tracking_integral_bandwidth=limit), c100.inner)
     assert "97 rad/s" in str(err.value) and "lower" in str(err.value)
-    check_tracking_integral(2e-4, OuterParams(damping_mode="fixed", tracking_integral_bandwidth=1e3), c100.inner)
+    check_force_law(2e-4, OuterParams(damping_mode="fixed", tracking_integral_bandwidth=1e3), c100.inner, 2e4)

@@ -1,15 +1,11 @@
-"""Damping laws of the outer loop, one object each, chosen once by name (``outer.damping_mode``).
+"""The paper's damping laws (core.control.force.paper), one object each, chosen by name (``outer.damping_mode``).
 
     fixed      B_d = impedance_damping                                             eq. (28)
     variable   B_d = B_i + f_x(F_E') B_h exp(-F_E^2 / sigma), f_x = [|F_E'| > D_max]  eqs. (38)-(39), E14;
                the documented fix: F_E' filtered and thresholded in units of its own noise
                (``damping_rate_sigmas``; 0 = the paper's law as published)
-    scheduled  ours: the impedance scheduled from K_m_hat (m_d = K_m_hat / w_i^2, B_d = 2 zeta K_m_hat / w_i),
-               acting on the force error the environment model does not explain (core.control.force.controller)
 
-Each law says what the rest of the outer loop needs to know about it: which estimator ``auto`` means for it,
-whether the load programme's derivatives are fed forward, whether the approach protection of the paper's
-laws applies, and which parameter the damping floor (core.validation.stability) checks.
+Each says which parameter the damping floor (core.validation.stability) checks.
 """
 
 from __future__ import annotations
@@ -34,14 +30,10 @@ class DampingLaw:
     """The fixed law (the base: B_d constant)."""
 
     name: str = "fixed"
-    estimator: str = "gradient"  # what estimator.method auto means with this law: eq. (34)
-    scheduled: bool = False  # the impedance is scheduled from K_m_hat (its own outer-loop step)
-    reference_feedforward: bool = False  # the load programme's derivatives may be fed forward
-    approach_guard: bool = True  # the approach protection of the paper's laws applies
-    floor_parameter: str | None = "impedance_damping"  # the B_d the damping-ratio floor checks
+    floor_parameter: str = "impedance_damping"  # the B_d the damping-ratio floor checks
 
     def floor_value(self, p: OuterParams) -> float:
-        return getattr(p, self.floor_parameter) if self.floor_parameter else math.inf
+        return float(getattr(p, self.floor_parameter))
 
     def rate_filter(self, p: OuterParams, sigma: float, dt: float) -> tuple[float, float]:
         """(time constant of the filtered F_E', switching threshold beyond D_max) for force noise sigma."""
@@ -55,7 +47,7 @@ class DampingLaw:
 @dataclass(frozen=True)
 class VariableDamping(DampingLaw):
     name: str = "variable"
-    floor_parameter: str | None = "damping_initial"
+    floor_parameter: str = "damping_initial"
 
     def rate_filter(self, p: OuterParams, sigma: float, dt: float) -> tuple[float, float]:
         """Documented fix of (39): filter F_E' slowly enough that its noise stays damping_rate_sigmas below D_max
@@ -73,17 +65,7 @@ class VariableDamping(DampingLaw):
         return p.damping_initial
 
 
-@dataclass(frozen=True)
-class ScheduledImpedance(DampingLaw):
-    name: str = "scheduled"
-    estimator: str = "rls"
-    scheduled: bool = True
-    reference_feedforward: bool = True
-    approach_guard: bool = False  # it shapes its own approach
-    floor_parameter: str | None = None
-
-
-DAMPING_LAWS: dict[str, DampingLaw] = {law.name: law for law in (DampingLaw(), VariableDamping(), ScheduledImpedance())}
+DAMPING_LAWS: dict[str, DampingLaw] = {law.name: law for law in (DampingLaw(), VariableDamping())}
 
 
 def damping_law(name: str) -> DampingLaw:

@@ -1,19 +1,23 @@
-"""Damping laws (core.control.force.damping): the registry, what each law tells the outer loop, the variable law's switch
+"""Damping laws (core.control.force.damping): the registries, what each law tells the outer loop, the variable law's switch
 and its noise-aware fix."""
 
 import numpy as np
 import pytest
 
+from hydraulic_loading.core.control.force.controller import FORCE_LAWS
 from hydraulic_loading.core.control.force.damping import DAMPING_LAWS, damping_law, rate_noise
 from hydraulic_loading.core.params import OuterParams, choices_of
 
 DT = 2e-4
 
 
-def test_the_registry_is_the_parameter_choices():
-    assert tuple(DAMPING_LAWS) == choices_of(OuterParams, "damping_mode") == ("fixed", "variable", "scheduled")
-    assert damping_law("scheduled").estimator == "rls" and damping_law("fixed").estimator == "gradient"
-    assert not damping_law("scheduled").approach_guard and damping_law("variable").approach_guard
+def test_the_registries_are_the_parameter_choices():
+    """Every damping_mode names a force law; the paper's two have a damping law, and each law says what auto
+    means for the estimator and whether the approach protection applies."""
+    assert tuple(FORCE_LAWS) == choices_of(OuterParams, "damping_mode") == ("fixed", "variable", "scheduled")
+    assert tuple(DAMPING_LAWS) == ("fixed", "variable")
+    assert FORCE_LAWS["scheduled"].estimator == "rls" and FORCE_LAWS["fixed"].estimator == "gradient"
+    assert not FORCE_LAWS["scheduled"].approach_guard and FORCE_LAWS["variable"].approach_guard
 
 
 def test_variable_law_switches_on_a_fast_force_error_only():

@@ -96,11 +96,11 @@ def test_rls_resets_and_relearns_after_a_stiffness_jump():
 
 
 def test_auto_method_keeps_the_paper_law_with_the_paper_laws():
-    from hydraulic_loading.core.control.force.damping import damping_law
+    from hydraulic_loading.core.control.force.controller import FORCE_LAWS
     from hydraulic_loading.core.control.force.estimator import EnvironmentEstimator, RLSEstimator, make_estimator
 
     def auto(law):
-        return make_estimator(EstimatorParams(), damping_law(law).estimator)
+        return make_estimator(EstimatorParams(), FORCE_LAWS[law].estimator)
 
     assert isinstance(auto("fixed"), EnvironmentEstimator)
     assert isinstance(auto("variable"), EnvironmentEstimator)

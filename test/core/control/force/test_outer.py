@@ -2,6 +2,8 @@
 
 import pytest
 
+from hydraulic_loading.core.control.force.phases import Phase
+
 DT = 2e-4
 
 
@@ -134,7 +136,7 @@ def test_the_tracking_integral_takes_a_slow_position_deficit_out_of_the_force():
 
     def worst(**outer):
         times, errors, c = _hold_run(14.0, deficit, hold_bandwidth_scale=0.01, **outer)
-        assert c.hold_time > 10.0  # one static hold from the first second on
+        assert c.phases.state.settle_time > 10.0  # one static hold from the first second on
         return max(abs(e) for t, e in zip(times, errors, strict=True) if t > 4.0)
 
     without, with_tracking = worst(), worst(tracking_integral_bandwidth=20.0)
@@ -153,9 +155,11 @@ def test_the_hold_waits_for_a_still_force_and_the_tracking_integral_for_the_hold
 
     times, errors, c = _hold_run(1.9, deficit, tracking_integral_bandwidth=20.0)
     entered = next(t for t, e in zip(times, errors, strict=True) if abs(e) < 2.0)
-    assert c.hold_time == pytest.approx(1.9 - DT - entered, abs=2 * DT)  # one hold since the force entered the band
+    # one hold since the force entered the band
+    assert c.phases.state.settle_time == pytest.approx(1.9 - DT - entered, abs=2 * DT)
+    assert c.phase == Phase.STATIC_HOLD
     _, _, c_early = _hold_run(entered + 0.4, deficit, tracking_integral_bandwidth=20.0)
-    assert c_early.i_track == 0.0  # 0.4 s in the band: not yet a hold (hold_time 0.5 s)
-    assert c.i_track == pytest.approx(1e-6, rel=0.05)  # the hold's tracking integral took the 1 um deficit
+    assert c_early.law.tracking == 0.0 and c_early.phase == Phase.CONTACT  # 0.4 s in the band: no hold yet (0.5 s)
+    assert c.law.tracking == pytest.approx(1e-6, rel=0.05)  # the hold's tracking integral took the 1 um deficit
     _, _, c_after = _hold_run(2.05, deficit, tracking_integral_bandwidth=20.0)
-    assert c_after.hold_time < 0.05  # the 10 N excursion ended the hold
+    assert c_after.phases.state.settle_time < 0.05  # the 10 N excursion ended the hold
