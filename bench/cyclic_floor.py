@@ -28,7 +28,7 @@ from hydraulic_loading.core.analysis.metrics import true_force
 from hydraulic_loading.core.params import PlantParams
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, pre_test_zero, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import load_scenario, pre_test_zero, rig_profile
 
 K_T = PlantParams().valve_flow_gain  # the plant's valve flow gain (Table 1), m^3/(s V sqrt(Pa))
 ROWS: list[tuple[str, dict[str, Any]]] = [
@@ -48,7 +48,7 @@ GOAL_MAX = 0.15  # N, issue 14's 4.4 max
 def _run(row: int, bench: int, seed: int) -> tuple[Any, float]:
     """One sine run after a 1 s zero: (the run, the bench time its statistics start)."""
     _, valve, plant = BENCHES[bench]
-    over = {**sensor_profile("realistic"), **valve_profile(valve), **plant, "plant.seed": seed, **ROWS[row][1]}
+    over = {**rig_profile("realistic", valve), **plant, "plant.seed": seed, **ROWS[row][1]}
     config, _ = load_scenario("sine", pre_test_zero("sine", over, 1.0))
     return simulate(config), config.spectrum.start_time + config.run.sine_start
 

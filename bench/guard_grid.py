@@ -26,7 +26,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.progress import pool_map
-from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, rig_profile
 
 PERIODS = (1e-4, 2e-4, 3.5e-4, 5e-4, 7.5e-4, 1e-3, 1.5e-3, 2e-3, 3e-3)
 GAINS = ((1000.0, 1000.0, 1500.0), (500.0, 500.0, 750.0), (250.0, 250.0, 375.0), (2000.0, 1000.0, 1500.0))
@@ -36,7 +36,7 @@ SENSORS = ("ideal", "realistic")
 
 def overrides(period: float, gains: tuple[float, float, float], valve: str, sensors: str) -> dict[str, Any]:
     l0, k, k3 = gains
-    return {**sensor_profile(sensors), **valve_profile(valve), "duration": 1.5, "control_period": period,
+    return {**rig_profile(sensors, valve), "duration": 1.5, "control_period": period,
             "observer.bandwidth": l0, "inner.k_1": k, "inner.k_2": k, "inner.k_3": k3}
 
 

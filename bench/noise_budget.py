@@ -32,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from hydraulic_loading.core.analysis.metrics import band_rms, true_force
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import load_scenario, rig_profile
 
 ZERO = {"outer.tare_time": 0.0, "outer.force_noise_floor": 1.0}
 NO_LOAD_CELL = {**ZERO, "sensors.force_noise_std": 0.0}
@@ -49,7 +49,7 @@ BANDS = [(0.0, 0.5), (0.5, 1.5), (1.5, 5.0), (5.0, 20.0), (20.0, 100.0), (100.0,
 
 def one(job: tuple[int, int, str]) -> tuple[int, dict[str, Any]]:
     row, seed, valve = job
-    over = {**sensor_profile("realistic"), **valve_profile(valve), "plant.seed": seed, **ROWS[row][1]}
+    over = {**rig_profile("realistic", valve), "plant.seed": seed, **ROWS[row][1]}
     config, _ = load_scenario("sine", over)
     s = simulate(config).series
     keep = s["time"] >= config.run.sine_start

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.progress import pool_map
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, rig_profile
 
 CASES = {"constant_force": ("overshoot_pct", "settling_time_s", "steady_state_error_n"),
          "step_spectrum": ("overshoot_pct", "settling_time_s"),
@@ -32,7 +32,7 @@ GOALS = {("constant_force", "overshoot_pct"): 0.03, ("constant_force", "settling
 
 def one(job: tuple[str, str, float, int]) -> dict[str, Any]:
     case, valve, period, seed = job
-    over: dict[str, Any] = {**sensor_profile("realistic"), **valve_profile(valve), "control_period": period,
+    over: dict[str, Any] = {**rig_profile("realistic", valve), "control_period": period,
                             "plant.seed": seed}
     try:
         cfg = load_scenario(case, pre_test_zero(case, over, 1.0, {}))[0]

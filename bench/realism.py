@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from hydraulic_loading.paper import CASES
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, sensor_profile
+from hydraulic_loading.scenarios import load_scenario, rig_profile
 
 PROFILES = ("ideal", "r0.5", "realistic", "r2")
 LAWS = ("scheduled", "fixed", "variable")
@@ -37,7 +37,7 @@ METRICS = {  # metric -> where it lives in the summary
 
 def one(job: tuple[str, str, str, int]) -> dict[str, Any]:
     case, law, profile, seed = job
-    over = {**sensor_profile(profile), "outer.damping_mode": law, "plant.seed": seed}
+    over = {**rig_profile(profile), "outer.damping_mode": law, "plant.seed": seed}
     if law != "scheduled":  # the paper's laws with the paper's inner loop and its filter, as on the ideal bench:
         # its scheme as a whole (the realistic profiles set ours: the classical law, 600 rad/s, with which the fixed
         # law's sine error grows from 12.8 to 16.1 N and it trips in 4 of 20 seeds at R1)

@@ -24,7 +24,7 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, rig_profile
 
 SLOW_GAINS = {"observer.bandwidth": 250.0, "inner.k_1": 250.0, "inner.k_2": 250.0, "inner.k_3": 375.0}  # issue 29's
 METRICS = ("overshoot_pct", "settling_time_s", "steady_state_error_n", "max_error_n", "mean_error_n", "std_error_n")
@@ -36,7 +36,7 @@ def _hog() -> None:
 
 
 def config_for(scenario: str, period: float, duration: float, seed: int = 0) -> Any:
-    over: dict[str, Any] = {**sensor_profile("realistic"), **valve_profile("realistic"), "duration": duration,
+    over: dict[str, Any] = {**rig_profile("realistic", "realistic"), "duration": duration,
                             "control_period": period, "plant.seed": seed}
     if period > 2e-4:
         over.update(SLOW_GAINS)
@@ -76,7 +76,7 @@ def one(scenario: str, period: float, duration: float, stall: float = 0.0) -> di
         cfg = config_for(scenario, period, duration)
     except ScenarioError as exc:
         return {"scenario": scenario, "period_s": period, "refused": str(exc)}
-    over: dict[str, Any] = {**sensor_profile("realistic"), **valve_profile("realistic"), "duration": duration,
+    over: dict[str, Any] = {**rig_profile("realistic", "realistic"), "duration": duration,
                             "control_period": period}
     over = pre_test_zero(scenario, over, 1.0, {})
     _, path = load(scenario, over)

@@ -45,7 +45,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from hydraulic_loading.core.analysis.metrics import STEADY_WINDOW, true_force
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, pre_test_zero, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import load_scenario, pre_test_zero, rig_profile
 
 GOAL_N = 0.04  # issue 14, 4.1 steady state
 NO_TRACKING = {"outer.tracking_integral_bandwidth": 0.0}
@@ -61,7 +61,7 @@ JITTER_SAMPLES = 100  # 20 ms at 0.2 ms: the moving mean that separates the jitt
 
 def one(job: tuple[int, int, float, str]) -> tuple[int, dict[str, Any]]:
     row, seed, zero, valve = job
-    over = {**sensor_profile("realistic"), **valve_profile(valve), "plant.seed": seed, **ROWS[row][1]}
+    over = {**rig_profile("realistic", valve), "plant.seed": seed, **ROWS[row][1]}
     config, _ = load_scenario("constant_force", pre_test_zero("constant_force", over, zero) if zero else over)
     res = simulate(config)
     s = res.series

@@ -23,14 +23,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.core.loop import RigLoop
 from hydraulic_loading.progress import Progress
-from hydraulic_loading.scenarios import load_scenario, sensor_profile
+from hydraulic_loading.scenarios import load_scenario, rig_profile
 
 AFTER = (0.01, 0.05, 0.1, 0.3)  # s after the jump
 
 
 def one(job: tuple[str, int]) -> dict[float, tuple[float, float]]:
     profile, seed = job
-    config, _ = load_scenario("stiffness_change", {**sensor_profile(profile), "plant.seed": seed, "duration": 5.31})
+    config, _ = load_scenario("stiffness_change", {**rig_profile(profile), "plant.seed": seed, "duration": 5.31})
     plant = config.plant
     k_new = 1.0 / (1.0 / plant.sea_stiffness + 1.0 / plant.stiffness_step_value)
     loop = RigLoop(config)

@@ -31,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from hydraulic_loading.core.analysis.metrics import true_force
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import load_scenario, rig_profile
 
 ROWS: list[tuple[str, float, dict[str, Any]]] = [
     ("default (tare until contact)", 0.0, {}),
@@ -45,7 +45,7 @@ ROWS: list[tuple[str, float, dict[str, Any]]] = [
 def one(job: tuple[int, int, str | None]) -> tuple[int, float, float, float, float]:
     row, seed, valve = job
     _, t0, extra = ROWS[row]
-    over: dict[str, Any] = {**sensor_profile("realistic"), **(valve_profile(valve) if valve else {}),
+    over: dict[str, Any] = {**rig_profile("realistic", valve),
                             "plant.seed": seed, "duration": t0 + 3.0, **extra}
     if t0 > 0.0:
         over.update({"outer.tare_time": 100.0, "spectrum.kind": "steps", "spectrum.step_times": (0.0, t0),

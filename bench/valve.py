@@ -28,7 +28,7 @@ from hydraulic_loading.paper import CASES
 from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.freqresp import run_freqresp
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, pre_test_zero, sensor_profile, valve_profile
+from hydraulic_loading.scenarios import load_scenario, pre_test_zero, rig_profile
 
 K_T, BETA, C_T = 2.3938e-8, 6.9e8, 1.55e-12
 MISMATCH = {"kq x0.8": {"plant.valve_flow_gain": K_T * 0.8}, "kq x1.25": {"plant.valve_flow_gain": K_T * 1.25},
@@ -43,7 +43,7 @@ def bench_overrides(bench: str) -> dict[str, Any]:
         return {"inner.law": "classical"}
     base, _, plant = bench.partition(" ")
     valve = "100hz" if base == "R1+100Hz" else "realistic"
-    return {**sensor_profile("realistic"), **valve_profile(valve), **(MISMATCH[plant] if plant else {})}
+    return {**rig_profile("realistic", valve), **(MISMATCH[plant] if plant else {})}
 
 
 def one(job: tuple[str, str, int, float]) -> dict[str, Any]:

@@ -40,13 +40,19 @@ def _overrides(args: argparse.Namespace, sources: dict[str, str] | None = None) 
 
     out: dict[str, Any] = {}
     src = sources if sources is not None else {}
-    for kind in ("sensors", "valve"):
-        if getattr(args, kind, None):
-            from .scenarios import profile
+    from .scenarios import profile, resolve_tuning
 
-            values = profile(kind, getattr(args, kind))
+    sensors, valve = getattr(args, "sensors", None), getattr(args, "valve", None)
+    for kind, name in (("sensors", sensors), ("valve", valve)):
+        if name:
+            values = profile(kind, name)
             out.update(values)
-            src.update(dict.fromkeys(values, f"--{kind} {getattr(args, kind)}"))
+            src.update(dict.fromkeys(values, f"--{kind} {name}"))
+    if hasattr(args, "tuning"):
+        for name in resolve_tuning(sensors, valve, args.tuning):
+            values = profile("tuning", name)
+            out.update(values)
+            src.update(dict.fromkeys(values, f"--tuning {name}"))
     for flag, name in (("damping", "outer.damping_mode"), ("duration", "duration"),
                        ("control_period", "control_period")):
         if getattr(args, flag, None) is not None:
@@ -575,12 +581,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
     paper_args = argparse.Namespace(json=False, out=str(out / "paper"), set=None, ros=False)
     cmd_paper(paper_args)
     bags = []
-    from .scenarios import sensor_profile
+    from .scenarios import rig_profile
 
     for i, law in enumerate(DAMPING_CHOICES, start=2):
         print(f"== {i}/4 constant_force ({args.duration:g} s) on the four-node graph (composed, the recorder in its "
               f"process), {law} damping, realistic sensors (R1), default protections, recorded ==")
-        over = {**sensor_profile("realistic"), "outer.damping_mode": law, "duration": args.duration}
+        over = {**rig_profile("realistic"), "outer.damping_mode": law, "duration": args.duration}
         config, path = load_scenario("constant_force", over)
         run_dir = out / f"graph_{law}"
         run_dir.mkdir(parents=True)
@@ -616,6 +622,9 @@ def build_parser() -> argparse.ArgumentParser:
                        "(R1), r0.5, r2 (config/sensors) or a params file")
         p.add_argument("--valve", metavar="PROFILE", help="servo-valve profile layered on the scenario: ideal (static, "
                        "the paper's), realistic (150 Hz), 100hz (config/valve) or a params file")
+        p.add_argument("--tuning", metavar="PROFILE", action="append", help="controller tuning layered on the "
+                       "profiles (config/tuning or a params file; repeatable): auto (the default: the tuning measured "
+                       "with the --sensors and --valve profiles), none (the code defaults: the paper's), or a name")
         p.add_argument("--duration", type=float, help="simulated duration in s (default: the scenario's)")
         if zero:
             p.add_argument("--pre-test-zero", type=float, metavar="SECONDS", help="hold the rig still and zero the "
@@ -704,6 +713,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ros", action="store_true", help="run the cases on the node graph (recorded), not offline")
     p.add_argument("--sensors", metavar="PROFILE", help="sensor profile for every case (default: ideal, the paper's)")
     p.add_argument("--valve", metavar="PROFILE", help="servo-valve profile for every case (default: ideal, static)")
+    p.add_argument("--tuning", metavar="PROFILE", action="append", help="controller tuning for every case "
+                   "(default auto: the tuning measured with the profiles; none: the paper's)")
     p.set_defaults(func=cmd_paper)
 
     p = sub.add_parser("analyze", help="metrics, plots and report.md from a bag")

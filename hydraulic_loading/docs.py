@@ -27,6 +27,15 @@ NODE_PARTS = {
 }
 
 
+# the parameters a user sets to run a test (docs/nodes.md lists them first; the rest are advanced)
+ESSENTIAL = (
+    "spectrum.kind", "spectrum.level", "spectrum.amplitude", "spectrum.frequency", "spectrum.start_time", "duration",
+    "control_period", "outer.damping_mode", "outer.approach_speed", "estimator.initial_contact_position",
+    "estimator.initial_stiffness", "safety.contact_force_low", "safety.contact_force_high", "safety.position_low",
+    "safety.position_high",
+)
+
+
 def _fmt(v: object) -> str:
     if isinstance(v, float):
         return "inf" if math.isinf(v) else f"{v:g}"
@@ -62,6 +71,17 @@ def params_markdown() -> str:
     return "\n".join(out).rstrip() + "\n"
 
 
+def essential_markdown() -> str:
+    rows = ["| parameter | default | unit | range | description |", "|---|---|---|---|---|"]
+    by_name = {("" if part == "run" else part + ".") + row["name"]: row
+               for part, cls in [("run", RunParams), *PART_TYPES.items()] for row in describe(cls)}
+    for name in ESSENTIAL:
+        row = by_name[name]
+        desc = row["description"].replace("|", "\\|")
+        rows.append(f"| `{name}` | {_fmt(row['default'])} | {row.get('unit') or ''} | {_range(row)} | {desc} |")
+    return "\n".join(rows) + "\n"
+
+
 def contract_markdown() -> str:
     out = ["| topic | type | publisher | subscribers | QoS | fields (SI units) |", "|---|---|---|---|---|---|"]
     for t in topics():
@@ -70,7 +90,7 @@ def contract_markdown() -> str:
     return "\n".join(out) + "\n"
 
 
-SECTIONS = {"params": params_markdown, "contract": contract_markdown}
+SECTIONS = {"essential": essential_markdown, "params": params_markdown, "contract": contract_markdown}
 
 
 def render(text: str) -> str:

@@ -120,37 +120,80 @@ def pre_test_zero(name_or_path: str, overrides: dict[str, Any], seconds: float,
     return out
 
 
-PROFILE_KINDS = ("sensors", "valve")
+PROFILE_KINDS = ("sensors", "valve", "tuning")
+TUNING_PARTS = ("observer", "inner", "estimator", "outer")  # what a tuning profile may set: the controllers
+LABELS = {"sensors": "sensor", "valve": "valve", "tuning": "tuning"}
 
 
 def profiles(kind: str = "sensors") -> list[str]:
-    """Names of the profiles shipped in ``config/<kind>`` (kind: sensors or valve)."""
+    """Names of the profiles shipped in ``config/<kind>`` (kind: sensors, valve or tuning)."""
     names: set[str] = set()
     for d in config_dirs():
         names.update(p.stem for p in (d / kind).glob("*.yaml"))
     return sorted(names)
 
 
-def profile(kind: str, name_or_path: str) -> dict[str, Any]:
-    """The flat values of a profile: a name from ``config/<kind>`` or a params file."""
+def _profile_file(kind: str, name_or_path: str) -> Path | None:
     p = Path(name_or_path)
-    label = "sensor" if kind == "sensors" else kind
     if p.suffix in (".yaml", ".yml") or os.sep in name_or_path:
-        if not p.is_file():
-            raise ScenarioError(f"{label} profile file '{p}' does not exist")
-    else:
-        found = [d / kind / f"{name_or_path}.yaml" for d in config_dirs()]
-        found = [f for f in found if f.is_file()]
-        if not found:
-            raise ScenarioError(f"unknown {label} profile '{name_or_path}'; known: {', '.join(profiles(kind))}; "
-                                "or give a path")
-        p = found[0]
-    return {k: v for k, v in parameters_of(p).items() if k not in RUN_ONLY}
+        return p if p.is_file() else None
+    found = [f for f in (d / kind / f"{name_or_path}.yaml" for d in config_dirs()) if f.is_file()]
+    return found[0] if found else None
 
 
-def sensor_profiles() -> list[str]:
-    """Names of the sensor profiles shipped in ``config/sensors``."""
-    return profiles("sensors")
+def profile(kind: str, name_or_path: str) -> dict[str, Any]:
+    """The flat values of a profile: a name from ``config/<kind>`` or a params file. A sensor or valve profile
+    describes its hardware only (``sensors.*``, ``valve.*``); a tuning profile sets the controllers only."""
+    label = LABELS[kind]
+    p = _profile_file(kind, name_or_path)
+    if p is None:
+        if Path(name_or_path).suffix in (".yaml", ".yml") or os.sep in name_or_path:
+            raise ScenarioError(f"{label} profile file '{name_or_path}' does not exist")
+        raise ScenarioError(f"unknown {label} profile '{name_or_path}'; known: {', '.join(profiles(kind))}; "
+                            "or give a path")
+    values = {k: v for k, v in parameters_of(p).items() if k not in RUN_ONLY}
+    allowed = TUNING_PARTS if kind == "tuning" else (kind,)
+    for key in values:
+        if key.partition(".")[0] not in allowed:
+            hint = ("controller tuning goes in a tuning profile (config/tuning, --tuning)" if kind != "tuning" else
+                    "a tuning profile sets only " + ", ".join(f"{part}.*" for part in TUNING_PARTS))
+            raise ScenarioError(f"{label} profile '{p}' sets {key}: {hint}")
+    return values
+
+
+def auto_tuning(sensors: str | None, valve: str | None) -> list[str]:
+    """The tuning profiles ``--tuning auto`` means: the shipped ones measured with the shipped sensor and valve
+    profiles in use, config/tuning/<sensors>.yaml then config/tuning/valve-<valve>.yaml (each where it exists)."""
+    names = []
+    if sensors and _profile_file("sensors", sensors) is not None and sensors in profiles("sensors"):
+        names.append(sensors)
+    if valve and valve in profiles("valve"):
+        names.append(f"valve-{valve}")
+    return [n for n in names if n in profiles("tuning")]
+
+
+def rig_profile(sensors: str | None = None, valve: str | None = None,
+                tuning: list[str] | None = None) -> dict[str, Any]:
+    """The flat values of a sensor profile, a valve profile and the tuning for them (``tuning`` None or
+    ``["auto"]``: auto_tuning; ``["none"]``: the code defaults; else these names or files, in order)."""
+    out: dict[str, Any] = {}
+    for kind, name in (("sensors", sensors), ("valve", valve)):
+        if name:
+            out.update(profile(kind, name))
+    for name in resolve_tuning(sensors, valve, tuning):
+        out.update(profile("tuning", name))
+    return out
+
+
+def resolve_tuning(sensors: str | None, valve: str | None, tuning: list[str] | None) -> list[str]:
+    """The tuning profiles a run uses (see rig_profile)."""
+    names = list(tuning or ["auto"])
+    if names == ["none"]:
+        return []
+    out: list[str] = []
+    for name in names:
+        out.extend(auto_tuning(sensors, valve) if name == "auto" else [name])
+    return out
 
 
 def sensor_profile(name_or_path: str) -> dict[str, Any]:

@@ -6,11 +6,11 @@ from concurrent.futures import ProcessPoolExecutor
 import pytest
 
 from hydraulic_loading.runs.offline import simulate
-from hydraulic_loading.scenarios import load_scenario, sensor_profile
+from hydraulic_loading.scenarios import load_scenario, rig_profile
 
 
 def _run(case: str, profile: str, **over):
-    config, _ = load_scenario(case, {**sensor_profile(profile), **over})
+    config, _ = load_scenario(case, {**rig_profile(profile), **over})
     return simulate(config)
 
 
@@ -149,9 +149,8 @@ def test_no_false_contact_in_the_first_samples(seed):
     free of contact until the specimen is reached, and the run loads normally."""
     import numpy as np
 
-    from hydraulic_loading.scenarios import valve_profile
 
-    r = _run("constant_force", "realistic", **valve_profile("realistic"), **{"plant.seed": seed, "duration": 0.4})
+    r = _run("constant_force", "realistic", **rig_profile(valve="realistic"), **{"plant.seed": seed, "duration": 0.4})
     s = r.series
     free = s["position"] < s["contact_position_true"]
     assert not np.any(s["in_contact"].astype(bool) & free)
@@ -168,12 +167,12 @@ def test_a_static_programme_averages_the_load_cell_and_a_sine_keeps_its_bandwidt
     import numpy as np
 
     from hydraulic_loading.core.analysis.metrics import true_force
-    from hydraulic_loading.scenarios import pre_test_zero, valve_profile
+    from hydraulic_loading.scenarios import pre_test_zero
 
     off = {"outer.hold_bandwidth_scale": 1.0, "outer.tracking_integral_bandwidth": 0.0}
 
     def series(case, seed, **over):
-        base = {**sensor_profile("realistic"), **valve_profile("realistic"), "plant.seed": seed, **over}
+        base = {**rig_profile("realistic", "realistic"), "plant.seed": seed, **over}
         config, _ = load_scenario(case, pre_test_zero(case, base, 1.0))
         return simulate(config).series
 

@@ -97,3 +97,31 @@ def test_a_directory_as_scenario_says_it_is_a_directory(tmp_path):
 def test_a_negative_latency_fault_is_refused():
     with pytest.raises(ParameterError, match=r"fault.magnitude: a latency fault's magnitude \(a delay in s\) must be >= 0"):
         RigConfig().with_values({"fault.kind": "latency", "fault.magnitude": -0.002})
+
+
+def test_profiles_describe_their_hardware_and_tuning_profiles_the_controllers(tmp_path):
+    """A sensor or valve profile sets only sensors.* / valve.*; controller tuning lives in config/tuning."""
+    from hydraulic_loading.scenarios import profile, profiles
+
+    for kind in ("sensors", "valve", "tuning"):
+        for name in profiles(kind):
+            profile(kind, name)  # every shipped profile passes its own check
+    bad = tmp_path / "mine.yaml"
+    bad.write_text("/**:\n  ros__parameters:\n    sensors:\n      force_noise_std: 1.0\n    inner:\n      k_1: 10.0\n")
+    with pytest.raises(ScenarioError, match=r"sets inner\.k_1: controller tuning goes in a tuning profile"):
+        profile("sensors", str(bad))
+    with pytest.raises(ScenarioError, match=r"sets sensors\.force_noise_std: a tuning profile sets only"):
+        profile("tuning", str(bad))
+
+
+def test_auto_tuning_is_the_one_measured_with_the_profiles_and_none_is_the_paper():
+    from hydraulic_loading.scenarios import profile, resolve_tuning, rig_profile
+
+    assert resolve_tuning("realistic", "100hz", None) == ["realistic", "valve-100hz"]
+    assert resolve_tuning("realistic", None, ["none"]) == []
+    assert resolve_tuning(None, None, ["auto", "paper"]) == ["paper"]
+    r1 = rig_profile("realistic", "realistic")
+    assert r1["inner.law"] == "classical" and r1["inner.command_filter_bandwidth"] == 600.0
+    assert "inner.law" not in rig_profile("realistic", "realistic", ["none"])
+    # the paper's settings are the code defaults: its profile changes nothing
+    assert RigConfig().with_values(profile("tuning", "paper")) == RigConfig()

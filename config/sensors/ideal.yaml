@@ -13,9 +13,3 @@
       pressure_noise_std: 0.0
       pressure_bits: 0
       pressure_bandwidth: .inf
-    inner:
-      law: auto  # backstepping with the static valve (the paper's)
-      command_filter_bandwidth: 750.0
-    outer:
-      force_sensor_bandwidth: .inf
-      noise_reference: 0.27  # the default (no effect with a noiseless load cell)

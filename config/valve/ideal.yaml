@@ -6,6 +6,3 @@
       natural_frequency: .inf
       damping_ratio: 0.7
       null_bias: 0.0
-    inner:
-      valve_natural_frequency: .inf
-      valve_damping_ratio: 0.7

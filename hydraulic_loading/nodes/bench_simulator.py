@@ -53,8 +53,7 @@ class SimulatorParams(NodeParams):
         0, "lockstep: pause while a recorder lags more than this many samples behind (0: no flow control)", "", 0, 10**9
     )
     clock_publish_frequency: float = param(
-        1000.0, "publish /clock at this rate of sim time, at most once a step (0: every step); the sim-time clocks "
-        "of the nodes advance in these ticks, as with `ros2 bag play --clock`", "Hz", 0.0, 1e6,
+        1000.0, "publish /clock at this rate of sim time, at most once a step (0: every step)", "Hz", 0.0, 1e6,
     )
 
 

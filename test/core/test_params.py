@@ -5,7 +5,7 @@ import math
 import pytest
 
 from hydraulic_loading.core.config import PART_TYPES, RigConfig
-from hydraulic_loading.core.params import InnerParams, ParameterError, coerce, describe
+from hydraulic_loading.core.params import InnerParams, ParameterError, RunParams, coerce, describe
 from hydraulic_loading.core.schema import param
 
 
@@ -68,3 +68,25 @@ def test_an_unknown_name_suggests_the_near_ones_not_a_class_name():
     with pytest.raises(ParameterError, match=r"unknown parameter \(did you mean outer\.approach_speed") as exc:
         RigConfig().with_values({"outer.aproach_speed": 0.5})
     assert "OuterParams" not in str(exc.value)
+
+
+def test_every_description_is_one_line_a_person_can_read():
+    """A description says what the parameter is and its unit in at most 120 characters (`param describe`
+    prints it verbatim); the longer explanations are in docs/parameters.md."""
+    from hydraulic_loading.nodes.bag_recorder import RecorderParams
+    from hydraulic_loading.nodes.bench_simulator import SimulatorParams
+    from hydraulic_loading.realtime.loop import LoopParams, ShellParams
+    from hydraulic_loading.ros.node import NodeParams
+
+    long = [f"{cls.__name__}.{row['name']} ({len(row['description'])})"
+            for cls in [RunParams, *PART_TYPES.values(), LoopParams, ShellParams, NodeParams, SimulatorParams,
+                        RecorderParams]
+            for row in describe(cls) if len(row["description"]) > 120 or "\n" in row["description"]]
+    assert not long
+
+
+def test_the_parameters_a_test_needs_are_few_and_exist():
+    from hydraulic_loading.docs import ESSENTIAL
+
+    names = set(RigConfig().flat())
+    assert len(ESSENTIAL) <= 15 and set(ESSENTIAL) <= names

@@ -109,9 +109,9 @@ def test_realistic_sensors_graph_equals_offline(valve):
     """With the realistic sensor profile (seeded noise, ADC, bandwidth) the graph still equals the offline
     runner: the simulator's start-up check peeks at the sensors without advancing their noise. With the
     realistic valve the bench integrates the spool and the position controller runs the classical law."""
-    from hydraulic_loading.scenarios import sensor_profile, valve_profile
+    from hydraulic_loading.scenarios import rig_profile
 
-    over = {**sensor_profile("realistic"), **valve_profile(valve), "duration": 0.3, "plant.seed": 3}
+    over = {**rig_profile("realistic", valve), "duration": 0.3, "plant.seed": 3}
     config, path = load_scenario("constant_force", over)
     ref = simulate(config)
     a = run_on_graph(config, path, over, "lockstep", True, None)

@@ -57,36 +57,30 @@ class InnerParams:
         750.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
     )
     law: str = param(
-        "auto", "position law: backstepping (the paper's, eqs. 18-25); classical (ours, core.control.position.classical: "
-        "P+I with model and spool-lag feed-forward and load-pressure feedback, for a lagging valve); auto: backstepping for a static "
-        "valve model, classical otherwise", "", choices=("auto", "backstepping", "classical"))
+        "auto", "position law: backstepping (eqs. 18-25), classical (ours, for a lagging valve), auto (by the valve model)",
+        "", choices=("auto", "backstepping", "classical"))
     valve_natural_frequency: float = param(
         math.inf, "the controller's model of the servo valve: spool natural frequency (data sheet; inf: static)",
         "Hz", 1.0, math.inf)
     valve_damping_ratio: float = param(0.7, "the controller's model of the servo valve: spool damping ratio", "",
                                        0.05, 5.0)
     position_gain: float = param(
-        0.0, "classical: K_x, position-loop gain (velocity demand per position error; 0: the largest with 12 dB / "
-        "65 deg modelled margins, core.control.position.loop_model)", "1/s", 0.0, 1e4)
-    feedforward_extra_lead: float = param(0.0, "classical: feed-forward lead beyond the zero-order hold's T/2 (which the "
-                                          "law takes from control_period), e.g. the sensors' lag", "s", 0.0, 0.01)
+        0.0, "classical: K_x, position-loop gain (0: designed for 12 dB / 65 deg margins)", "1/s", 0.0, 1e4)
+    feedforward_extra_lead: float = param(
+        0.0, "classical: feed-forward lead beyond the zero-order hold's T/2 (e.g. the sensors' lag)", "s", 0.0, 0.01)
     feedforward_adaptation: float = param(
         0.0, "classical: gamma_ff, feed-forward adaptation rate at T_s 0.2 ms, scaled by 0.2 ms / T_s above it (0: fixed)",
         "1/(m s)", 0.0, 5e4)
-    position_integral: float = param(10.0, "classical: w_i, integral corner of the position loop: rejects the slow "
-                                     "flow disturbance on the LVDT, which is far less noisy in force units than the "
-                                     "load cell (0: none; the outer loop's force integral then does it)",
-                                     "rad/s", 0.0, 1e3)
+    position_integral: float = param(
+        10.0, "classical: w_i, integral corner of the position loop (0: none)", "rad/s", 0.0, 1e3)
     integral_speed_limit: float = param(
-        0.5, "classical: the position integral holds while the command moves faster than this (travel such as "
-        "the approach, which the velocity feed-forward and theta_v carry; inf: never holds)", "m/s", 0.0, math.inf)
+        0.5, "classical: the position integral holds while the command moves faster (inf: never)", "m/s", 0.0, math.inf)
     integral_acceleration_limit: float = param(
-        20.0, "classical: the position integral also holds while the command accelerates harder than this (braking "
-        "at the end of a rise or a step, where the piston catches up its lag; inf: never holds)", "m/s^2", 0.0,
-        math.inf)
-    pressure_feedback: float = param(-1.0, "classical: k_p, high-passed load-pressure feedback (hydraulic damping; "
-                                     "< 0: designed with position_gain from the loop model, core.control.position.loop_model)",
-                                     "V/Pa", -1.0, 1e-4)
+        20.0, "classical: the position integral holds while the command accelerates harder (inf: never)",
+        "m/s^2", 0.0, math.inf)
+    pressure_feedback: float = param(
+        -1.0, "classical: k_p, high-passed load-pressure feedback (< 0: designed with position_gain)",
+        "V/Pa", -1.0, 1e-4)
     pressure_highpass: float = param(150.0, "classical: w_hp, corner of the load-pressure feedback's high-pass",
                                      "rad/s", 0.01, 1e4)
     nominal_beta_1: float = param(_NOMINAL_BETA[0], "classical: beta_1 of the nominal model (7) it inverts",
@@ -117,8 +111,9 @@ class EstimatorParams:
     stiffness_max: float = param(1e8, "upper bound of K_m_hat", "N/m", 1e-3, 1e10)
     contact_force_threshold: float = param(1.0, "contact: the tared force must exceed this (and contact_sigmas "
                                            "sigma_F) for the estimator to run (E12)", "N", 0.0, 1e4)
-    contact_sigmas: float = param(5.0, "contact: threshold in units of the measured load-cell noise sigma_F "
-                                  "(core.control.force.contact; 0: the paper's fixed threshold)", "", 0.0, 1e3)
+    contact_sigmas: float = param(
+        5.0, "contact: threshold in units of the measured load-cell noise sigma_F (0: the paper's fixed one)",
+        "", 0.0, 1e3)
     contact_persistence: int = param(3, "contact: samples in a row beyond the threshold to enter / leave contact",
                                      "", 1, 10**4)
     method: str = param(
@@ -153,12 +148,10 @@ class OuterParams:
         choices=("fixed", "variable", "scheduled"),
     )
     initial_state: str = param(
-        "measured", "impedance state at the first sample (and after a reset): measured: e(0) = x_p(0) - x_r(0), "
-        "e'(0) = 0, so the command starts where the piston is (bumpless); reference: e(0) = 0, the command steps "
-        "to x_r (the literal reading of eq. 28)", "", choices=("measured", "reference"),
-    )
-    tare_time: float = param(1.0, "load-cell tare: offset and sigma_F measured in free space until the first "
-                             "contact, at most this long (0: no tare; the run must start out of contact)", "s", 0.0, 1e3)
+        "measured", "impedance state at start and reset: measured (bumpless, from the piston) or reference (e(0) = 0)",
+        "", choices=("measured", "reference"))
+    tare_time: float = param(
+        1.0, "load-cell tare: offset and sigma_F measured in free space, at most this long (0: no tare)", "s", 0.0, 1e3)
     force_noise_floor: float = param(0.0, "sigma_F is never taken below this (a known load-cell noise)", "N", 0.0, 1e3)
     impedance_mass: float = param(50.0, "m_d, eq. (28)", "kg", 1e-3, 1e6)
     impedance_damping: float = param(5000.0, "B_d for the fixed law, eq. (28)", "N s/m", 0.0, 1e8)
@@ -168,8 +161,8 @@ class OuterParams:
     damping_sigma: float = param(100.0, "sigma, eq. (38)", "N^2", 1e-6, 1e9)
     damping_rate_threshold: float = param(200.0, "D_max, eq. (39): switch on |dF_E/dt| (E14)", "N/s", 0.0, 1e9)
     damping_rate_sigmas: float = param(
-        5.0, "variable law, documented fix: the switch of (39) needs |dF_E/dt| above this many standard deviations "
-        "of the filtered derivative's noise too (0: the paper's law as published)", "", 0.0, 1e3)
+        5.0, "variable: the switch (39) also needs |dF_E/dt| above this many sigmas of its noise (0: as published)",
+        "", 0.0, 1e3)
     error_rate_time_constant: float = param(1e-3, "time constant of the filtered derivative of F_E", "s", 0.0, 1.0)
     scheduled_bandwidth: float = param(
         150.0, "scheduled: impedance bandwidth w_i; m_d = K_m_hat / w_i^2, B_d = 2 zeta K_m_hat / w_i", "rad/s",
@@ -180,53 +173,40 @@ class OuterParams:
         1.0, "scheduled: the position command moves no faster than this (valve top speed ~1.15 m/s)", "m/s", 1e-4, 10.0
     )
     loading_speed: float = param(
-        math.inf, "scheduled: in contact the position command moves no faster than this either (a loaded valve has "
-        "less pressure drop, so the same speed needs more voltage; inf: approach_speed alone)", "m/s", 1e-4,
-        math.inf)
+        math.inf, "scheduled: in contact the command moves no faster than this either (inf: approach_speed alone)",
+        "m/s", 1e-4, math.inf)
     approach_deceleration: float = param(
         40.0, "scheduled: the command brakes at most this hard where it nears its target", "m/s^2", 1e-3, 1e5
     )
     integral_bandwidth: float = param(
-        100.0, "scheduled: bandwidth of the integral action on F_E (removes the position loop's steady error); "
-        "noise-scheduled with noise_reference and never above the impedance bandwidth it corrects", "rad/s",
-        0.0, 1e4,
-    )
+        100.0, "scheduled: bandwidth of the integral on F_E, noise-scheduled, at most the impedance bandwidth",
+        "rad/s", 0.0, 1e4)
     noise_reference: float = param(
-        0.27, "scheduled: above this measured load-cell noise sigma_F the impedance bandwidth falls as "
-        "noise_reference / sigma_F and the integral bandwidth as its square (inf: never)", "N", 1e-6, math.inf)
+        0.27, "scheduled: above this load-cell noise sigma_F the bandwidths fall as 1/sigma_F (inf: never)",
+        "N", 1e-6, math.inf)
     integral_band: float = param(2.0, "scheduled: the integral runs only while |F_E| is below this", "N", 0.0, 1e6)
     hold_time: float = param(
-        0.5, "scheduled: a static hold begins once the reference has stayed unchanged and the force within the "
-        "integral's band this long (a step, a moving reference, a force twice the band away, e.g. a stiffness "
-        "change, or an unload ends it); the tracking integral runs only in a hold (inf: never)", "s", 0.0, math.inf)
+        0.5, "a static hold begins once the reference is unchanged and the force settled this long (inf: never)",
+        "s", 0.0, math.inf)
     hold_bandwidth_scale: float = param(
-        1.0, "scheduled: while the load programme is static (F_r unchanged, its derivatives zero; a reference "
-        "streamed live: unchanged for hold_time) the impedance's and the force integral's bandwidths are this "
-        "fraction of their noise-scheduled values, so they average the load cell's noise over longer while the "
-        "model carries a step; a moving programme (a sine) keeps them (1: the same everywhere)", "", 1e-3, 1.0)
+        1.0, "scheduled: in a static programme the impedance and integral bandwidths times this (1: unchanged)",
+        "", 1e-3, 1.0)
     tracking_integral_bandwidth: float = param(
-        0.0, "scheduled: w_x, in a static hold, bandwidth of the integral of the piston's deviation from the force "
-        "loop's position target (x_t - x_p, on the LVDT): it takes the position loop's own slow error (the flow "
-        "disturbance) out of the force with the LVDT's noise instead of the load cell's (0: none)", "rad/s",
-        0.0, 1e3)
+        0.0, "scheduled: w_x, in a static hold, integral of the piston's deviation from its target (0: none)",
+        "rad/s", 0.0, 1e3)
     harmonic_gain: float = param(
-        5.0, "scheduled: gamma, learning rate of the cyclic compensation of a sine programme (adaptive feed-forward "
-        "cancellation of F_E at its harmonics, core.control.force.harmonic; 0: off)", "1/s", 0.0, 100.0)
+        5.0, "scheduled: gamma, learning rate of the cyclic compensation of a sine programme (0: off)",
+        "1/s", 0.0, 100.0)
     harmonic_tracking_gain: float = param(
-        math.inf, "scheduled: gamma_t, the cyclic compensation's learning rate falls from gamma as the running mean's "
-        "2 / (time adapted) down to a floor of this (averages the load-cell noise out once converged), which rises "
-        "towards gamma while the periodic error moves more than the load cell's noise explains (inf: gamma "
-        "throughout)",
+        math.inf, "scheduled: gamma_t, floor the cyclic compensation's rate falls to once converged (inf: gamma)",
         "1/s", 0.0, math.inf)
     harmonic_adaptive_floor: bool = param(
-        True, "scheduled: raise the cyclic compensation's floor above harmonic_tracking_gain while its error moves "
-        "(false: the floor stays at harmonic_tracking_gain)")
+        True, "scheduled: raise the cyclic compensation's floor while its error moves")
     force_sensor_bandwidth: float = param(
-        math.inf, "scheduled: the controller's model of its load cell's -3 dB bandwidth (data sheet; first order; inf: "
-        "none): the cyclic compensation compares F_1 with F_r through it, so it zeroes the error of the true force, "
-        "not of its lagged reading", "Hz", 1.0, math.inf)
-    harmonics: int = param(1, "scheduled: harmonics of the sine the cyclic compensation learns (1: the fundamental; "
-                           "each more passes as much noise again)", "", 0, 10)
+        math.inf, "scheduled: the controller's model of its load cell's -3 dB bandwidth (inf: none)",
+        "Hz", 1.0, math.inf)
+    harmonics: int = param(
+        1, "scheduled: harmonics of the sine the cyclic compensation learns (1: the fundamental)", "", 0, 10)
     reference_feedforward: bool = param(
         True, "scheduled: feed the load programme's derivatives forward (false: a reference streamed live)"
     )
@@ -257,7 +237,5 @@ class SpectrumParams:
     program_repeats: int = param(1, "block program: repeats of the whole program", "", 1, 2**31 - 1)
     csv_path: str = param("", "CSV playback: file with two columns, time (s) and force (N)")
     start_time: float = param(
-        0.0, "pre-test zero: the programme starts at this bench time; until then F_r = 0 and the outer loop holds "
-        "the actuator where it is while the tare averages the load cell (all of it, however short outer.tare_time; "
-        "outer.tare_time 0 turns the tare off, this zero included; the headline time and sine_start count from "
-        "here, the plant's own times from the bench's 0)", "s", 0.0, 1e6)
+        0.0, "pre-test zero: the programme starts at this bench time; until then F_r = 0 and the actuator holds",
+        "s", 0.0, 1e6)

@@ -52,16 +52,15 @@ class SafetyParams:
                                          "%", 0.0, 1e3)
     contact_overshoot_action: str = param("indicate", "action when the approach overshoots", choices=ACTION_CHOICES)
     approach_protection: bool = param(
-        True, "approach to contact at limited speed for the paper's laws (fixed, variable) while enforce is on; "
-        "the scheduled law shapes its own approach")
+        True, "approach to contact at limited speed for the paper's laws (fixed, variable)")
     approach_speed: float = param(0.3, "approach protection: free-space speed limit of the command toward the "
                                   "specimen", "m/s", 1e-4, 10.0)
     approach_contact_speed: float = param(0.05, "approach protection: the command reaches the braking point "
                                           "(x_e_hat - approach_margin) at this speed", "m/s", 1e-5, 10.0)
     approach_deceleration: float = param(5.0, "approach protection: braking toward the braking point", "m/s^2",
                                          1e-3, 1e5)
-    approach_margin: float = param(0.01, "approach protection: braking aims this far before the estimated contact "
-                                   "position (room for an estimate that places the specimen too far)", "m", 0.0, 1.0)
+    approach_margin: float = param(
+        0.01, "approach protection: braking aims this far before the estimated contact position", "m", 0.0, 1.0)
     approach_loading_speed: float = param(0.2, "approach protection: command speed in contact until the load "
                                           "first reaches 98 % of the reference (inf: no limit)", "m/s", 1e-5, math.inf)
     validity_action: str = param("stop", "action on an invalid (NaN, inf, out-of-range) sample", choices=ACTION_CHOICES)

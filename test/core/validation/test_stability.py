@@ -109,9 +109,9 @@ def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
     from dataclasses import replace
 
     from hydraulic_loading.runs.offline import simulate
-    from hydraulic_loading.scenarios import ScenarioError, load_scenario, sensor_profile, valve_profile
+    from hydraulic_loading.scenarios import ScenarioError, load_scenario, rig_profile
 
-    over = {**valve_profile("100hz"), "sine_start": 2.0, "duration": 4.0}
+    over = {**rig_profile(valve="100hz"), "sine_start": 2.0, "duration": 4.0}
     config, _ = load_scenario("sine", over)
     errors = {}
     for impedance, integral in ((300.0, 200.0), (300.0, 250.0), (150.0, 1000.0), (150.0, 150.0)):
@@ -124,7 +124,7 @@ def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
     with pytest.raises(ScenarioError, match="limit-cycles"):
         load_scenario("sine", {**fast, "outer.integral_bandwidth": 250.0})
     load_scenario("sine", {**over, "outer.integral_bandwidth": 1000.0})
-    load_scenario("sine", {**sensor_profile("realistic"), **valve_profile("100hz")})
+    load_scenario("sine", {**rig_profile("realistic", "100hz")})
 
 
 def test_the_tracking_integral_is_refused_at_the_position_loops_crossover():
@@ -137,10 +137,10 @@ def test_the_tracking_integral_is_refused_at_the_position_loops_crossover():
         force_integral_limit,
         tracking_integral_limit,
     )
-    from hydraulic_loading.scenarios import load_scenario, sensor_profile, valve_profile
+    from hydraulic_loading.scenarios import load_scenario, rig_profile
 
-    c100, _ = load_scenario("constant_force", {**sensor_profile("realistic"), **valve_profile("100hz")})
-    c150, _ = load_scenario("constant_force", {**sensor_profile("realistic"), **valve_profile("realistic")})
+    c100, _ = load_scenario("constant_force", {**rig_profile("realistic", "100hz")})
+    c150, _ = load_scenario("constant_force", {**rig_profile("realistic", "realistic")})
     limit = tracking_integral_limit(2e-4, c100.inner)
     assert limit == pytest.approx(97.0, rel=0.02)
     assert tracking_integral_limit(2e-4, c150.inner) == pytest.approx(157.0, rel=0.02)

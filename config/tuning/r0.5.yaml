@@ -1,0 +1,15 @@
+# Controller tuning for the r0.5 sensor profile (config/sensors/r0.5.yaml): `--tuning auto` (the default) applies it with that profile.
+# Measurements behind each value: docs/results.md.
+/**:
+  ros__parameters:
+    inner:
+      law: classical
+      command_filter_bandwidth: 600.0
+    outer:
+      force_sensor_bandwidth: 2000.0
+      noise_reference: 0.1
+      harmonic_tracking_gain: 0.5
+      scheduled_bandwidth: 30.0
+      integral_bandwidth: 200.0
+    estimator:
+      rls_memory: 5.0
