@@ -35,6 +35,7 @@ def test_launch_file_names_installed_executables_and_files():
     assert (ROOT / "config" / "sensors" / "ideal.yaml").is_file()
     assert 'config/sensors/*.yaml' in setup
     assert (ROOT / "config" / "valve" / "ideal.yaml").is_file() and 'config/valve/*.yaml' in setup
+    assert (ROOT / "config" / "tuning" / "paper.yaml").is_file() and 'config/tuning/*.yaml' in setup
 
 
 def test_launch_path_parts_are_single_substitutions():
