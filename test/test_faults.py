@@ -86,7 +86,7 @@ def test_trips_are_in_the_bag_and_the_report(tmp_path):
 def test_a_diverging_estimate_stops_the_run_and_the_cli_says_so(capsys):
     """An observer at 1e36 m/s (an unstable setting, a numerical failure) is a stop, whatever else trips;
     the command exits 4 for such a run (it must not end 'ok')."""
-    from hydraulic_loading.cli import _diverged
+    from hydraulic_loading.cli.common import _diverged
 
     sup = SafetySupervisor(SafetyParams())
     assert sup.step(2e-4, _signals(velocity=1e36)) == "stop"

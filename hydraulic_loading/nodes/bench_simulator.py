@@ -15,30 +15,26 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import WrenchStamped
+from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.clock import Clock, ClockType
-from rosgraph_msgs.msg import Clock as ClockMsg
-from sensor_msgs.msg import FluidPressure, JointState
+from sensor_msgs.msg import JointState
 
 from ..contract import (
-    GROUND_TRUTH_NAMES,
     RECORDER_NAMES,
-    SERIES_TOPICS,
     VALVE_NAMES,
-    clock_tick,
     named_values,
     sample_index,
     stamp_ns,
-    topics,
 )
 from ..core.params import FaultParams, PlantParams, SensorParams, ValveParams, param
 from ..core.stages import BenchStage
 from ..ros import inprocess
-from ..ros.messages import NamedValuesPublisher, StampedPublisher, joint, stamp
+from ..ros.graph import contract_complete
 from ..ros.node import NodeParams, RigNode
 from ..ros.qos import for_topic
 from ._main import run_nodes
+from .bench_pacing import PacingStats, RealtimeTicks, RecorderFlow, Watch, lockstep_watch
+from .bench_topics import BenchPublishers
 
 
 @dataclass(frozen=True)
@@ -65,28 +61,20 @@ class BenchSimulator(RigNode):
         self.stage = BenchStage(self.part("plant"), self.part("sensors"), self.part("valve"), self.part("fault"),
                                 self.period)
         self.plant = self.stage.plant
-        self.stale_commands = 0
         self.n_steps = self.part("run").steps
         self.held_voltage = 0.0
-        self.misses = 0
-        self.overruns = 0  # realtime: ticks that came more than a period behind their schedule (the loop slowed)
-        self.resends = 0
-        self.latencies: list[float] = []
+        self.stats = PacingStats()
+        self.ticks = RealtimeTicks(self.period, self.part("node").stale_periods, self.stats)
+        self.flow = RecorderFlow(self.part("node").recorder_window)
+        self._resent_k, self._resends_k = -1, 0  # lockstep: the sample being resent and how often
         self._sent_at = 0.0
         self._t_first = time.monotonic()
         self._run_wall = float("nan")
         self._latest: tuple[int, float] | None = None
         self._waiting_since = time.monotonic()
         self.started = False
-        self.p_clock = self.pub(ClockMsg, "/clock")  # the contract's depth; composed: in-process to the time sources
-        self._clock_msg = ClockMsg()
-        self._clock_tick = -1  # the last /clock tick published (clock_publish_frequency)
-        self.p_joint = StampedPublisher(self.pub(JointState, "/rig/joint_states"), joint("piston", 0.0, 0))
-        self.p_force = StampedPublisher(self.pub(WrenchStamped, "/rig/load_cell"), WrenchStamped())
-        self.p_pa = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_a"), FluidPressure())
-        self.p_pb = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_b"), FluidPressure())
-        self.p_truth = NamedValuesPublisher(self.pub(JointState, "/rig/ground_truth"), GROUND_TRUTH_NAMES)
-        self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.out = BenchPublishers(self)
+        self.p_clock = self.out.clock  # contract_complete counts its readers
         # composed with the position controller, the valve command comes in-process, and the next step is a task of
         # the executor: each step then starts from the executor, so parameter services, timers and DDS callbacks are
         # served between steps in arrival order (stepping inside the delivery starved `param` calls: measured)
@@ -97,10 +85,6 @@ class BenchSimulator(RigNode):
         self.sub(JointState, "/rig/recorder_status", self.on_recorder)
         self.create_subscription(DiagnosticStatus, "safety_status", self.on_safety, for_topic("/rig/safety_status"))
         self.safety_action = "none"
-        self.recorded = -1
-        self._recorded_by: dict[str, int] = {}
-        self.recorder_ready = False  # a recorder confirmed every recorded topic is matched (recorder_status)
-        self._paused = False
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._start_t0 = time.monotonic()
         self._graph_ok_at: float | None = None
@@ -114,28 +98,13 @@ class BenchSimulator(RigNode):
         )
 
     # -- start ------------------------------------------------------------------------------
-    def graph_ready(self) -> bool:
-        ns = self.get_namespace().rstrip("/")
-        for t in topics():
-            if t.name == "/diagnostics" or t.optional:
-                continue
-            if t.name == "/clock":  # matched readers of our own /clock writer: the sim-time nodes and recorders
-                if self.p_clock.get_subscription_count() < self.part("node").extra_subscribers:
-                    return False
-                continue
-            full = ns + "/" + self.relative(t.name) if t.name.startswith("/rig/") else t.name
-            need = len(t.subscribers) + (self.part("node").extra_subscribers if t.name in SERIES_TOPICS else 0)
-            if self.count_publishers(full) < 1 or self.count_subscribers(full) + self.in_process_subscribers(t.name) < need:
-                return False
-        return True
-
     def try_start(self) -> None:
         if self.started:
             return
         p = self.part("node")
         now = time.monotonic()
-        waiting_recorder = p.recorder_window > 0 and not self.recorder_ready  # recording: loss-free from sample 0
-        if p.wait_for_graph and (not self.graph_ready() or waiting_recorder):
+        waiting_recorder = p.recorder_window > 0 and not self.flow.ready  # recording: loss-free from sample 0
+        if p.wait_for_graph and (not contract_complete(self, p.extra_subscribers) or waiting_recorder):
             if now - self._start_t0 > p.graph_timeout:
                 self.get_logger().error("the graph did not come up: a node of the contract is missing; stopping")
                 self.finish_process(4)
@@ -174,28 +143,7 @@ class BenchSimulator(RigNode):
         y, _, g = self.stage.sample()  # an injected sensor fault is what the rig's sensors would send
         self._sent_at = time.monotonic()
         self._waiting_since = self._sent_at
-        if y is not None:
-            # the critical path first, in the order the controllers need it: x_p (the observer steps on it), the
-            # pressures (the impedance and the position controller wait for them), then F_1 (the impedance
-            # controller's last input); what only recorders and the nodes' clocks need comes after
-            # (bench/graph_hops.py measures the hops)
-            self.p_joint.msg.position = [y.position]
-            self.p_joint.publish_stamped(ns)
-            self.p_pa.msg.fluid_pressure = y.pressure_a
-            self.p_pa.publish_stamped(ns)
-            self.p_pb.msg.fluid_pressure = y.pressure_b
-            self.p_pb.publish_stamped(ns)
-            self.p_force.msg.wrench.force.x = y.force
-            self.p_force.publish_stamped(ns)
-        self.p_truth.publish(
-            (g.position, g.velocity, g.acceleration, g.load_pressure, g.force, g.stiffness, g.contact_position), ns,
-        )
-        tick = clock_tick(ns, self.part("node").clock_publish_frequency, self._clock_tick)
-        if tick != self._clock_tick:  # each /clock costs every sim-time node a callback (bench/graph_hops.py)
-            self._clock_tick = tick
-            clock = self._clock_msg.clock
-            clock.sec, clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
-            self.p_clock.publish(self._clock_msg)
+        self.out.sample(ns, y, g, self.part("node").clock_publish_frequency)
         return y is not None  # False: a sensor dropout, nothing on the sensor topics
 
     def on_safety(self, msg: DiagnosticStatus) -> None:
@@ -220,25 +168,20 @@ class BenchSimulator(RigNode):
             if self.k >= self.n_steps:
                 self.finish()
                 return
-            window = self.part("node").recorder_window
-            if window and self.part("node").pacing == "lockstep" and self.k - self.recorded > window:
-                self._paused = True  # flow control: resumed by on_recorder
-                return
+            if self.part("node").pacing == "lockstep" and self.flow.pause(self.k):
+                return  # flow control: resumed by on_recorder
             if self.publish_sample() or self.part("node").pacing == "realtime":
                 return
             dropped += 1
-            self.stale_commands += 1
+            self.stats.stale_commands += 1
             if dropped >= self.part("node").stale_periods:
                 voltage = 0.0
 
     def on_recorder(self, msg: JointState) -> None:
-        self.recorder_ready = True  # its first status (last_sample -1) says: every recorded topic is matched
-        # each recorder (bag recorder, run collector) names itself in frame_id: the slowest one governs
-        src = msg.header.frame_id
-        self._recorded_by[src] = max(self._recorded_by.get(src, -1), int(named_values(msg, RECORDER_NAMES)[0]))
-        self.recorded = min(self._recorded_by.values())
-        if self._paused and self.k - self.recorded <= self.part("node").recorder_window // 2:
-            self._paused = False
+        # its first status (last_sample -1) says: every recorded topic is matched; each recorder (bag recorder, run
+        # collector) names itself in frame_id
+        self.flow.status(msg.header.frame_id, int(named_values(msg, RECORDER_NAMES)[0]))
+        if self.flow.resume(self.k):
             self.publish_sample()
 
     def on_valve(self, msg: JointState) -> None:
@@ -260,7 +203,7 @@ class BenchSimulator(RigNode):
         if not self.started or self.k >= self.n_steps:
             return
         if k == self.k:
-            self.latencies.append(time.monotonic() - self._sent_at)
+            self.stats.latencies.append(time.monotonic() - self._sent_at)
         if self.part("node").pacing == "realtime":
             self._latest = (k, voltage)
         elif k == self.k:
@@ -269,26 +212,31 @@ class BenchSimulator(RigNode):
     def lockstep_watch(self) -> None:
         if self.k >= self.n_steps:
             return
-        if self._paused:
+        if self.flow.paused:
             self._waiting_since = time.monotonic()
             return
-        if time.monotonic() - self._waiting_since > self.part("node").lockstep_timeout:
-            silent = self.silent_nodes()
-            if silent:
-                # the valve driver's own safe action: no controller, valve null; the run cannot go on
-                self.get_logger().error(f"no valve command for sample {self.k}: {', '.join(silent)} left the graph; "
-                                        "valve null, ending the run")
-                self.held_voltage = 0.0
-                self.plant.step(self.period, 0.0)
-                self.finish(code=6)
-                return
-            if self.resends >= 2:
-                self.stale_commands += 1
-                self.get_logger().error(f"no valve command for sample {self.k} after two resends: valve null",
-                                        throttle_duration_sec=1.0)
-                self.advance(0.0)
-                return
-            self.resends += 1
+        waited = time.monotonic() - self._waiting_since
+        if waited <= self.part("node").lockstep_timeout:
+            return
+        if self._resent_k != self.k:
+            self._resent_k, self._resends_k = self.k, 0
+        silent = self.silent_nodes()
+        decision = lockstep_watch(waited, self.part("node").lockstep_timeout, self._resends_k, bool(silent))
+        if decision == Watch.END:
+            # the valve driver's own safe action: no controller, valve null; the run cannot go on
+            self.get_logger().error(f"no valve command for sample {self.k}: {', '.join(silent)} left the graph; "
+                                    "valve null, ending the run")
+            self.held_voltage = 0.0
+            self.plant.step(self.period, 0.0)
+            self.finish(code=6)
+        elif decision == Watch.VALVE_NULL:
+            self.stats.stale_commands += 1
+            self.get_logger().error(f"no valve command for sample {self.k} after two resends: valve null",
+                                    throttle_duration_sec=1.0)
+            self.advance(0.0)
+        elif decision == Watch.RESEND:
+            self.stats.resends += 1
+            self._resends_k += 1
             self.get_logger().warning(f"no valve command for sample {self.k} within the timeout: resending it")
             self.publish_sample()
 
@@ -300,17 +248,8 @@ class BenchSimulator(RigNode):
     def realtime_tick(self) -> None:
         if self.k >= self.n_steps:
             return
-        if time.monotonic() - (self._t_first + self.k * self.period) > self.period:
-            self.overruns += 1  # a late tick is no deadline miss (the command may be there) but the rate is not held
-        if self._latest is not None and self._latest[0] == self.k:
-            voltage = self._latest[1]
-            self._stale_ticks = 0
-        else:
-            self.misses += 1
-            self._stale_ticks = getattr(self, "_stale_ticks", 0) + 1
-            # a command stale for stale_periods periods: valve null (the valve driver's safe action)
-            voltage = self.held_voltage if self._stale_ticks < self.part("node").stale_periods else 0.0
-        self.advance(voltage)
+        late = time.monotonic() - (self._t_first + self.k * self.period)
+        self.advance(self.ticks.voltage(late, self.k, self._latest, self.held_voltage))
 
     def finish(self, code: int = 0) -> None:
         if self.t_watch is not None:
@@ -320,7 +259,7 @@ class BenchSimulator(RigNode):
         self.publish_diagnostics()
         self.get_logger().info(
             f"run complete: {self.k} steps in {self._run_wall:.2f} s ({self.k / max(self._run_wall, 1e-9):.0f} steps/s), "
-            f"{self.misses} deadline misses, {self.overruns} overruns, {self.resends} resends"
+            f"{self.stats.misses} deadline misses, {self.stats.overruns} overruns, {self.stats.resends} resends"
         )
         if self.part("node").exit_at_end:
             # a grace period lets in-flight answers to the last sample reach recorders before exit
@@ -335,24 +274,10 @@ class BenchSimulator(RigNode):
         super().destroy_node()
 
     def publish_diagnostics(self) -> None:
-        lat = sorted(self.latencies[-5000:])
-        def pct(q: float) -> float:
-            return lat[min(len(lat) - 1, int(q * len(lat)))] if lat else float("nan")
-        st = DiagnosticStatus(
-            level=DiagnosticStatus.OK if self.misses == 0 and self.overruns == 0 else DiagnosticStatus.WARN,
-            name="bench_simulator: pacing", hardware_id="bench_simulator",
-            message=f"{self.part('node').pacing}: step {self.k}/{self.n_steps}",
-            values=[KeyValue(key=k, value=str(v)) for k, v in (
-                ("pacing", self.part("node").pacing), ("step", self.k), ("steps_total", self.n_steps),
-                ("deadline_misses", self.misses), ("overruns", self.overruns), ("resends", self.resends),
-                ("stale_commands", self.stale_commands),
-                ("latency_p50_s", f"{pct(0.5):.6g}"), ("latency_p99_s", f"{pct(0.99):.6g}"),
-                ("run_wall_s", f"{self._run_wall:.6g}"),
-            )],
-        )
-        arr = DiagnosticArray(status=[st])
-        arr.header.stamp = stamp(self.stamp_ns(self.k))
-        self.p_diag.publish(arr)
+        s = self.stats
+        self.out.diagnostics(s.misses == 0 and s.overruns == 0, f"{self.part('node').pacing}: step {self.k}/{self.n_steps}",
+                             s.values(self.part("node").pacing, self.k, self.n_steps, self._run_wall),
+                             self.stamp_ns(self.k))
 
     @property
     def k(self) -> int:

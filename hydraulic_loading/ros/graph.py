@@ -1,0 +1,25 @@
+"""Whether the contract's graph is complete, as the bench simulator sees it before sample 0."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..contract import SERIES_TOPICS, topics
+
+
+def contract_complete(node: Any, extra_subscribers: int) -> bool:
+    """Every contract topic (but /diagnostics and the optional ones) has its publisher and its subscribers, and
+    ``extra_subscribers`` more (recorders) on every series topic and on the node's own /clock (``node.p_clock``)."""
+    ns = node.get_namespace().rstrip("/")
+    for t in topics():
+        if t.name == "/diagnostics" or t.optional:
+            continue
+        if t.name == "/clock":  # matched readers of the node's own /clock writer: the sim-time nodes and recorders
+            if node.p_clock.get_subscription_count() < extra_subscribers:
+                return False
+            continue
+        full = ns + "/" + node.relative(t.name) if t.name.startswith("/rig/") else t.name
+        need = len(t.subscribers) + (extra_subscribers if t.name in SERIES_TOPICS else 0)
+        if node.count_publishers(full) < 1 or node.count_subscribers(full) + node.in_process_subscribers(t.name) < need:
+            return False
+    return True
