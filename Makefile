@@ -9,7 +9,7 @@ export FASTRTPS_DEFAULT_PROFILES_FILE ?= $(CURDIR)/config/fastdds_localhost.xml
 COLCON := $(BIN)/colcon --log-base build/log
 COLCON_PATHS := --paths . --build-base build --install-base install
 
-.PHONY: venv demo test lint paper bench clean
+.PHONY: venv demo test check lint paper bench clean
 
 venv: $(STAMP)
 
@@ -31,6 +31,10 @@ test: venv
 	. $(BIN)/activate && $(COLCON) build $(COLCON_PATHS) --event-handlers console_cohesion- && \
 	$(COLCON) test $(COLCON_PATHS) --return-code-on-test-failure --event-handlers console_direct+ \
 	  --pytest-args -q -p no:cacheprovider
+
+# the fast loop while developing: the unit tests (no ROS process, no long study), about 30 s on 2 cores
+check: venv
+	$(BIN)/python -m pytest -q -p no:cacheprovider -m unit test
 
 lint: venv
 	$(BIN)/ruff check hydraulic_loading test bench

@@ -32,3 +32,18 @@ def domain():
             yield dom
         finally:
             os.environ["ROS_DOMAIN_ID"] = old or ""
+
+
+# Markers (setup.cfg registers them): `ros` starts ROS nodes or processes, `slow` is a long study or a run
+# beside a CPU hog, `unit` is the rest: `make check` runs the unit tests alone, `make test` everything.
+ROS_DIRS = {"ros", "nodes", "runs", "bags"}
+NOT_ROS = {"test_bench_pacing.py"}  # pure modules that live beside the nodes
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    for item in items:
+        rel = Path(str(item.fspath)).resolve().relative_to(ROOT / "test")
+        if (rel.parts[0] in ROS_DIRS and rel.name not in NOT_ROS) or "domain" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.ros)
+        if item.get_closest_marker("ros") is None and item.get_closest_marker("slow") is None:
+            item.add_marker(pytest.mark.unit)

@@ -12,6 +12,8 @@ from hydraulic_loading.core.analysis.metrics import LoadEvent, event_metrics
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
+pytestmark = pytest.mark.slow  # whole-run studies (make test runs them, make check does not)
+
 
 @pytest.fixture(scope="module")
 def runs():

@@ -89,6 +89,7 @@ def test_sweep_runs_the_grid_times_the_seeds(tmp_path, capsys):
     assert "write 50.0" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_freqresp_measures_the_margins_of_the_valve_aware_loop(tmp_path, capsys):
     """The stepped-sine test of the classical law with a 150 Hz valve (realistic sensors): measured margins
     within the design's reach (model: 16 dB / 69 deg), a Bode PNG and the JSON written."""

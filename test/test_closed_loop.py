@@ -10,6 +10,7 @@ from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("damping", ["fixed", "variable"])
 @pytest.mark.parametrize("case", CASES)
 def test_paper_case_converges(case, damping):
@@ -50,6 +51,7 @@ def test_seeded_noise_run_is_reproducible():
     assert not np.array_equal(a.series["force"], other.series["force"])
 
 
+@pytest.mark.slow
 def test_stiffness_jump_is_the_physical_floor():
     """At fixed position F_1 jumps with K_m: 25000 / 23077 - 1 = 8.33 % (E17); no law can do less."""
     config, _ = load_scenario("stiffness_change", {"duration": 6.0, "outer.damping_mode": "fixed", "safety.enforce": False})
@@ -57,6 +59,7 @@ def test_stiffness_jump_is_the_physical_floor():
     assert ev["overshoot_pct"] == pytest.approx(8.33, abs=0.1)
 
 
+@pytest.mark.slow
 def test_on_the_ideal_bench_the_classical_law_tracks_the_sine_as_backstepping_does():
     """Issue 14's last goal: with the static valve and ideal sensors the classical law is within 20 % of the
     paper's backstepping on the 4.4 sine error (measured 0.95x). Its feed-forward is fixed there (gamma_ff 0):

@@ -3,6 +3,8 @@ front page links only to documents that exist."""
 
 import re
 
+import pytest
+
 from hydraulic_loading.docs import GENERATED, README, ROOT, render
 
 
@@ -21,6 +23,7 @@ def test_links_resolve_and_the_front_page_is_short():
                 assert (doc.parent / target).exists(), (doc.name, target)
 
 
+@pytest.mark.slow
 def test_front_page_offline_examples_run_as_written(tmp_path):
     """The README's simulate, analyze and freqresp lines, word for word (graph and paper lines run in the demo)."""
     import shlex

@@ -17,6 +17,7 @@ from hydraulic_loading.core.params import SafetyParams
 from hydraulic_loading.runs.fault_matrix import CASES, run_case
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_fault_matrix_row(case):
     m = run_case(case)
@@ -68,6 +69,7 @@ def test_trip_reports_the_cycle_count():
     assert sup.trips[0].cycles == 6 and sup.action == "unload"
 
 
+@pytest.mark.slow
 def test_trips_are_in_the_bag_and_the_report(tmp_path):
     from hydraulic_loading.analysis.analyze import analyze_bag, write_report
     from hydraulic_loading.bags.offline_bag import write_run

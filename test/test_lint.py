@@ -23,6 +23,7 @@ def test_ruff_is_clean():
     assert p.returncode == 0, p.stdout[-3000:]
 
 
+@pytest.mark.slow
 def test_mypy_on_the_core_is_clean():
     typed = ["hydraulic_loading/core", "hydraulic_loading/hardware", "hydraulic_loading/realtime"]
     p = subprocess.run([_tool("mypy"), *typed, "--ignore-missing-imports", "--no-incremental"],

@@ -9,6 +9,8 @@ from hydraulic_loading.paper import CASES, max_valve_speed
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
+pytestmark = pytest.mark.slow  # whole-run studies (make test runs them, make check does not)
+
 DT = 2e-4
 
 

@@ -20,6 +20,7 @@ def _summary(job):
     return r.metrics, r.extra["trips"]
 
 
+@pytest.mark.slow
 def test_default_law_on_r1_constant_force():
     """10 s of 1000 N with R1 sensors: no trip (the health monitor included), no false contact, and the
     true force within 0.1 % overshoot and 0.1 N of the reference (R1 noise is 1 N)."""
@@ -33,6 +34,7 @@ def test_default_law_on_r1_constant_force():
     assert m["detections"]["force_noise_n"] == pytest.approx(1.0, rel=0.2)  # the tare measured sigma_F
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("offset", [-20.0, 20.0])
 def test_tare_removes_a_load_cell_offset(offset):
     base = _run("constant_force", "realistic", **{"plant.seed": 4, "duration": 2.0})
@@ -44,6 +46,7 @@ def test_tare_removes_a_load_cell_offset(offset):
         assert b == pytest.approx(a, abs=0.05 if key != "overshoot_pct" else 0.02), key
 
 
+@pytest.mark.slow
 def test_more_noise_costs_accuracy_and_detects_nothing_false():
     jobs = [("sine", p, {"plant.seed": 2, "duration": 6.0}) for p in ("ideal", "r0.5", "realistic", "r2")]
     with ProcessPoolExecutor(2) as pool:
@@ -76,6 +79,7 @@ def _fundamental_of_true_error(r, since: float) -> float:
     return float(np.hypot(2 * np.mean(e * np.cos(2 * np.pi * t)), 2 * np.mean(e * np.sin(2 * np.pi * t))))
 
 
+@pytest.mark.slow
 def test_cyclic_compensation_removes_the_sine_s_periodic_error():
     """4.4 for 4 s: the cyclic compensation (core.control.force.harmonic) takes the 1 Hz error of the true force in the 4th
     second from 0.012 N to < 10 % of that on the ideal bench; at R1 (3 seeds) it at least halves it (what is
@@ -111,6 +115,7 @@ def _band_rms_of_true_error(job) -> float:
     return band_rms(e, float(s["time"][1] - s["time"][0]), [(1.5, 5.0)])[0]
 
 
+@pytest.mark.slow
 def test_the_impedance_passes_load_cell_noise_in_its_bandwidth():
     """In contact the impedance e answers only the force the model K_m_hat (x_p - x_e_hat) does not explain, i.e.
     the load cell's noise: at R1 (sigma_F 1 N, bandwidth scale 0.1) the profile's 30 rad/s (3 rad/s) passes
@@ -123,6 +128,7 @@ def test_the_impedance_passes_load_cell_noise_in_its_bandwidth():
     assert narrow_0 + narrow_1 < 0.5 * (wide_0 + wide_1), (wide_0, wide_1, narrow_0, narrow_1)
 
 
+@pytest.mark.slow
 def test_a_pre_test_zero_measures_the_offset_the_approach_cannot():
     """spectrum.start_time 2 s at R1 with a +20 N load-cell offset: the tare averages the 10 000 readings of the
     hold, so its offset error is within 5 sigma_F / sqrt(10 000) = 0.05 N (the approach's ~650 free-space samples
@@ -158,6 +164,7 @@ def test_no_false_contact_in_the_first_samples(seed):
     assert s["in_contact"][-1]
 
 
+@pytest.mark.slow
 def test_a_static_programme_averages_the_load_cell_and_a_sine_keeps_its_bandwidths():
     """R1 + the 150 Hz valve, 1 s zero. A sine never holds: its run is the same to the digit with the static
     programme's slower loops off (outer.hold_bandwidth_scale 1, no tracking integral). A constant load follows the

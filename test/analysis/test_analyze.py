@@ -15,6 +15,8 @@ from hydraulic_loading.cli import main
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario
 
+pytestmark = pytest.mark.slow  # whole-run studies (make test runs them, make check does not)
+
 
 @pytest.fixture(scope="module")
 def bags(tmp_path_factory):

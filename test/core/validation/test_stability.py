@@ -101,6 +101,7 @@ def test_the_force_integral_is_refused_at_the_position_commands_bandwidth():
         check_force_integral(OuterParams(integral_bandwidth=1e3, scheduled_bandwidth=limit), inner)
 
 
+@pytest.mark.slow
 def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
     """100 Hz valve (command filter 500 rad/s, limit 217 rad/s), ideal sensors, the 4.4 sine over 2-4 s, impedance
     bandwidth 300 rad/s so the cap stays out of the way: an integral of 200 rad/s holds (measured 0.005 N), 250

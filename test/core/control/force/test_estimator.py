@@ -132,6 +132,7 @@ def test_rls_detects_a_stiffness_jump_on_noise():
     assert est.resets == 1
 
 
+@pytest.mark.slow
 def test_rls_keeps_what_the_loading_taught_under_a_static_load():
     """A static load carries no information about K_m: 10 s of it (1 N, 2 um noise) after a 50 ms loading ramp
     to 1000 N must not let noise walk K_m_hat away from where the ramp left it. Over 5 seeds the final error's

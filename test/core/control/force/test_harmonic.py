@@ -71,6 +71,7 @@ def test_a_harmonic_not_learned_stays():
     assert 0.025 < np.abs(last).max() < 0.035
 
 
+@pytest.mark.slow
 def test_noise_passes_as_sigma_sqrt_gamma_dt_over_2_per_coefficient():
     """White measured noise sigma, no periodic error, the loop closed: the correction wanders with std
     sigma sqrt(gamma dt / 2) per coefficient (two per harmonic); over 8 seeds, within 25 %."""
@@ -114,6 +115,7 @@ def test_spectra_say_when_they_are_a_sine():
     assert w == 10 * math.pi and phase == pytest.approx(math.pi) and amp == 300.0
 
 
+@pytest.mark.slow
 def test_the_learning_rate_falls_as_the_running_mean_s_to_its_tracking_gain():
     """gamma until 2 / tau is smaller, then 2 / tau, floored at gamma_t: converged, it passes the noise of gamma_t."""
     comp = HarmonicCompensator(1, 5.0, tracking_gain=1.0)
@@ -133,6 +135,7 @@ def test_the_learning_rate_falls_as_the_running_mean_s_to_its_tracking_gain():
     assert comp.learning_rate() == 5.0
 
 
+@pytest.mark.slow
 def test_the_floor_stays_at_the_tracking_gain_on_noise_and_rises_while_the_periodic_error_moves():
     """The adapted floor (variable step size): a steady periodic error under 1 N of noise leaves the floor at gamma_t
     once learnt, so the correction passes gamma_t's noise; one whose amplitude moves at 0.1 Hz raises it towards

@@ -40,6 +40,7 @@ def test_fixed_law_settles_on_a_spring_with_the_impedance_error():
     assert k_m * (x - x_e) == pytest.approx(1000.0, rel=0.01)
 
 
+@pytest.mark.slow
 def test_loading_speed_limits_the_command_in_contact_only():
     """Scheduled law, 4.3's first step (500 -> 1000 N at 2.5 s, 21.7 mm of command): with ``loading_speed``
     0.4 m/s below ``approach_speed`` 0.8 m/s the approach still reaches 0.8 m/s and the step's command
@@ -123,6 +124,7 @@ def _hold_run(duration: float, deficit, **outer):
     return times, errors, c
 
 
+@pytest.mark.slow
 def test_the_tracking_integral_takes_a_slow_position_deficit_out_of_the_force():
     """A 20 um deficit at 0.1 Hz (the flow disturbance of eq. 40 is this slow) is 0.4 N of force on 2e4 N/m. In a
     static hold with the load-cell loops as slow as R1's (hold_bandwidth_scale 0.01: impedance 1.5, force integral

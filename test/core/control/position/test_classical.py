@@ -80,6 +80,7 @@ def test_feedforward_tracks_a_sine_through_the_valve_lag():
     assert with_inverse < 0.75 * without  # measured 1.7e-5 against 2.6e-5 m
 
 
+@pytest.mark.slow
 def test_adaptation_learns_a_flow_gain_error():
     """The bench's valve 20 % weaker than the model: the adapted velocity correction moves toward the +25 % it
     lacks and the tracking error falls to a third (at gamma_ff 1e4, so that 8 s show it; the profiles' 1000 is ten
