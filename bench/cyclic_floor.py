@@ -1,6 +1,6 @@
 """The cyclic compensation's learning-rate floor against the 4.4 sine's tail: fixed floors and the adapted one.
 
-Rows: ``outer.harmonic_tracking_gain`` (gamma_t) held at 2, 1 and 0.5 1/s (``outer.harmonic_adaptive_floor``
+Rows: ``outer.harmonic.tracking_gain`` (gamma_t) held at 2, 1 and 0.5 1/s (``outer.harmonic.adaptive_floor``
 false) and 0.5 1/s with the floor adapted (the realistic profiles' default). Columns: R1 + the 150 Hz valve,
 R1 + the 100 Hz valve, and the 100 Hz valve with 20 % less flow gain than the controller's model (its periodic
 error moves with the 0.1 Hz disturbance). Every run is the sine (4.4) after a 1 s pre-test zero; the table
@@ -32,10 +32,10 @@ from hydraulic_loading.scenarios import load_scenario, pre_test_zero, rig_profil
 
 K_T = PlantParams().valve_flow_gain  # the plant's valve flow gain (Table 1), m^3/(s V sqrt(Pa))
 ROWS: list[tuple[str, dict[str, Any]]] = [
-    ("2 1/s fixed", {"outer.harmonic_tracking_gain": 2.0, "outer.harmonic_adaptive_floor": False}),
-    ("1 1/s fixed", {"outer.harmonic_tracking_gain": 1.0, "outer.harmonic_adaptive_floor": False}),
-    ("0.5 1/s fixed", {"outer.harmonic_tracking_gain": 0.5, "outer.harmonic_adaptive_floor": False}),
-    ("0.5 1/s adapted", {"outer.harmonic_tracking_gain": 0.5, "outer.harmonic_adaptive_floor": True}),
+    ("2 1/s fixed", {"outer.harmonic.tracking_gain": 2.0, "outer.harmonic.adaptive_floor": False}),
+    ("1 1/s fixed", {"outer.harmonic.tracking_gain": 1.0, "outer.harmonic.adaptive_floor": False}),
+    ("0.5 1/s fixed", {"outer.harmonic.tracking_gain": 0.5, "outer.harmonic.adaptive_floor": False}),
+    ("0.5 1/s adapted", {"outer.harmonic.tracking_gain": 0.5, "outer.harmonic.adaptive_floor": True}),
 ]
 BENCHES: list[tuple[str, str, dict[str, Any]]] = [
     ("150 Hz", "realistic", {}),

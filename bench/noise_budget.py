@@ -1,10 +1,10 @@
 """Where the true-force error of the 4.4 sine comes from at R1 + the 150 Hz valve: the error budget by source.
 
 Each row removes one more source from the realistic bench (same seeds, same schedules: a noiseless load cell
-keeps ``outer.force_noise_floor`` 1 N so the noise-scheduled loop runs at the same bandwidths):
+keeps ``outer.tare.noise_floor`` 1 N so the noise-scheduled loop runs at the same bandwidths):
 
 - the default run (the tare averages the free-space approach);
-- a perfect zero (the load cell's offset known exactly: ``outer.tare_time`` 0);
+- a perfect zero (the load cell's offset known exactly: ``outer.tare.time`` 0);
 - ... and a noiseless load cell;
 - ... and noiseless pressure sensors;
 - ... and no flow disturbance (eq. 40).
@@ -34,7 +34,7 @@ from hydraulic_loading.progress import Progress
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, rig_profile
 
-ZERO = {"outer.tare_time": 0.0, "outer.force_noise_floor": 1.0}
+ZERO = {"outer.tare.time": 0.0, "outer.tare.noise_floor": 1.0}
 NO_LOAD_CELL = {**ZERO, "sensors.force_noise_std": 0.0}
 NO_PRESSURE = {**NO_LOAD_CELL, "sensors.pressure_noise_std": 0.0, "sensors.pressure_bits": 24}
 ROWS: list[tuple[str, dict[str, Any]]] = [

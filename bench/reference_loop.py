@@ -40,10 +40,10 @@ def check_supported(config: RigConfig) -> None:
         why.append("the inner law is not backstepping")
     if config.plant.disturbance_amplitude and config.plant.disturbance_frequency <= 0.0:
         why.append("a constant disturbance is not modelled here")
-    if config.outer.harmonic_tracking_gain < config.outer.harmonic_gain:
-        why.append("the cyclic compensation's falling learning rate (outer.harmonic_tracking_gain) is not modelled here")
-    if config.outer.hold_bandwidth_scale != 1.0 or config.outer.tracking_integral_bandwidth > 0.0:
-        why.append("the static programme's hold (outer.hold_bandwidth_scale, outer.tracking_integral_bandwidth) is not "
+    if config.outer.harmonic.tracking_gain < config.outer.harmonic.gain:
+        why.append("the cyclic compensation's falling learning rate (outer.harmonic.tracking_gain) is not modelled here")
+    if config.outer.hold.bandwidth_scale != 1.0 or config.outer.hold.tracking_bandwidth > 0.0:
+        why.append("the static programme's hold (outer.hold.bandwidth_scale, outer.hold.tracking_bandwidth) is not "
                    "modelled here")
     if why:
         raise ValueError("reference loop: unsupported configuration (" + ", ".join(why) + ")")
@@ -57,7 +57,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     n_steps = config.run.steps if steps is None else steps
     spectrum = build_spectrum(config.spectrum)
     derivs = spectrum.derivatives
-    cyclic, gamma, n_harm = spectrum.cyclic, config.outer.harmonic_gain, config.outer.harmonics
+    cyclic, gamma, n_harm = spectrum.cyclic, config.outer.harmonic.gain, config.outer.harmonic.count
     cyc_key, h_cos, h_sin = None, [0.0] * n_harm, [0.0] * n_harm
     sqrt, exp, sin, ceil = math.sqrt, math.exp, math.sin, math.ceil
 
@@ -84,8 +84,8 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
         return series_stiffness(k_sea, k)
 
     # tare and contact detection
-    tare_time, tare_frozen = op.tare_time, op.tare_time <= 0.0
-    tare_n, tare_off, tare_m2, tare_t, sigma = 0, 0.0, 0.0, 0.0, op.force_noise_floor
+    tare_time, tare_frozen = op.tare.time, op.tare.time <= 0.0
+    tare_n, tare_off, tare_m2, tare_t, sigma = 0, 0.0, 0.0, 0.0, op.tare.noise_floor
     c_thr, c_sig, c_pers = ep.contact_force_threshold, ep.contact_sigmas, ep.contact_persistence
     in_contact, c_count = False, 0
 
@@ -109,8 +109,8 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     prev_err: float | None = None
     command: float | None = None
     tau_r = op.error_rate_time_constant
-    v_app, a_app = op.approach_speed, op.approach_deceleration
-    v_load = min(v_app, op.loading_speed)  # in contact
+    v_app, a_app = op.scheduled.approach_speed, op.scheduled.approach_deceleration
+    v_load = min(v_app, op.scheduled.loading_speed)  # in contact
     brake = v_app * v_app / (2.0 * a_app) + v_app * dt
     ffwd = op.reference_feedforward
 
@@ -177,7 +177,7 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
                 tare_m2 += d * (f_true - tare_off)
                 var = tare_m2 / (tare_n - 1) if tare_n > 1 else 0.0
                 sd = sqrt(var)
-                sigma = sd if sd > op.force_noise_floor else op.force_noise_floor
+                sigma = sd if sd > op.tare.noise_floor else op.tare.noise_floor
                 tare_t += dt
                 if tare_t >= tare_time:
                     tare_frozen = True
@@ -227,13 +227,13 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
             prev_err = f_e
         err_rate += ((f_e - prev_err) / dt - err_rate) * (dt / (tau_r + dt))
         prev_err = f_e
-        scale = min(1.0, op.noise_reference / sigma) if sigma > 0.0 else 1.0
-        w = op.scheduled_bandwidth * scale
-        m_d, b_d = kk / (w * w), 2.0 * op.scheduled_damping_ratio * kk / w
+        scale = min(1.0, op.scheduled.noise_reference / sigma) if sigma > 0.0 else 1.0
+        w = op.scheduled.bandwidth * scale
+        m_d, b_d = kk / (w * w), 2.0 * op.scheduled.damping_ratio * kk / w
         if command is None:
             command = x
-        integrating = in_contact and abs(f_e) < max(op.integral_band, 4.0 * sigma)
-        w_int = op.integral_bandwidth * scale * scale
+        integrating = in_contact and abs(f_e) < max(op.hold.band, 4.0 * sigma)
+        w_int = op.scheduled.integral_bandwidth * scale * scale
         if integrating:
             i_pos += dt * w_int * f_e / kk
         # cyclic compensation (core.control.force.harmonic; ideal sensors: F_r seen as it is)

@@ -1,6 +1,6 @@
 """The scheduled law's measured trade-offs, as a table and a plot (resource/readme/tradeoffs.png).
 
-1. integral bandwidth (outer.integral_bandwidth): constant-force contact overshoot vs sine error,
+1. integral bandwidth (outer.scheduled.integral_bandwidth): constant-force contact overshoot vs sine error,
    with the load programme fed forward and with the reference streamed live;
 2. command-filter bandwidth (inner.command_filter_bandwidth): sine error of the paper's fixed law,
    of the scheduled law with and without feed-forward, and the recovery time after the stiffness change.
@@ -50,10 +50,10 @@ def main() -> int:
     for v in ib_values:
         ib.append({
             "integral_bandwidth": v,
-            "contact_overshoot_n": headline("constant_force", **{"outer.integral_bandwidth": v})["peak_contact_overshoot_n"],
-            "sine_max_known_n": headline("sine", **{"outer.integral_bandwidth": v})["max_error_n"],
+            "contact_overshoot_n": headline("constant_force", **{"outer.scheduled.integral_bandwidth": v})["peak_contact_overshoot_n"],
+            "sine_max_known_n": headline("sine", **{"outer.scheduled.integral_bandwidth": v})["max_error_n"],
             "sine_max_live_n": headline(
-                "sine", **{"outer.integral_bandwidth": v, "outer.reference_feedforward": False})["max_error_n"],
+                "sine", **{"outer.scheduled.integral_bandwidth": v, "outer.reference_feedforward": False})["max_error_n"],
         })
     fb_values = [150.0, 300.0, 600.0, 1200.0]
     fb = []

@@ -14,12 +14,12 @@ second part in the true force whatever its design; for white noise its std is si
 at R1 (1 N at 0.2 ms). The third is sigma_F / sqrt(N) for the N free-space readings the tare averaged. Rows:
 
 - the default run (with the pre-test zero, ``--zero``);
-- a perfect zero (``outer.tare_time`` 0, the noise floor kept at 1 N so the loop runs at the same bandwidths);
+- a perfect zero (``outer.tare.time`` 0, the noise floor kept at 1 N so the loop runs at the same bandwidths);
 - no flow disturbance (eq. 40);
-- no tracking integral (``outer.tracking_integral_bandwidth`` 0): the static programme's load-cell loops still run
-  ten times slower (``outer.hold_bandwidth_scale`` 0.1), so they average the load cell over longer than the
+- no tracking integral (``outer.hold.tracking_bandwidth`` 0): the static programme's load-cell loops still run
+  ten times slower (``outer.hold.bandwidth_scale`` 0.1), so they average the load cell over longer than the
   window, but leave the disturbance the position loop does not reject;
-- session 12's loop: no slower static programme either (``outer.hold_bandwidth_scale`` 1).
+- session 12's loop: no slower static programme either (``outer.hold.bandwidth_scale`` 1).
 
 For each row: the worst and mean steady state over the seeds, the seeds above the 0.04 N goal, and the std over the
 seeds of m and of each part (with the two noise floors above for comparison). ``--out DIR`` writes the numbers and a
@@ -48,13 +48,13 @@ from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import load_scenario, pre_test_zero, rig_profile
 
 GOAL_N = 0.04  # issue 14, 4.1 steady state
-NO_TRACKING = {"outer.tracking_integral_bandwidth": 0.0}
+NO_TRACKING = {"outer.hold.tracking_bandwidth": 0.0}
 ROWS: list[tuple[str, dict[str, Any]]] = [
     ("default", {}),
-    ("perfect zero", {"outer.tare_time": 0.0, "outer.force_noise_floor": 1.0}),
+    ("perfect zero", {"outer.tare.time": 0.0, "outer.tare.noise_floor": 1.0}),
     ("no disturbance", {"plant.disturbance_amplitude": 0.0}),
     ("no tracking integral", NO_TRACKING),
-    ("session 12 (no hold)", {**NO_TRACKING, "outer.hold_bandwidth_scale": 1.0}),
+    ("session 12 (no hold)", {**NO_TRACKING, "outer.hold.bandwidth_scale": 1.0}),
 ]
 JITTER_SAMPLES = 100  # 20 ms at 0.2 ms: the moving mean that separates the jitter
 

@@ -16,7 +16,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from hydraulic_loading.runs.sweep import points, sweep
 
-RUNS = [{**p, "duration": 2.0} for p in points([("outer.scheduled_bandwidth", [50.0, 100.0, 150.0, 200.0])], 2)]
+RUNS = [{**p, "duration": 2.0} for p in points([("outer.scheduled.bandwidth", [50.0, 100.0, 150.0, 200.0])], 2)]
 
 
 def rate(jobs: int) -> float:

@@ -9,7 +9,7 @@ minimum-variance unbiased estimate of the offset from the free-space samples. Ro
 - the default run (the tare averages the free-space samples from t = 0 until contact, ~0.1 s);
 - a longer tare: the programme holds F_r = 0 for T0 s before the 1000 N step (the tare averages all of it; the
   scheduled law meanwhile moves to x_e_hat(0), so these rows say nothing about settling);
-- a 4 s tare with the noise-scheduled loop slowed further (``outer.noise_reference``, 0.1 N in the profile): less
+- a 4 s tare with the noise-scheduled loop slowed further (``outer.scheduled.noise_reference``, 0.1 N in the profile): less
   load-cell noise reaches the true force, but less of the 0.1 Hz disturbance flow (eq. 40) is rejected.
 
 Not a test.   python bench/tare_error.py [--seeds 20] [--valve realistic]
@@ -37,8 +37,8 @@ ROWS: list[tuple[str, float, dict[str, Any]]] = [
     ("default (tare until contact)", 0.0, {}),
     ("tare 1 s before the programme", 1.0, {}),
     ("tare 4 s before the programme", 4.0, {}),
-    ("tare 4 s, noise_reference 0.05 N", 4.0, {"outer.noise_reference": 0.05}),
-    ("tare 4 s, noise_reference 0.03 N", 4.0, {"outer.noise_reference": 0.03}),
+    ("tare 4 s, noise_reference 0.05 N", 4.0, {"outer.scheduled.noise_reference": 0.05}),
+    ("tare 4 s, noise_reference 0.03 N", 4.0, {"outer.scheduled.noise_reference": 0.03}),
 ]
 
 
@@ -48,7 +48,7 @@ def one(job: tuple[int, int, str | None]) -> tuple[int, float, float, float, flo
     over: dict[str, Any] = {**rig_profile("realistic", valve),
                             "plant.seed": seed, "duration": t0 + 3.0, **extra}
     if t0 > 0.0:
-        over.update({"outer.tare_time": 100.0, "spectrum.kind": "steps", "spectrum.step_times": (0.0, t0),
+        over.update({"outer.tare.time": 100.0, "spectrum.kind": "steps", "spectrum.step_times": (0.0, t0),
                      "spectrum.step_values": (0.0, 1000.0), "headline_event": "step", "headline_time": t0})
     config, _ = load_scenario("constant_force", over)
     res = simulate(config)

@@ -30,7 +30,7 @@ NODE_PARTS = {
 # the parameters a user sets to run a test (docs/nodes.md lists them first; the rest are advanced)
 ESSENTIAL = (
     "spectrum.kind", "spectrum.level", "spectrum.amplitude", "spectrum.frequency", "spectrum.start_time", "duration",
-    "control_period", "outer.damping_mode", "outer.approach_speed", "estimator.initial_contact_position",
+    "control_period", "outer.damping_mode", "outer.scheduled.approach_speed", "estimator.initial_contact_position",
     "estimator.initial_stiffness", "safety.contact_force_low", "safety.contact_force_high", "safety.position_low",
     "safety.position_high",
 )

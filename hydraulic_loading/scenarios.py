@@ -74,7 +74,7 @@ def load_scenario(name_or_path: str, overrides: dict[str, Any] | None = None,
     """Load and validate a scenario with ``overrides`` on top; returns the config and the file it came from.
 
     An error names where the bad value came from: the scenario file and line, or ``sources[name]`` for an
-    override (e.g. ``--set outer.damping_range``, a sensor profile file), default ``override NAME``."""
+    override (e.g. ``--set outer.variable.range``, a sensor profile file), default ``override NAME``."""
     path = resolve(name_or_path)
     lines = {k: v for k, v in _lines_of(path).items() if k not in RUN_ONLY}
     try:

@@ -1,7 +1,8 @@
 """ros2 launch hydraulic_loading rig.launch.py scenario:=constant_force [sensors:=realistic] [valve:=realistic] [bag_path:=/tmp/run1]
 
 Starts the rig's four nodes (bench_simulator, impedance_controller, rbf_observer, position_controller, all
-in /rig) with a scenario's params file layered under a sensor and a servo-valve profile, and the bag recorder. On a real rig,
+in /rig) with a scenario's params file layered under a sensor and a servo-valve profile and the controller tuning
+measured with them (config/tuning), and the bag recorder. On a real rig,
 leave out bench_simulator (simulator:=false) and start the hardware driver that publishes the same topics.
 This machine has no `launch` package (PyPI ships none); `hydraulic-loading run` does the same job here.
 """
@@ -19,15 +20,17 @@ RIG_NODES = ("impedance_controller", "rbf_observer", "position_controller")
 RECORDER_WINDOW = 500  # hydraulic_loading.runs.graph.RECORDER_WINDOW
 
 
-def _profile(folder: str, argument: str) -> PathJoinSubstitution:
-    """share/config/<folder>/<argument>.yaml; Jazzy's PathJoinSubstitution takes one substitution per path part, so
-    the file name is one PythonExpression (a nested list there fails: "Failed to normalize given item")."""
-    name = PythonExpression(["'", LaunchConfiguration(argument), ".yaml'"])
+def _profile(folder: str, argument: str, prefix: str = "") -> PathJoinSubstitution:
+    """share/config/<folder>/<prefix><argument>.yaml; Jazzy's PathJoinSubstitution takes one substitution per path
+    part, so the file name is one PythonExpression (a nested list there fails: "Failed to normalize given item")."""
+    name = PythonExpression([f"'{prefix}", LaunchConfiguration(argument), ".yaml'"])
     return PathJoinSubstitution([FindPackageShare(PACKAGE), "config", folder, name])
 
 
 def generate_launch_description() -> LaunchDescription:
-    params = [_profile("scenarios", "scenario"), _profile("sensors", "sensors"), _profile("valve", "valve")]
+    # the hardware profiles, then the controller tuning measured with them (config/tuning: <sensors>, valve-<valve>)
+    params = [_profile("scenarios", "scenario"), _profile("sensors", "sensors"), _profile("valve", "valve"),
+              _profile("tuning", "sensors"), _profile("tuning", "valve", "valve-")]
     recording = IfCondition(PythonExpression(["'", LaunchConfiguration("bag_path"), "' != ''"]))
     # what `hydraulic-loading run` passes: with a recorder, lockstep waits for it (one more subscriber on every
     # series topic, at most RECORDER_WINDOW samples behind): loss-free recording

@@ -48,7 +48,7 @@ def test_simulate_table(capsys):
     (["simulate", "constant_force", "--pre-test-zero=-1"], "finite time >= 0"),
     # a check across parameters names the override that led to it, and what to change
     (["simulate", "sine", "--set", "inner.command_filter_bandwidth=150.0"],
-     "with --set inner.command_filter_bandwidth: outer.integral_bandwidth: 100 rad/s"),
+     "with --set inner.command_filter_bandwidth: outer.scheduled.integral_bandwidth: 100 rad/s"),
 ])
 def test_errors_are_one_line(capsys, argv, needle):
     assert main(argv) == 2
@@ -79,13 +79,13 @@ def test_module_entry_point_runs_quietly_without_tty():
 
 def test_sweep_runs_the_grid_times_the_seeds(tmp_path, capsys):
     out = tmp_path / "sw"
-    assert main(["sweep", "constant_force", "--duration", "0.3", "--grid", "outer.scheduled_bandwidth=50.0,150.0",
+    assert main(["sweep", "constant_force", "--duration", "0.3", "--grid", "outer.scheduled.bandwidth=50.0,150.0",
                  "--seeds", "2", "--jobs", "2", "--out", str(out), "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert len(doc["runs"]) == 4 and (out / "sweep.png").is_file() and (out / "sweep.json").is_file()
-    assert {(r["overrides"]["outer.scheduled_bandwidth"], r["overrides"]["plant.seed"]) for r in doc["runs"]} == {
+    assert {(r["overrides"]["outer.scheduled.bandwidth"], r["overrides"]["plant.seed"]) for r in doc["runs"]} == {
         (50.0, 0), (50.0, 1), (150.0, 0), (150.0, 1)}
-    assert main(["sweep", "constant_force", "--grid", "outer.scheduled_bandwidth=50"]) == 2  # an integer for a double
+    assert main(["sweep", "constant_force", "--grid", "outer.scheduled.bandwidth=50"]) == 2  # an integer for a double
     assert "write 50.0" in capsys.readouterr().err
 
 

@@ -11,8 +11,8 @@ from hydraulic_loading.core.params import ParameterError
     ({"observer.bandwidth": 4000.0, "control_period": 4.0e-4}, "control_period", "lower the gains"),
     ({"estimator.initial_stiffness": 5.0e4, "estimator.stiffness_max": 3.0e4}, "estimator.initial_stiffness", "widen"),
     ({"inner.beta_1_initial": 5.0e6}, "inner.beta_1_initial", "widen the bounds"),
-    ({"outer.damping_mode": "fixed", "outer.impedance_damping": 50.0}, "outer.impedance_damping", "raise it"),
-    ({"outer.damping_mode": "variable", "outer.damping_initial": 10.0}, "outer.damping_initial", "raise it"),
+    ({"outer.damping_mode": "fixed", "outer.impedance.damping": 50.0}, "outer.impedance.damping", "raise it"),
+    ({"outer.damping_mode": "variable", "outer.variable.initial": 10.0}, "outer.variable.initial", "raise it"),
     # the paper's backstepping limit-cycles with a 150 Hz valve (measured: below ~220 Hz at these gains)
     ({"valve.natural_frequency": 150.0}, "inner.law", "use inner.law classical"),
     ({"inner.valve_natural_frequency": 150.0, "inner.law": "backstepping"}, "inner.law", "lower the gains"),

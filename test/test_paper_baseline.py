@@ -36,7 +36,7 @@ def test_fixed_law_approaches_at_the_impedance_speed():
     config, res = _run({"outer.damping_mode": "fixed", "safety.enforce": False, "duration": 1.0})
     v_top = max_valve_speed(config.plant)
     v = res.metrics["contact"]["impact_velocity_m_s"]
-    expected = config.spectrum.level / config.outer.impedance_damping
+    expected = config.spectrum.level / config.outer.impedance.damping
     assert v == pytest.approx(expected, rel=0.15) and v < 0.25 * v_top
     _, old = _run({"outer.damping_mode": "fixed", "safety.enforce": False, "duration": 1.0,
                    "outer.initial_state": "reference"})

@@ -9,14 +9,14 @@ from hydraulic_loading.paramtypes import ros_literal, value_of
 from hydraulic_loading.ros.param_tool import parse_value
 from hydraulic_loading.scenarios import ScenarioError, load_scenario
 
-# text -> (type rcl gives it, accepted for outer.damping_range (DOUBLE))
+# text -> (type rcl gives it, accepted for outer.variable.range (DOUBLE))
 TABLE = [("2e3", float, True), ("1e5", float, True), ("2000", int, False), ("2000.0", float, True),
          (".nan", float, False), ("true", bool, False), ("[1.0, 2.0]", list, False), (".inf", float, False)]
 
 
 def _file(tmp_path, text):
     f = tmp_path / "s.yaml"
-    f.write_text(f"/**:\n  ros__parameters:\n    duration: 0.01\n    outer:\n      damping_range: {text}\n")
+    f.write_text(f"/**:\n  ros__parameters:\n    duration: 0.01\n    outer:\n      variable:\n        range: {text}\n")
     return f
 
 
@@ -25,15 +25,15 @@ def test_every_entry_point_types_and_checks_alike(tmp_path, capsys, text, kind, 
     assert type(value_of(text, "x")) is kind and type(parse_value(text)) is kind
     try:
         config, _ = load_scenario(str(_file(tmp_path, text)))
-        from_file = config.outer.damping_range
+        from_file = config.outer.variable.range
     except ScenarioError as exc:
         from_file = None
-        assert ":5: outer.damping_range" in str(exc)  # the file and the line of the bad value
-    code = main(["simulate", "constant_force", "--duration", "0.01", "--set", f"outer.damping_range={text}", "--json"])
+        assert ":6: outer.variable.range" in str(exc)  # the file and the line of the bad value
+    code = main(["simulate", "constant_force", "--duration", "0.01", "--set", f"outer.variable.range={text}", "--json"])
     err = capsys.readouterr().err
     assert (from_file is not None) == accepted == (code == 0)
     if not accepted:
-        assert "--set outer.damping_range" in err and err.count("\n") == 1
+        assert "--set outer.variable.range" in err and err.count("\n") == 1
     if kind is int:
         assert "write 2000.0" in err  # the decimal-point hint rclpy's refusal needs
     if accepted:

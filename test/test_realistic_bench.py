@@ -86,7 +86,7 @@ def test_cyclic_compensation_removes_the_sine_s_periodic_error():
     left there is the coefficients' own noise, sigma_F sqrt(gamma dt / 2) = 0.02 N each)."""
     def fundamental(profile: str, gain: float, seed: int) -> float:
         return _fundamental_of_true_error(
-            _run("sine", profile, **{"duration": 4.0, "outer.harmonic_gain": gain, "plant.seed": seed}), 3.0)
+            _run("sine", profile, **{"duration": 4.0, "outer.harmonic.gain": gain, "plant.seed": seed}), 3.0)
 
     off, on = fundamental("ideal", 0.0, 0), fundamental("ideal", 5.0, 0)
     assert off > 0.005 and on < 0.1 * off
@@ -99,7 +99,7 @@ def test_cyclic_compensation_removes_the_sine_s_periodic_error():
 def _fundamental_r1(job):
     gain, seed = job
     return _fundamental_of_true_error(
-        _run("sine", "realistic", **{"duration": 4.0, "outer.harmonic_gain": gain, "plant.seed": seed}), 3.0)
+        _run("sine", "realistic", **{"duration": 4.0, "outer.harmonic.gain": gain, "plant.seed": seed}), 3.0)
 
 
 def _band_rms_of_true_error(job) -> float:
@@ -108,8 +108,8 @@ def _band_rms_of_true_error(job) -> float:
 
     bandwidth, seed = job
     s = _run("constant_force", "realistic", **{"duration": 5.0, "plant.seed": seed,
-                                               "outer.scheduled_bandwidth": bandwidth,
-                                               "outer.hold_bandwidth_scale": 1.0}).series  # no static hold's slowing
+                                               "outer.scheduled.bandwidth": bandwidth,
+                                               "outer.hold.bandwidth_scale": 1.0}).series  # no static hold's slowing
     keep = s["time"] >= 1.0
     e = (s["force_reference"] - true_force(s))[keep]
     return band_rms(e, float(s["time"][1] - s["time"][0]), [(1.5, 5.0)])[0]
@@ -167,7 +167,7 @@ def test_no_false_contact_in_the_first_samples(seed):
 @pytest.mark.slow
 def test_a_static_programme_averages_the_load_cell_and_a_sine_keeps_its_bandwidths():
     """R1 + the 150 Hz valve, 1 s zero. A sine never holds: its run is the same to the digit with the static
-    programme's slower loops off (outer.hold_bandwidth_scale 1, no tracking integral). A constant load follows the
+    programme's slower loops off (outer.hold.bandwidth_scale 1, no tracking integral). A constant load follows the
     load cell's noise less in its hold: over the last 2 s the slow part of the true force's error (its 0.5 s moving
     mean, std) falls: over 3 seeds to less than 0.6 of its value without the hold (the loops at a tenth of their
     bandwidths pass about sqrt(0.1) = 0.32 of the noise; measured 0.33)."""
@@ -176,7 +176,7 @@ def test_a_static_programme_averages_the_load_cell_and_a_sine_keeps_its_bandwidt
     from hydraulic_loading.core.analysis.metrics import true_force
     from hydraulic_loading.scenarios import pre_test_zero
 
-    off = {"outer.hold_bandwidth_scale": 1.0, "outer.tracking_integral_bandwidth": 0.0}
+    off = {"outer.hold.bandwidth_scale": 1.0, "outer.hold.tracking_bandwidth": 0.0}
 
     def series(case, seed, **over):
         base = {**rig_profile("realistic", "realistic"), "plant.seed": seed, **over}

@@ -84,8 +84,8 @@ def test_a_bad_pre_test_zero_is_refused_with_a_reason(over, seconds, needle):
 
 def test_a_key_given_twice_in_a_params_file_is_refused_with_both_lines(tmp_path):
     f = tmp_path / "twice.yaml"
-    f.write_text("/**:\n  ros__parameters:\n    outer:\n      approach_speed: 0.5\n      approach_speed: 0.9\n")
-    with pytest.raises(ScenarioError, match=r"twice.yaml:5: outer.approach_speed: given twice \(first on line 4\)"):
+    f.write_text("/**:\n  ros__parameters:\n    outer:\n      scheduled:\n        approach_speed: 0.5\n        approach_speed: 0.9\n")
+    with pytest.raises(ScenarioError, match=r"twice.yaml:6: outer.scheduled.approach_speed: given twice \(first on line 5\)"):
         load_scenario(str(f))
 
 
@@ -125,3 +125,11 @@ def test_auto_tuning_is_the_one_measured_with_the_profiles_and_none_is_the_paper
     assert "inner.law" not in rig_profile("realistic", "realistic", ["none"])
     # the paper's settings are the code defaults: its profile changes nothing
     assert RigConfig().with_values(profile("tuning", "paper")) == RigConfig()
+
+
+def test_every_shipped_hardware_profile_has_its_tuning():
+    """The launch file layers config/tuning/<sensors>.yaml and valve-<valve>.yaml for any shipped profile."""
+    from hydraulic_loading.scenarios import profiles
+
+    tuning = set(profiles("tuning"))
+    assert {*profiles("sensors"), *(f"valve-{v}" for v in profiles("valve"))} <= tuning

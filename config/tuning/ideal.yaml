@@ -6,5 +6,6 @@
       law: auto
       command_filter_bandwidth: 750.0
     outer:
-      force_sensor_bandwidth: .inf
-      noise_reference: 0.27
+      scheduled:
+        force_sensor_bandwidth: .inf
+        noise_reference: 0.27

@@ -21,12 +21,15 @@
       initial_stiffness: 20000.0
       initial_contact_position: 0.095
     outer:
-      impedance_mass: 50.0
-      impedance_damping: 5000.0
-      impedance_stiffness: 1000.0
-      damping_initial: 1000.0
-      damping_range: 200000.0
-      damping_sigma: 100.0
-      damping_rate_threshold: 200.0
-      noise_reference: 0.27
-      force_sensor_bandwidth: .inf
+      impedance:
+        mass: 50.0
+        damping: 5000.0
+        stiffness: 1000.0
+      variable:
+        initial: 1000.0
+        range: 200000.0
+        sigma: 100.0
+        rate_threshold: 200.0
+      scheduled:
+        noise_reference: 0.27
+        force_sensor_bandwidth: .inf

@@ -6,10 +6,12 @@
       law: classical
       command_filter_bandwidth: 600.0
     outer:
-      force_sensor_bandwidth: 2000.0
-      noise_reference: 0.1
-      harmonic_tracking_gain: 0.5
-      scheduled_bandwidth: 30.0
-      integral_bandwidth: 200.0
+      scheduled:
+        force_sensor_bandwidth: 2000.0
+        noise_reference: 0.1
+        bandwidth: 30.0
+        integral_bandwidth: 200.0
+      harmonic:
+        tracking_gain: 0.5
     estimator:
       rls_memory: 5.0

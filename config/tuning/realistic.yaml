@@ -6,12 +6,15 @@
       law: classical
       command_filter_bandwidth: 600.0
     outer:
-      force_sensor_bandwidth: 2000.0
-      noise_reference: 0.1
-      harmonic_tracking_gain: 0.5
-      scheduled_bandwidth: 30.0
-      integral_bandwidth: 200.0
-      hold_bandwidth_scale: 0.1
-      tracking_integral_bandwidth: 20.0
+      scheduled:
+        force_sensor_bandwidth: 2000.0
+        noise_reference: 0.1
+        bandwidth: 30.0
+        integral_bandwidth: 200.0
+      harmonic:
+        tracking_gain: 0.5
+      hold:
+        bandwidth_scale: 0.1
+        tracking_bandwidth: 20.0
     estimator:
       rls_memory: 5.0

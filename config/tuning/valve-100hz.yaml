@@ -9,6 +9,7 @@
       command_filter_bandwidth: 500.0
       feedforward_adaptation: 1000.0
     outer:
-      approach_speed: 0.8
-      loading_speed: 0.7
-      integral_bandwidth: 300.0
+      scheduled:
+        approach_speed: 0.8
+        loading_speed: 0.7
+        integral_bandwidth: 300.0

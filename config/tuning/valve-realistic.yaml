@@ -9,5 +9,6 @@
       command_filter_bandwidth: 600.0
       feedforward_adaptation: 1000.0
     outer:
-      approach_speed: 0.8
-      loading_speed: 0.7
+      scheduled:
+        approach_speed: 0.8
+        loading_speed: 0.7

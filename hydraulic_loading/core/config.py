@@ -6,7 +6,7 @@ so neither imports it back.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from .params import (
@@ -23,6 +23,7 @@ from .params import (
     SpectrumParams,
     ValveParams,
     coerce,
+    leaves,
 )
 from .validation.envelope import check_programme
 from .validation.stability import (
@@ -65,8 +66,9 @@ class RigConfig:
         """A copy with flat dotted values applied (``{'outer.damping_mode': 'variable'}``), validated."""
         groups: dict[str, dict[str, Any]] = {}
         for key, value in flat.items():
-            part, _, name = key.rpartition(".")
-            part = part or "run"
+            part, _, name = key.partition(".")
+            if not name:
+                part, name = "run", key
             if part not in ("run", *PART_TYPES):
                 raise ParameterError(key, f"unknown part '{part}'; known: run, {', '.join(PART_TYPES)}")
             groups.setdefault(part, {})[name] = value
@@ -95,6 +97,6 @@ class RigConfig:
         for part in ("run", *PART_TYPES):
             obj = getattr(self, part)
             prefix = "" if part == "run" else part + "."
-            for f in fields(obj):
-                out[prefix + f.name] = getattr(obj, f.name)
+            for name, _, value in leaves(obj):
+                out[prefix + name] = value
         return out

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 from rcl_interfaces.msg import ParameterEvent
@@ -14,7 +14,7 @@ from rclpy.task import Future
 from ..contract import PACING, sample_stamp_ns, topic
 from ..core.config import PART_TYPES, RigConfig
 from ..core.control.ramp import StagedChanges
-from ..core.params import ParameterError, RunParams, param, renamed
+from ..core.params import ParameterError, RunParams, get_leaf, leaves, param, renamed
 from ..core.validation.envelope import check_tightening
 from . import inprocess
 from .inprocess import RigPublisher
@@ -46,7 +46,7 @@ class RigNode(Node):
         super().__init__(name, namespace=NAMESPACE)
         self._started = False
         all_parts = {"run": ("", RunParams()), **parts, "node": ("", node_params or NodeParams())}
-        own = {prefix + f.name for prefix, obj in all_parts.values() for f in fields(obj)}
+        own = {prefix + name for prefix, obj in all_parts.values() for name, _, _ in leaves(obj)}
         # the rest of the rig's configuration: what this node was started with (the same params file and -p
         # overrides as every node of the rig), then kept up to date from the peers' /parameter_events
         self._own = own
@@ -71,7 +71,7 @@ class RigNode(Node):
         if self._started:
             for part, names in STARTUP_ONLY.items():
                 for n in names:
-                    if part in values and getattr(values[part], n) != getattr(self.params.values[part], n):
+                    if part in values and get_leaf(values[part], n) != get_leaf(self.params.values[part], n):
                         raise ParameterError(n, "can only be set at start (restart the node with the new value)")
             if "inner" in values and values["inner"].resolved_law != self.params.values["inner"].resolved_law:
                 raise ParameterError("inner.valve_natural_frequency", "this change would switch inner.law auto from "
@@ -83,7 +83,7 @@ class RigNode(Node):
         for part, obj in values.items():
             if part in PART_TYPES or part == "run":
                 prefix = "" if part == "run" else part + "."
-                flat.update({prefix + f.name: getattr(obj, f.name) for f in fields(obj)})
+                flat.update({prefix + name: value for name, _, value in leaves(obj)})
         try:
             RigConfig().with_values(flat)
         except ParameterError as exc:

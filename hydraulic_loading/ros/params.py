@@ -8,7 +8,6 @@ at its next step boundary (``take_pending``); a rejected one returns the reason 
 
 from __future__ import annotations
 
-from dataclasses import fields
 from typing import Any
 
 from rcl_interfaces.msg import (
@@ -19,7 +18,7 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 
-from ..core.params import ParameterError, coerce
+from ..core.params import ParameterError, coerce, get_leaf, leaves
 from ..core.params import cross_check as check_part
 
 
@@ -77,17 +76,17 @@ class NodeParameters:
         self.node = node
         self.values: dict[str, Any] = {part: obj for part, (_, obj) in parts.items()}
         self._prefix = {part: prefix for part, (prefix, _) in parts.items()}
-        self._fields: dict[str, tuple[str, Any]] = {}
+        self._fields: dict[str, tuple[str, str, Any]] = {}  # ROS name -> (part, dotted name in the part, field)
         for part, (prefix, obj) in parts.items():
-            for f in fields(obj):
-                self._fields[prefix + f.name] = (part, f)
+            for name, f, _ in leaves(obj):
+                self._fields[prefix + name] = (part, name, f)
         self._cross_check = cross_check
         self._pending: dict[str, Any] = {}
         self.changes: list[tuple[str, Any]] = []
         self._declaring = True
         node.add_on_set_parameters_callback(self._on_set)
-        for name, (part, f) in self._fields.items():
-            default = getattr(self.values[part], f.name)
+        for name, (part, leaf, f) in self._fields.items():
+            default = get_leaf(self.values[part], leaf)
             node.declare_parameter(name, _ros_value(default), descriptor(name, f, default))
         # declaring staged the command-line values: they are the start values, not a change;
         # checks across fields run once all are declared (a params file sets them one by one)
@@ -106,8 +105,8 @@ class NodeParameters:
         for p in params:
             if p.name not in self._fields:
                 continue
-            part, f = self._fields[p.name]
-            grouped.setdefault(part, {})[f.name] = _from_ros(p.value, getattr(base[part], f.name))
+            part, leaf, _ = self._fields[p.name]
+            grouped.setdefault(part, {})[leaf] = _from_ros(p.value, get_leaf(base[part], leaf))
         out = dict(base)
         for part, vals in grouped.items():
             out[part] = coerce(base[part], vals, prefix=self._prefix[part], check=not self._declaring)

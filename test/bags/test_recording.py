@@ -43,7 +43,7 @@ def recorded_with_change(tmp_path_factory):
             time.sleep(1.5)
             done["set"] = subprocess.run(
                 [sys.executable, "-m", "hydraulic_loading", "param", "set", "impedance_controller",
-                 "outer.damping_range", "150000.0"], env=env_for(domain), capture_output=True, text=True, timeout=60)
+                 "outer.variable.range", "150000.0"], env=env_for(domain), capture_output=True, text=True, timeout=60)
         threading.Thread(target=work, daemon=True).start()
 
     res = run_on_graph(config, path, over, "lockstep", False, out, on_start=tuner, record=True)
@@ -100,7 +100,7 @@ def test_parameter_change_is_recorded_with_its_time(recorded_with_change):
     _, bag, done = recorded_with_change
     assert done["set"].returncode == 0, done["set"].stderr
     changes = analyze_bag(bag)["summary"]["parameter_changes"]
-    hit = [c for c in changes if c["name"] == "outer.damping_range"]
+    hit = [c for c in changes if c["name"] == "outer.variable.range"]
     assert hit and hit[0]["value"] == 150000.0 and hit[0]["node"].endswith("impedance_controller")
     # a sim-time stamp inside the run (0 when the change landed before sample 0: the run waits for the graph)
     assert 0.0 <= hit[0]["time_s"] <= 1.0

@@ -65,7 +65,7 @@ def test_a_renamed_parameter_is_refused_with_its_new_name():
 
 
 def test_an_unknown_name_suggests_the_near_ones_not_a_class_name():
-    with pytest.raises(ParameterError, match=r"unknown parameter \(did you mean outer\.approach_speed") as exc:
+    with pytest.raises(ParameterError, match=r"unknown parameter \(did you mean outer\.scheduled\.approach_speed") as exc:
         RigConfig().with_values({"outer.aproach_speed": 0.5})
     assert "OuterParams" not in str(exc.value)
 
@@ -90,3 +90,15 @@ def test_the_parameters_a_test_needs_are_few_and_exist():
 
     names = set(RigConfig().flat())
     assert len(ESSENTIAL) <= 15 and set(ESSENTIAL) <= names
+
+
+def test_the_force_loops_parameters_are_grouped_and_the_old_names_refused_with_the_new():
+    from hydraulic_loading.core.params import RENAMED
+
+    cfg = RigConfig().with_values({"outer.scheduled.bandwidth": 30.0, "outer.hold.tracking_bandwidth": 20.0})
+    assert cfg.outer.scheduled.bandwidth == 30.0 and cfg.outer.hold.tracking_bandwidth == 20.0
+    assert cfg.flat()["outer.scheduled.bandwidth"] == 30.0 and "outer.scheduled" not in cfg.flat()
+    for old, (new, _) in RENAMED.items():
+        assert new in cfg.flat(), new
+        with pytest.raises(ParameterError, match=f"renamed to {new}"):
+            RigConfig().with_values({old: RigConfig().flat()[new]})

@@ -12,8 +12,8 @@ from ros.helpers import ROOT, SCENARIOS, env_for, stop, wait_until
 
 # R1 + the 150 Hz valve at 1 ms (a law designed for the period): the loop takes a fifth of the CPU it takes at 0.2 ms,
 # so the shell and the tools answer promptly on a busy 2-core machine
-PROFILES = ["--params-file", str(ROOT / "config" / "sensors" / "realistic.yaml"), "--params-file",
-            str(ROOT / "config" / "valve" / "realistic.yaml"), "-p", "control_period:=0.001"]
+PROFILES = [arg for name in ("sensors/realistic", "valve/realistic", "tuning/realistic", "tuning/valve-realistic")
+            for arg in ("--params-file", str(ROOT / "config" / f"{name}.yaml"))] + ["-p", "control_period:=0.001"]
 
 
 def _cli(domain: int, *argv: str) -> subprocess.CompletedProcess[str]:
@@ -31,11 +31,11 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
         assert wait_until(lambda: _cli(domain, "param", "get", "realtime_controller", "duration").returncode == 0, 30)
         wait = ("--timeout", "30")  # the loop takes a core at realtime priority: the shell may answer late under load
         refused = _cli(domain, "param", "set", "realtime_controller", "inner.position_integral", "40.0", *wait)
-        accepted = _cli(domain, "param", "set", "realtime_controller", "outer.scheduled_bandwidth", "100.0", *wait)
+        accepted = _cli(domain, "param", "set", "realtime_controller", "outer.scheduled.bandwidth", "100.0", *wait)
         startup = _cli(domain, "param", "set", "realtime_controller", "hardware", "topics", *wait)
         widen = _cli(domain, "param", "set", "realtime_controller", "safety.contact_force_high", "10000000.0", *wait)
         off = _cli(domain, "param", "set", "realtime_controller", "safety.enforce", "false", *wait)
-        got = _cli(domain, "param", "get", "realtime_controller", "outer.scheduled_bandwidth", *wait)
+        got = _cli(domain, "param", "get", "realtime_controller", "outer.scheduled.bandwidth", *wait)
         reset = _cli(domain, "reset", "--node", "realtime_controller", *wait)
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=60)
@@ -59,12 +59,14 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
 
 
 def test_run_with_realtime_pacing_runs_the_realtime_controller(tmp_path, domain):
-    p = _cli(domain, "run", "constant_force", "--pacing", "realtime", "--duration", "0.5", "--json",
-             "--out", str(tmp_path / "o"))
+    # at 1 ms with the law designed for it: at 0.2 ms a busy 2-core machine can be late 5 periods in a row, which
+    # the overrun policy rightly unloads before contact
+    p = _cli(domain, "run", "constant_force", "--pacing", "realtime", "--duration", "0.5", "--control-period", "0.001",
+             "--set", "inner.law=classical", "--json", "--out", str(tmp_path / "o"))
     assert p.returncode in (0, 5), p.stderr[-2000:]
     s = json.loads(p.stdout)
     rt = s["realtime"]
-    assert rt["hardware"] == "simulated" and rt["ticks"] + rt["skipped_samples"] == 2500
+    assert rt["hardware"] == "simulated" and rt["ticks"] + rt["skipped_samples"] == 500
     assert (p.returncode == 5) == (s["safety_action"] in ("hold", "unload"))
     assert s["headline"]["impact_velocity_m_s"] is not None
     assert (tmp_path / "o" / "run" / "bag" / "metadata.yaml").is_file() and ROOT.is_dir()

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
-from dataclasses import fields, replace
 from typing import Any
+
+from ..schema import get_leaf, leaves, replace_leaves
 
 
 class ParameterRamp:
@@ -19,9 +20,9 @@ class ParameterRamp:
         self.start, self.target, self.duration = start, target, duration
         self.elapsed = 0.0
         self._floats = [
-            f.name for f in fields(target)
-            if isinstance(getattr(target, f.name), float) and getattr(start, f.name) != getattr(target, f.name)
-            and math.isfinite(getattr(target, f.name)) and math.isfinite(getattr(start, f.name))
+            name for name, _, value in leaves(target)
+            if isinstance(value, float) and get_leaf(start, name) != value
+            and math.isfinite(value) and math.isfinite(get_leaf(start, name))
         ]
         self.done = duration <= 0.0 or not self._floats
 
@@ -33,8 +34,8 @@ class ParameterRamp:
         if a >= 1.0:
             self.done = True
             return self.target
-        mixed = {n: (1 - a) * getattr(self.start, n) + a * getattr(self.target, n) for n in self._floats}
-        return replace(self.target, **mixed)
+        mixed = {n: (1 - a) * get_leaf(self.start, n) + a * get_leaf(self.target, n) for n in self._floats}
+        return replace_leaves(self.target, mixed)
 
 
 class StagedChanges:

@@ -6,16 +6,57 @@ Symbols and equation numbers refer to the seed paper (``shared/paper``); ERRATA 
 The parameter sets import nothing of the rig but ``core.schema``: every other layer imports them.
 """
 
-from ..schema import ParameterError, param
+from ..schema import ParameterError, get_leaf, group, leaves, param, replace_leaves
 from .bench import PLANT_FAULTS, SENSOR_FAULTS, FaultParams, PlantParams, SensorParams, ValveParams, series_stiffness
 from .checks import RENAMED, choices_of, coerce, cross_check, describe, renamed
-from .control import EstimatorParams, InnerParams, ObserverParams, OuterParams, SpectrumParams
+from .control import EstimatorParams, InnerParams, ObserverParams, SpectrumParams
+from .force import (
+    HarmonicParams,
+    HoldParams,
+    ImpedanceParams,
+    OuterParams,
+    ScheduledParams,
+    TareParams,
+    VariableDampingParams,
+)
 from .run import RunParams
 from .safety import ACTION_CHOICES, ACTIONS, SEVERITY, SafetyAction, SafetyParams
 
 __all__ = [
-    "ACTIONS", "ACTION_CHOICES", "PLANT_FAULTS", "RENAMED", "SENSOR_FAULTS", "SEVERITY", "EstimatorParams",
-    "FaultParams", "InnerParams", "ObserverParams", "OuterParams", "ParameterError", "PlantParams", "RunParams",
-    "SafetyAction", "SafetyParams", "SensorParams", "SpectrumParams", "ValveParams", "choices_of", "coerce",
-    "cross_check", "describe", "param", "renamed", "series_stiffness",
+    "ACTIONS",
+    "ACTION_CHOICES",
+    "PLANT_FAULTS",
+    "RENAMED",
+    "SENSOR_FAULTS",
+    "SEVERITY",
+    "EstimatorParams",
+    "FaultParams",
+    "HarmonicParams",
+    "HoldParams",
+    "ImpedanceParams",
+    "InnerParams",
+    "ObserverParams",
+    "OuterParams",
+    "ParameterError",
+    "PlantParams",
+    "RunParams",
+    "SafetyAction",
+    "SafetyParams",
+    "ScheduledParams",
+    "SensorParams",
+    "SpectrumParams",
+    "TareParams",
+    "ValveParams",
+    "VariableDampingParams",
+    "choices_of",
+    "coerce",
+    "cross_check",
+    "describe",
+    "get_leaf",
+    "group",
+    "leaves",
+    "param",
+    "renamed",
+    "replace_leaves",
+    "series_stiffness",
 ]

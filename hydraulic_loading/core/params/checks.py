@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import math
-from dataclasses import MISSING, fields, replace
+from dataclasses import MISSING
 from typing import Any
 
-from ..schema import ParameterError
+from ..schema import ParameterError, leaves, replace_leaves
 from .bench import FaultParams
 from .control import EstimatorParams, InnerParams, SpectrumParams
 
@@ -57,7 +57,35 @@ def _check_value(name: str, f: Any, value: Any) -> Any:
 
 
 # parameters that were renamed: an old name is refused with the new one (params files, --set, -p)
+GROUPED = "the force loop's parameters are grouped by concern (outer.tare, impedance, variable, scheduled, hold, harmonic)"
 RENAMED: dict[str, tuple[str, str]] = {
+    "outer.tare_time": ("outer.tare.time", GROUPED),
+    "outer.force_noise_floor": ("outer.tare.noise_floor", GROUPED),
+    "outer.impedance_mass": ("outer.impedance.mass", GROUPED),
+    "outer.impedance_damping": ("outer.impedance.damping", GROUPED),
+    "outer.impedance_stiffness": ("outer.impedance.stiffness", GROUPED),
+    "outer.damping_initial": ("outer.variable.initial", GROUPED),
+    "outer.damping_range": ("outer.variable.range", GROUPED),
+    "outer.damping_sigma": ("outer.variable.sigma", GROUPED),
+    "outer.damping_rate_threshold": ("outer.variable.rate_threshold", GROUPED),
+    "outer.damping_rate_sigmas": ("outer.variable.rate_sigmas", GROUPED),
+    "outer.scheduled_bandwidth": ("outer.scheduled.bandwidth", GROUPED),
+    "outer.scheduled_damping_ratio": ("outer.scheduled.damping_ratio", GROUPED),
+    "outer.integral_bandwidth": ("outer.scheduled.integral_bandwidth", GROUPED),
+    "outer.noise_reference": ("outer.scheduled.noise_reference", GROUPED),
+    "outer.force_sensor_bandwidth": ("outer.scheduled.force_sensor_bandwidth", GROUPED),
+    "outer.approach_speed": ("outer.scheduled.approach_speed", GROUPED),
+    "outer.loading_speed": ("outer.scheduled.loading_speed", GROUPED),
+    "outer.approach_deceleration": ("outer.scheduled.approach_deceleration", GROUPED),
+    "outer.integral_band": ("outer.hold.band", GROUPED),
+    "outer.hold_time": ("outer.hold.time", GROUPED),
+    "outer.hold_bandwidth_scale": ("outer.hold.bandwidth_scale", GROUPED),
+    "outer.tracking_integral_bandwidth": ("outer.hold.tracking_bandwidth", GROUPED),
+    "outer.harmonic_gain": ("outer.harmonic.gain", GROUPED),
+    "outer.harmonic_tracking_gain": ("outer.harmonic.tracking_gain", GROUPED),
+    "outer.harmonic_adaptive_floor": ("outer.harmonic.adaptive_floor", GROUPED),
+    "outer.harmonics": ("outer.harmonic.count", GROUPED),
+
     "inner.feedforward_lead": ("inner.feedforward_extra_lead", "the zero-order hold's T/2 is now counted from "
                                "control_period; give only the lead beyond it (the old default 1e-4 s is 0.0 at 0.2 ms)"),
 }
@@ -74,7 +102,7 @@ def renamed(name: str) -> ParameterError | None:
 def coerce(obj: Any, values: dict[str, Any], prefix: str = "", check: bool = True) -> Any:
     """A copy of dataclass ``obj`` with ``values`` applied after type and range checks
     (and, with ``check``, the checks across its fields)."""
-    by_name = {f.name: f for f in fields(obj)}
+    by_name = {name: f for name, f, _ in leaves(obj)}
     clean = {}
     for name, value in values.items():
         if name not in by_name:
@@ -87,7 +115,7 @@ def coerce(obj: Any, values: dict[str, Any], prefix: str = "", check: bool = Tru
             hint = f" (did you mean {', '.join(prefix + n for n in near)}?)" if near else ""
             raise ParameterError(prefix + name, f"unknown parameter{hint}")
         clean[name] = _check_value(prefix + name, by_name[name], value)
-    new = replace(obj, **clean)
+    new = replace_leaves(obj, clean)
     if check:
         cross_check(new, prefix)
     return new
@@ -136,14 +164,10 @@ def cross_check(obj: Any, prefix: str = "") -> None:
 
 def describe(obj_type: type) -> list[dict[str, Any]]:
     """Field name, default, description, unit and range of a parameter dataclass (for docs and ROS)."""
-    rows = []
-    for f in fields(obj_type):
-        default = f.default if f.default is not MISSING else f.default_factory()  # type: ignore[operator]
-        rows.append({"name": f.name, "default": default, **f.metadata})
-    return rows
+    return [{"name": name, "default": default, **f.metadata} for name, f, default in leaves(obj_type)]
 
 
 
 def choices_of(obj_type: type, name: str) -> tuple[str, ...]:
     """The allowed values of a string parameter (its metadata: one source for YAML, ROS, the CLI and docs)."""
-    return tuple(next(f for f in fields(obj_type) if f.name == name).metadata["choices"])
+    return tuple(next(f for n, f, _ in leaves(obj_type) if n == name).metadata["choices"])

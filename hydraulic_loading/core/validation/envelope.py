@@ -46,8 +46,8 @@ def check_programme(run: RunParams, plant: PlantParams, outer: OuterParams, spec
                                  f"(plant.contact_position {p.contact_position:g} m): {start:.4g} N at t = 0, above "
                                  f"safety.contact_force_high {s.contact_force_high:g} N")
     top = p.valve_flow_gain * p.valve_input_limit * math.sqrt(p.supply_pressure) / p.piston_area
-    if outer.approach_speed > top:
-        raise ParameterError("outer.approach_speed", f"{outer.approach_speed:g} m/s is above the piston's top "
+    if outer.scheduled.approach_speed > top:
+        raise ParameterError("outer.scheduled.approach_speed", f"{outer.scheduled.approach_speed:g} m/s is above the piston's top "
                              f"speed {top:.3g} m/s (full valve, no load): the command would run ahead of the piston "
                              "and ram the specimen")
 

@@ -132,7 +132,7 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
 # The position command reaches the piston through the 4th-order critically damped command filter (E10), whose
 # -3 dB point is omega_f sqrt(2^(1/4) - 1) = 0.435 omega_f (the measured position-loop bandwidth: 35 Hz at
 # 500 rad/s, 44 Hz at 600). The scheduled law's force integral acts through it; with a quiet load cell it runs
-# at outer.integral_bandwidth, capped at the impedance bandwidth outer.scheduled_bandwidth, and near that point
+# at outer.scheduled.integral_bandwidth, capped at the impedance bandwidth outer.scheduled.bandwidth, and near that point
 # the force loop limit-cycles. Measured (ideal sensors, 4.4 sine max error, the integral uncapped): omega_f
 # 500 rad/s (100 Hz valve) 0.006 N at 225 rad/s, 2.4 N at 250, 35 N at 300; 600 (150 Hz valve) 0.002 N at 250,
 # 0.13 N at 275, 39 N at 400; 750 (static valve) 0.0001 N at 400, 42 N at 600; and the default 100 rad/s with
@@ -143,35 +143,35 @@ FILTER_3DB = math.sqrt(2.0**0.25 - 1.0)
 
 
 def force_integral_limit(inner: InnerParams) -> float:
-    """Fastest outer.integral_bandwidth (rad/s) the scheduled law's force loop holds: the command filter's
+    """Fastest outer.scheduled.integral_bandwidth (rad/s) the scheduled law's force loop holds: the command filter's
     -3 dB bandwidth."""
     return FILTER_3DB * inner.command_filter_bandwidth
 
 
 def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
     """Reject a scheduled-law force integral at or above the position command's -3 dB bandwidth. With a quiet
-    load cell it runs at outer.integral_bandwidth, capped at the impedance bandwidth outer.scheduled_bandwidth
+    load cell it runs at outer.scheduled.integral_bandwidth, capped at the impedance bandwidth outer.scheduled.bandwidth
     (core.control.force.scheduled.scheduled_bandwidths), so that capped value is what is checked."""
     from ..control.force.scheduled import scheduled_bandwidths
 
     limit = force_integral_limit(inner)
     quiet = scheduled_bandwidths(outer, 1.0)[1]
     if quiet >= limit:
-        capped = outer.integral_bandwidth > outer.scheduled_bandwidth
-        name = "outer.scheduled_bandwidth" if capped else "outer.integral_bandwidth"
-        what = (f"outer.integral_bandwidth {outer.integral_bandwidth:g} rad/s capped at outer.scheduled_bandwidth "
-                f"{outer.scheduled_bandwidth:g}" if capped else f"{outer.integral_bandwidth:g} rad/s")
+        capped = outer.scheduled.integral_bandwidth > outer.scheduled.bandwidth
+        name = "outer.scheduled.bandwidth" if capped else "outer.scheduled.integral_bandwidth"
+        what = (f"outer.scheduled.integral_bandwidth {outer.scheduled.integral_bandwidth:g} rad/s capped at outer.scheduled.bandwidth "
+                f"{outer.scheduled.bandwidth:g}" if capped else f"{outer.scheduled.integral_bandwidth:g} rad/s")
         raise ParameterError(
             name,
             f"{what} (the force integral's bandwidth with a quiet load cell) is at or above the position command's "
             f"-3 dB bandwidth, {limit:.0f} rad/s with inner.command_filter_bandwidth "
             f"{inner.command_filter_bandwidth:g} rad/s: the force loop limit-cycles there; lower "
-            f"outer.integral_bandwidth below {limit:.0f} rad/s or raise inner.command_filter_bandwidth")
+            f"outer.scheduled.integral_bandwidth below {limit:.0f} rad/s or raise inner.command_filter_bandwidth")
 
 
 @functools.lru_cache(maxsize=64)
 def tracking_integral_limit(period: float, inner: InnerParams) -> float:
-    """Fastest outer.tracking_integral_bandwidth (rad/s): the position loop's bandwidth, the classical law's
+    """Fastest outer.hold.tracking_bandwidth (rad/s): the position loop's bandwidth, the classical law's
     modelled gain crossover (core.control.position.loop_model) or, for backstepping, the command filter's -3 dB bandwidth
     (cached: the design behind it takes ~0.1 s and a configuration is checked at every load and live change)."""
     limit = force_integral_limit(inner)
@@ -189,15 +189,15 @@ def check_tracking_integral(period: float, outer: OuterParams, inner: InnerParam
     bandwidth w_x around the position loop, which rings as w_x nears that loop's crossover. Measured (R1 + 100 Hz
     valve, modelled crossover 97 rad/s, 4.1 steady state, 2 seeds): 50 rad/s 0.021 N, 100 0.024 N, 200 0.036 N,
     400 6.0 N, 800 9.2 N."""
-    if outer.tracking_integral_bandwidth <= 0.0:
+    if outer.hold.tracking_bandwidth <= 0.0:
         return
     limit = tracking_integral_limit(period, inner)
-    if outer.tracking_integral_bandwidth >= limit:
+    if outer.hold.tracking_bandwidth >= limit:
         raise ParameterError(
-            "outer.tracking_integral_bandwidth",
-            f"{outer.tracking_integral_bandwidth:g} rad/s is at or above the position loop's bandwidth, {limit:.0f} "
+            "outer.hold.tracking_bandwidth",
+            f"{outer.hold.tracking_bandwidth:g} rad/s is at or above the position loop's bandwidth, {limit:.0f} "
             f"rad/s (inner.law {inner.resolved_law}, control period {period * 1e3:g} ms): the tracking integral rings "
-            f"there; lower outer.tracking_integral_bandwidth below {limit:.0f} rad/s (the realistic profile: 20)")
+            f"there; lower outer.hold.tracking_bandwidth below {limit:.0f} rad/s (the realistic profile: 20)")
 
 
 MIN_DAMPING_RATIO = 0.1
@@ -212,14 +212,14 @@ def check_damping(outer: OuterParams, stiffness: float) -> None:
     law = DAMPING_LAWS.get(outer.damping_mode)
     if law is None:  # a law that schedules its own damping (scheduled)
         return
-    k = outer.impedance_stiffness + stiffness
-    floor = 2.0 * MIN_DAMPING_RATIO * math.sqrt(outer.impedance_mass * k)
+    k = outer.impedance.stiffness + stiffness
+    floor = 2.0 * MIN_DAMPING_RATIO * math.sqrt(outer.impedance.mass * k)
     value = law.floor_value(outer)
     if value < floor:
         raise ParameterError(
             f"outer.{law.floor_parameter}",
-            f"{value:g} N s/m gives a damping ratio below {MIN_DAMPING_RATIO} with m_d = {outer.impedance_mass:g} kg "
-            f"and K_d + K_m_hat = {k:.0f} N/m; raise it to at least {floor:.0f} N s/m or lower outer.impedance_mass",
+            f"{value:g} N s/m gives a damping ratio below {MIN_DAMPING_RATIO} with m_d = {outer.impedance.mass:g} kg "
+            f"and K_d + K_m_hat = {k:.0f} N/m; raise it to at least {floor:.0f} N s/m or lower outer.impedance.mass",
         )
 
 

@@ -17,7 +17,7 @@ from hydraulic_loading.core.validation.envelope import check_tightening
     ({"spectrum.kind": "sine", "spectrum.level": 2500.0, "spectrum.amplitude": 600.0}, "spectrum.level", "3100"),
     ({"spectrum.kind": "steps", "spectrum.step_times": (0.0, 1.0), "spectrum.step_values": (500.0, 5000.0)},
      "spectrum.step_values", "5000"),
-    ({"outer.approach_speed": 10.0}, "outer.approach_speed", "top speed 1.61 m/s"),
+    ({"outer.scheduled.approach_speed": 10.0}, "outer.scheduled.approach_speed", "top speed 1.61 m/s"),
     ({"plant.contact_position": -0.5}, "plant.initial_position", "starts 500 mm into the specimen"),
 ])
 def test_an_in_range_setting_that_overloads_is_refused(values, name, needle):

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from hydraulic_loading.core.params import InnerParams, ObserverParams, OuterParams
+from hydraulic_loading.core.params import HoldParams, ImpedanceParams, InnerParams, ObserverParams, OuterParams, ScheduledParams
 from hydraulic_loading.core.schema import ParameterError
 from hydraulic_loading.core.validation.stability import (
     check_control_period,
@@ -54,7 +54,7 @@ def test_checks_refuse_with_what_to_change():
         check_valve(2e-4, obs, inner, 150.0)
     check_valve(2e-4, obs, inner, math.inf)  # the static valve: nothing to check
     with pytest.raises(ParameterError, match="raise it"):
-        check_damping(OuterParams(damping_mode="fixed", impedance_damping=10.0), 2e4)
+        check_damping(OuterParams(damping_mode="fixed", impedance=ImpedanceParams(damping=10.0)), 2e4)
 
 
 def test_an_integral_too_fast_for_the_valve_is_refused_not_designed_around():
@@ -90,15 +90,17 @@ def test_the_force_integral_is_refused_at_the_position_commands_bandwidth():
     inner = InnerParams(command_filter_bandwidth=500.0)
     limit = force_integral_limit(inner)
     assert limit == pytest.approx(500.0 * math.sqrt(2.0**0.25 - 1.0))  # the filter's -3 dB point, 217 rad/s
-    check_force_integral(OuterParams(integral_bandwidth=0.99 * limit, scheduled_bandwidth=1e3), inner)
-    with pytest.raises(ParameterError, match=r"outer\.integral_bandwidth") as err:
-        check_force_integral(OuterParams(integral_bandwidth=limit, scheduled_bandwidth=1e3), inner)
+    check_force_integral(OuterParams(scheduled=ScheduledParams(integral_bandwidth=0.99 * limit, bandwidth=1e3)),
+                         inner)
+    with pytest.raises(ParameterError, match=r"outer\.scheduled\.integral_bandwidth") as err:
+        check_force_integral(OuterParams(scheduled=ScheduledParams(integral_bandwidth=limit, bandwidth=1e3)), inner)
     assert "217 rad/s" in str(err.value) and "inner.command_filter_bandwidth" in str(err.value)
-    check_force_law(2e-4, OuterParams(damping_mode="fixed", integral_bandwidth=1e3), inner, 2e4)  # none there
+    fixed = OuterParams(damping_mode="fixed", scheduled=ScheduledParams(integral_bandwidth=1e3))
+    check_force_law(2e-4, fixed, inner, 2e4)  # the paper's laws have no force integral
     # capped at the impedance bandwidth (150 rad/s by default): any integral setting runs at most there
-    check_force_integral(OuterParams(integral_bandwidth=1e3), inner)
-    with pytest.raises(ParameterError, match=r"outer\.scheduled_bandwidth: .*capped at") as err:
-        check_force_integral(OuterParams(integral_bandwidth=1e3, scheduled_bandwidth=limit), inner)
+    check_force_integral(OuterParams(scheduled=ScheduledParams(integral_bandwidth=1e3)), inner)
+    with pytest.raises(ParameterError, match=r"outer\.scheduled\.bandwidth: .*capped at") as err:
+        check_force_integral(OuterParams(scheduled=ScheduledParams(integral_bandwidth=1e3, bandwidth=limit)), inner)
 
 
 @pytest.mark.slow
@@ -116,15 +118,16 @@ def test_the_force_integral_check_refuses_what_rings_and_passes_what_holds():
     config, _ = load_scenario("sine", over)
     errors = {}
     for impedance, integral in ((300.0, 200.0), (300.0, 250.0), (150.0, 1000.0), (150.0, 150.0)):
-        outer = replace(config.outer, scheduled_bandwidth=impedance, integral_bandwidth=integral)  # past the check
+        scheduled = replace(config.outer.scheduled, bandwidth=impedance, integral_bandwidth=integral)
+        outer = replace(config.outer, scheduled=scheduled)  # past the check
         errors[impedance, integral] = simulate(replace(config, outer=outer)).metrics["headline"]["max_error_n"]
     assert errors[300.0, 200.0] < 0.05 and errors[300.0, 250.0] > 1.0 and errors[150.0, 1000.0] < 0.05, errors
     assert errors[150.0, 1000.0] == errors[150.0, 150.0]  # the cap: 1000 runs as the impedance's 150
-    fast = {**over, "outer.scheduled_bandwidth": 300.0}
-    load_scenario("sine", {**fast, "outer.integral_bandwidth": 200.0})
+    fast = {**over, "outer.scheduled.bandwidth": 300.0}
+    load_scenario("sine", {**fast, "outer.scheduled.integral_bandwidth": 200.0})
     with pytest.raises(ScenarioError, match="limit-cycles"):
-        load_scenario("sine", {**fast, "outer.integral_bandwidth": 250.0})
-    load_scenario("sine", {**over, "outer.integral_bandwidth": 1000.0})
+        load_scenario("sine", {**fast, "outer.scheduled.integral_bandwidth": 250.0})
+    load_scenario("sine", {**over, "outer.scheduled.integral_bandwidth": 1000.0})
     load_scenario("sine", {**rig_profile("realistic", "100hz")})
 
 
@@ -146,9 +149,9 @@ def test_the_tracking_integral_is_refused_at_the_position_loops_crossover():
     assert limit == pytest.approx(97.0, rel=0.02)
     assert tracking_integral_limit(2e-4, c150.inner) == pytest.approx(157.0, rel=0.02)
     assert tracking_integral_limit(2e-4, InnerParams()) == force_integral_limit(InnerParams())  # backstepping
-    assert c100.outer.tracking_integral_bandwidth < limit / 4  # the profile's 20 rad/s, well below
-    check_tracking_integral(2e-4, OuterParams(tracking_integral_bandwidth=0.99 * limit), c100.inner)
-    with pytest.raises(ParameterError, match=r"outer\.tracking_integral_bandwidth") as err:
-        check_tracking_integral(2e-4, OuterParams(tracking_integral_bandwidth=limit), c100.inner)
+    assert c100.outer.hold.tracking_bandwidth < limit / 4  # the profile's 20 rad/s, well below
+    check_tracking_integral(2e-4, OuterParams(hold=HoldParams(tracking_bandwidth=0.99 * limit)), c100.inner)
+    with pytest.raises(ParameterError, match=r"outer\.hold\.tracking_bandwidth") as err:
+        check_tracking_integral(2e-4, OuterParams(hold=HoldParams(tracking_bandwidth=limit)), c100.inner)
     assert "97 rad/s" in str(err.value) and "lower" in str(err.value)
-    check_force_law(2e-4, OuterParams(damping_mode="fixed", tracking_integral_bandwidth=1e3), c100.inner, 2e4)
+    check_force_law(2e-4, OuterParams(damping_mode="fixed", hold=HoldParams(tracking_bandwidth=1e3)), c100.inner, 2e4)

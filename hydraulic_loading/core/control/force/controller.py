@@ -51,9 +51,9 @@ class ImpedanceController:
         self.params = params
         self.law = make_force_law(params)
         self.impedance = ImpedanceState()
-        self.phases = PhaseMachine(params.hold_time)
+        self.phases = PhaseMachine(params.hold.time)
         self.estimator = make_estimator(estimator, self.law.estimator)
-        self.tare = LoadCellTare(params.tare_time, params.force_noise_floor)
+        self.tare = LoadCellTare(params.tare.time, params.tare.noise_floor)
         self.contact = ContactDetector(estimator.contact_force_threshold, estimator.contact_sigmas,
                                        estimator.contact_persistence)
         self.spectrum = spectrum
@@ -94,7 +94,7 @@ class ImpedanceController:
         from the piston; it also switches an 'auto' estimator, which starts from the current estimates."""
         old = self.law
         self.params = params
-        self.phases.hold_time = params.hold_time
+        self.phases.hold_time = params.hold.time
         if FORCE_LAWS[params.damping_mode] is type(old):
             old.set_params(params)
             return

@@ -2,7 +2,7 @@
 
     x_r = F_r / K_m_hat + x_e_hat                                    (31)
     F_E = F_r - F_1 = m_d e'' + B_d e' + K_d e,    e = x_c - x_r      (28)
-    fixed:     B_d = impedance_damping
+    fixed:     B_d = impedance.damping
     variable:  B_d = B_i + f_x(F_E') B_h exp(-F_E^2 / sigma),  f_x = [|F_E'| > D_max]   (38), (39), E14
 
 e is integrated semi-implicitly (damping term implicit), which is stable for any B_d at any period (B_h/m_d =
@@ -61,8 +61,8 @@ class PaperImpedance:
         rate = impedance.filter_rate(dt, f_e, tau)
         b_d = self.damping.damping(p, f_e, rate, self._rate_threshold)
         if not started:  # the sample that (re)initialised e is given out as it is
-            m = p.impedance_mass
-            impedance.e_dot = (impedance.e_dot + dt * (f_e - p.impedance_stiffness * impedance.e) / m) / (
+            m = p.impedance.mass
+            impedance.e_dot = (impedance.e_dot + dt * (f_e - p.impedance.stiffness * impedance.e) / m) / (
                 1.0 + dt * b_d / m)
             impedance.e += dt * impedance.e_dot
         return OuterOutput(x_r + impedance.e, x_r, f_r, f_e, rate, b_d, est.stiffness, est.contact_position,

@@ -1,13 +1,13 @@
 """Load-cell tare (auto-zero) and noise measurement, in free space before the first contact.
 
 Out of contact F_1 = 0 exactly (eq. 27), so everything the load cell reads then is its offset plus
-its noise. From the first sample until contact is first detected (at most ``tare_time``) the tare
+its noise. From the first sample until contact is first detected (at most ``outer.tare.time``) the tare
 keeps the running mean (the offset, subtracted from every later reading) and standard deviation
 (sigma_F, the unit of every force threshold: contact detection, estimator gates, change detection,
 the variable law's switch) of the raw readings (Welford's update). It assumes the run starts out of
-contact; ``outer.tare_time: 0`` turns it off (then offset 0, sigma_F from ``force_noise_floor``).
+contact; ``outer.tare.time: 0`` turns it off (then offset 0, sigma_F from ``outer.tare.noise_floor``).
 A pre-test zero (``spectrum.start_time``: the rig holds still before the programme) adds all of its readings,
-whatever ``tare_time``: the offset's error falls as sigma_F / sqrt(n), and the ~0.13 s of free space the paper's
+whatever ``outer.tare.time``: the offset's error falls as sigma_F / sqrt(n), and the ~0.13 s of free space the paper's
 approach leaves hold it to ~0.04 N at sigma_F = 1 N (bench/tare_error.py).
 """
 
@@ -35,7 +35,7 @@ class LoadCellTare:
 
     def step(self, dt: float, force: float, timed: bool = True) -> None:
         """Add one free-space reading (ignored once frozen); ``timed`` False: a pre-test zero's reading, which
-        does not count against ``tare_time``."""
+        does not count against ``outer.tare.time``."""
         if self.frozen:
             return
         self.n += 1

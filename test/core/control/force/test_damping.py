@@ -6,7 +6,7 @@ import pytest
 
 from hydraulic_loading.core.control.force.controller import FORCE_LAWS
 from hydraulic_loading.core.control.force.damping import DAMPING_LAWS, damping_law, rate_noise
-from hydraulic_loading.core.params import OuterParams, choices_of
+from hydraulic_loading.core.params import OuterParams, VariableDampingParams, choices_of
 
 DT = 2e-4
 
@@ -23,9 +23,9 @@ def test_the_registries_are_the_parameter_choices():
 def test_variable_law_switches_on_a_fast_force_error_only():
     """(38)-(39): B_i below D_max; above it B_i + B_h exp(-F_E^2 / sigma) (full B_h at F_E = 0)."""
     p, law = OuterParams(), damping_law("variable")
-    assert law.damping(p, 0.0, 0.5 * p.damping_rate_threshold, 0.0) == p.damping_initial
-    assert law.damping(p, 0.0, 2.0 * p.damping_rate_threshold, 0.0) == p.damping_initial + p.damping_range
-    assert law.damping(p, 0.0, 2.0 * p.damping_rate_threshold, 10 * p.damping_rate_threshold) == p.damping_initial
+    assert law.damping(p, 0.0, 0.5 * p.variable.rate_threshold, 0.0) == p.variable.initial
+    assert law.damping(p, 0.0, 2.0 * p.variable.rate_threshold, 0.0) == p.variable.initial + p.variable.range
+    assert law.damping(p, 0.0, 2.0 * p.variable.rate_threshold, 10 * p.variable.rate_threshold) == p.variable.initial
 
 
 def test_noise_aware_fix_filters_slower_with_more_noise_and_is_off_at_zero_sigmas():
@@ -34,8 +34,8 @@ def test_noise_aware_fix_filters_slower_with_more_noise_and_is_off_at_zero_sigma
     tau2, thr2 = law.rate_filter(p, 2.0, DT)
     assert tau2 > tau1 >= p.error_rate_time_constant and thr1 > 0.0
     # the filter is slowed until damping_rate_sigmas of its noise fit under D_max: the threshold stays at D_max
-    assert thr1 <= 1.01 * p.damping_rate_threshold and thr2 <= 1.01 * p.damping_rate_threshold
-    assert law.rate_filter(OuterParams(damping_rate_sigmas=0.0), 1.0, DT) == (p.error_rate_time_constant, 0.0)
+    assert thr1 <= 1.01 * p.variable.rate_threshold and thr2 <= 1.01 * p.variable.rate_threshold
+    assert law.rate_filter(OuterParams(variable=VariableDampingParams(rate_sigmas=0.0)), 1.0, DT) == (p.error_rate_time_constant, 0.0)
 
 
 def test_variable_switch_noise_level_matches_a_simulation():

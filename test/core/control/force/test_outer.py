@@ -8,11 +8,13 @@ DT = 2e-4
 
 
 def _controller(**outer):
+    """An outer loop with ``outer`` parameters given by their names in the part (``hold__time`` for hold.time)."""
     from hydraulic_loading.core.control.force.controller import ImpedanceController
     from hydraulic_loading.core.control.spectra import build_spectrum
-    from hydraulic_loading.core.params import EstimatorParams, OuterParams, SpectrumParams
+    from hydraulic_loading.core.params import EstimatorParams, OuterParams, SpectrumParams, coerce
 
-    return ImpedanceController(OuterParams(**outer), EstimatorParams(), build_spectrum(SpectrumParams()))
+    values = {k.replace("__", "."): v for k, v in outer.items()}
+    return ImpedanceController(coerce(OuterParams(), values), EstimatorParams(), build_spectrum(SpectrumParams()))
 
 
 @pytest.mark.parametrize("law", ["fixed", "variable", "scheduled"])
@@ -50,8 +52,8 @@ def test_loading_speed_limits_the_command_in_contact_only():
     from hydraulic_loading.runs.offline import simulate
     from hydraulic_loading.scenarios import load_scenario
 
-    config, _ = load_scenario("step_spectrum", {"duration": 2.7, "outer.approach_speed": 0.8,
-                                                "outer.loading_speed": 0.4})
+    config, _ = load_scenario("step_spectrum", {"duration": 2.7, "outer.scheduled.approach_speed": 0.8,
+                                                "outer.scheduled.loading_speed": 0.4})
     s = simulate(config).series
     speed = np.abs(np.diff(s["raw_position_command"])) / config.run.control_period
     contact = s["in_contact"][1:] > 0.5
@@ -64,16 +66,16 @@ def test_loading_speed_limits_the_command_in_contact_only():
 @pytest.mark.parametrize("law", ["fixed", "scheduled"])
 def test_a_pre_test_zero_holds_the_actuator_and_then_starts_bumplessly(law):
     """spectrum.start_time 0.5 s: until then F_r = 0, the command stays where the piston was at the first sample
-    and the tare averages every reading (2 500, more than outer.tare_time's 0.1 s allows); at the start the
+    and the tare averages every reading (2 500, more than outer.tare.time's 0.1 s allows); at the start the
     command begins at the piston (within one period of the approach speed)."""
     import random
 
     from hydraulic_loading.core.control.force.controller import ImpedanceController
     from hydraulic_loading.core.control.spectra import build_spectrum
-    from hydraulic_loading.core.params import EstimatorParams, OuterParams, SpectrumParams
+    from hydraulic_loading.core.params import EstimatorParams, OuterParams, SpectrumParams, TareParams
 
     rng = random.Random(0)
-    c = ImpedanceController(OuterParams(damping_mode=law, tare_time=0.1), EstimatorParams(),
+    c = ImpedanceController(OuterParams(damping_mode=law, tare=TareParams(time=0.1)), EstimatorParams(),
                             build_spectrum(SpectrumParams(start_time=0.5)))
     for k in range(2500):
         out = c.step(DT, k * DT, 0.0123 + 1e-6 * rng.gauss(0.0, 1.0), 7.0 + rng.gauss(0.0, 1.0))
@@ -95,7 +97,7 @@ def test_no_contact_is_judged_before_the_tare_knows_the_noise():
 
     lsb = 10000.0 / 2**16
     rng = random.Random(5)
-    c = _controller(damping_mode="scheduled", tare_time=0.1)
+    c = _controller(damping_mode="scheduled", tare__time=0.1)
     readings = [-0.305, -0.305, -0.305, 1.3, 1.6, 1.2, 1.4]  # equal, then a run above 1 N: noise, not contact
     readings += [round(rng.gauss(0.0, 1.0) / lsb) * lsb for _ in range(400)]
     contact_at = [i for i, f in enumerate(readings) if c.step(DT, i * DT, 0.0, f).in_contact]
@@ -137,11 +139,11 @@ def test_the_tracking_integral_takes_a_slow_position_deficit_out_of_the_force():
         return 20e-6 * math.sin(2.0 * math.pi * 0.1 * t)
 
     def worst(**outer):
-        times, errors, c = _hold_run(14.0, deficit, hold_bandwidth_scale=0.01, **outer)
+        times, errors, c = _hold_run(14.0, deficit, hold__bandwidth_scale=0.01, **outer)
         assert c.phases.state.settle_time > 10.0  # one static hold from the first second on
         return max(abs(e) for t, e in zip(times, errors, strict=True) if t > 4.0)
 
-    without, with_tracking = worst(), worst(tracking_integral_bandwidth=20.0)
+    without, with_tracking = worst(), worst(hold__tracking_bandwidth=20.0)
     assert without > 0.1
     assert with_tracking < 0.03
 
@@ -155,13 +157,13 @@ def test_the_hold_waits_for_a_still_force_and_the_tracking_integral_for_the_hold
     def deficit(t):
         return 5e-4 if t >= 2.0 else 1e-6
 
-    times, errors, c = _hold_run(1.9, deficit, tracking_integral_bandwidth=20.0)
+    times, errors, c = _hold_run(1.9, deficit, hold__tracking_bandwidth=20.0)
     entered = next(t for t, e in zip(times, errors, strict=True) if abs(e) < 2.0)
     # one hold since the force entered the band
     assert c.phases.state.settle_time == pytest.approx(1.9 - DT - entered, abs=2 * DT)
     assert c.phase == Phase.STATIC_HOLD
-    _, _, c_early = _hold_run(entered + 0.4, deficit, tracking_integral_bandwidth=20.0)
+    _, _, c_early = _hold_run(entered + 0.4, deficit, hold__tracking_bandwidth=20.0)
     assert c_early.law.tracking == 0.0 and c_early.phase == Phase.CONTACT  # 0.4 s in the band: no hold yet (0.5 s)
     assert c.law.tracking == pytest.approx(1e-6, rel=0.05)  # the hold's tracking integral took the 1 um deficit
-    _, _, c_after = _hold_run(2.05, deficit, tracking_integral_bandwidth=20.0)
+    _, _, c_after = _hold_run(2.05, deficit, hold__tracking_bandwidth=20.0)
     assert c_after.phases.state.settle_time < 0.05  # the 10 N excursion ended the hold

@@ -5,7 +5,7 @@ import pytest
 from hydraulic_loading.core.control.force.controller import ImpedanceController
 from hydraulic_loading.core.control.force.phases import Phase, PhaseMachine
 from hydraulic_loading.core.control.spectra import build_spectrum
-from hydraulic_loading.core.params import EstimatorParams, OuterParams, SafetyAction, SpectrumParams
+from hydraulic_loading.core.params import EstimatorParams, OuterParams, SafetyAction, SpectrumParams, TareParams
 
 DT = 1e-3
 STILL = (500.0, 0.0, 0.0, 0.0)  # F_r and its derivatives: a static programme
@@ -69,7 +69,7 @@ def test_the_shell_enters_zero_and_held_without_advancing_the_hold():
 
 def _controller(**spectrum) -> ImpedanceController:
     spec = build_spectrum(SpectrumParams(**spectrum))
-    return ImpedanceController(OuterParams(tare_time=0.05), EstimatorParams(), spec)
+    return ImpedanceController(OuterParams(tare=TareParams(time=0.05)), EstimatorParams(), spec)
 
 
 def test_the_shell_goes_zero_approach_contact_unload_held():
