@@ -7,6 +7,7 @@ decoded by rosbags has the same attribute names as an rclpy one.
 from __future__ import annotations
 
 import sys
+from collections import namedtuple
 from dataclasses import dataclass
 from enum import StrEnum
 from functools import lru_cache
@@ -28,25 +29,6 @@ class Pacing(StrEnum):
 
 PACING = tuple(p.value for p in Pacing)
 
-GROUND_TRUTH_NAMES = ("position", "velocity", "acceleration", "load_pressure", "force", "stiffness", "contact_position")
-IMPEDANCE_NAMES = (
-    "stiffness_estimate", "contact_position_estimate", "damping", "force_error", "force_error_rate",
-    "reference_position", "in_contact",
-)
-ESTIMATE_NAMES = ("position", "velocity", "acceleration")
-VALVE_NAMES = ("voltage", "flow_input", "saturated", "position_command", "velocity_command", "load_pressure")
-RECORDER_NAMES = ("last_sample",)
-COMMAND_NAMES = ("position", "velocity", "acceleration", "jerk", "valve_enable")
-NAMED_VALUES = {
-    "/rig/ground_truth": GROUND_TRUTH_NAMES,
-    "/rig/impedance_state": IMPEDANCE_NAMES,
-    "/rig/state_estimate": ESTIMATE_NAMES,
-    "/rig/valve_command": VALVE_NAMES,
-    "/rig/recorder_status": RECORDER_NAMES,
-    "/rig/position_command": COMMAND_NAMES,
-}
-
-
 @dataclass(frozen=True)
 class Topic:
     name: str
@@ -57,6 +39,7 @@ class Topic:
     fields: dict[str, str]
     optional: bool = False
     realtime_qos: str | None = None  # the subscriptions' QoS in realtime pacing, where it differs (sensor data)
+    names: tuple[str, ...] = ()  # a named-values JointState: its name[] (position[] holds the values)
 
 
 def contract_path() -> Path:
@@ -81,7 +64,8 @@ def load_contract() -> dict[str, Any]:
     doc = yaml.safe_load(contract_path().read_text())
     doc["topics"] = [
         Topic(t["name"], t["type"], t["publisher"], tuple(t.get("subscribers") or ()), t["qos"],
-              dict(t.get("fields") or {}), bool(t.get("optional", False)), t.get("realtime_qos"))
+              dict(t.get("fields") or {}), bool(t.get("optional", False)), t.get("realtime_qos"),
+              tuple(t.get("names") or ()))
         for t in doc["topics"]
     ]
     return doc
@@ -104,6 +88,26 @@ def published_by(node: str) -> list[Topic]:
 
 def subscribed_by(node: str) -> list[Topic]:
     return [t for t in topics() if node in t.subscribers]
+
+
+# the named-values topics and their names, from msg_defs/contract.yaml
+NAMED_VALUES: dict[str, tuple[str, ...]] = {t.name: t.names for t in topics() if t.names}
+GROUND_TRUTH_NAMES = NAMED_VALUES["/rig/ground_truth"]
+IMPEDANCE_NAMES = NAMED_VALUES["/rig/impedance_state"]
+ESTIMATE_NAMES = NAMED_VALUES["/rig/state_estimate"]
+VALVE_NAMES = NAMED_VALUES["/rig/valve_command"]
+RECORDER_NAMES = NAMED_VALUES["/rig/recorder_status"]
+COMMAND_NAMES = NAMED_VALUES["/rig/position_command"]
+# one named tuple per named-values topic: read(msg, "/rig/valve_command").voltage, never a position in the list
+RECORDS: dict[str, Any] = {
+    name: namedtuple("".join(w.capitalize() for w in name.rsplit("/", 1)[1].split("_")), names)  # type: ignore[misc]
+    for name, names in NAMED_VALUES.items()
+}
+
+
+def read(msg: Any, topic_name: str) -> Any:
+    """A named-values message of ``topic_name`` as its named tuple (raises on a missing name)."""
+    return RECORDS[topic_name](*named_values(msg, NAMED_VALUES[topic_name]))
 
 
 def stamp_ns(msg: Any) -> int:

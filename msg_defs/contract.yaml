@@ -48,6 +48,7 @@ topics:
     realtime_qos: sensor_data
     fields: {header.stamp: "t_k", fluid_pressure: "P_B rod-side chamber (Pa)"}
   - name: /rig/ground_truth
+    names: [position, velocity, acceleration, load_pressure, force, stiffness, contact_position]  # the JointState's name[] (position[] holds the values)
     type: sensor_msgs/msg/JointState
     publisher: bench_simulator
     subscribers: []
@@ -62,6 +63,7 @@ topics:
     qos: control
     fields: {header.stamp: "t_k", wrench.force.x: "F_r load spectrum (N)"}
   - name: /rig/position_command
+    names: [position, velocity, acceleration, jerk, valve_enable]  # the JointState's name[] (position[] holds the values)
     type: sensor_msgs/msg/JointState
     publisher: impedance_controller
     subscribers: [position_controller]
@@ -70,6 +72,7 @@ topics:
       header.stamp: "t_k"
       named values: "position r = x_r + e raw command (m), velocity r1 (m/s), acceleration r2 (m/s^2), jerk r3 (m/s^3): derivative feed-forward for the command filter (0 under the paper's laws); valve_enable (1, or 0 after a stop: valve null)"
   - name: /rig/impedance_state
+    names: [stiffness_estimate, contact_position_estimate, damping, force_error, force_error_rate, reference_position, in_contact]  # the JointState's name[] (position[] holds the values)
     type: sensor_msgs/msg/JointState
     publisher: impedance_controller
     subscribers: []
@@ -78,6 +81,7 @@ topics:
       header.stamp: "t_k"
       named values: "stiffness_estimate K_m_hat (N/m), contact_position_estimate x_e_hat (m), damping B_d (N s/m), force_error F_E (N), force_error_rate (N/s), reference_position x_r (m), in_contact (0/1)"
   - name: /rig/state_estimate
+    names: [position, velocity, acceleration]  # the JointState's name[] (position[] holds the values)
     type: sensor_msgs/msg/JointState
     publisher: rbf_observer
     subscribers: [position_controller, impedance_controller]
@@ -86,6 +90,7 @@ topics:
       header.stamp: "t_k"
       named values: "position x1_hat (m), velocity x2_hat (m/s), acceleration x3_hat (m/s^2)"
   - name: /rig/valve_command
+    names: [voltage, flow_input, saturated, position_command, velocity_command, load_pressure]  # the JointState's name[] (position[] holds the values)
     type: sensor_msgs/msg/JointState
     publisher: position_controller
     subscribers: [bench_simulator, rbf_observer, impedance_controller]
@@ -94,6 +99,7 @@ topics:
       header.stamp: "t_k"
       named values: "voltage u (V), flow_input U (V sqrt(Pa)), saturated (0/1), position_command x_c (m), velocity_command x_c' (m/s), load_pressure P_L = P_A - P_B (Pa) the command was computed with (the observer's input for the next sample: it needs no pressure topic)"
   - name: /rig/recorder_status
+    names: [last_sample]  # the JointState's name[] (position[] holds the values)
     type: sensor_msgs/msg/JointState
     publisher: bag_recorder
     subscribers: [bench_simulator]

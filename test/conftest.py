@@ -37,7 +37,7 @@ def domain():
 # Markers (setup.cfg registers them): `ros` starts ROS nodes or processes, `slow` is a long study or a run
 # beside a CPU hog, `unit` is the rest: `make check` runs the unit tests alone, `make test` everything.
 ROS_DIRS = {"ros", "nodes", "runs", "bags"}
-NOT_ROS = {"test_bench_pacing.py"}  # pure modules that live beside the nodes
+NOT_ROS = {"test_bench_pacing.py", "test_sync.py"}  # pure modules that live beside the nodes
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:

@@ -55,10 +55,10 @@ def test_domain_id_out_of_range_is_one_line(domain):
 def test_busy_pinned_domain_says_busy():
     from hydraulic_loading.runs.launch import reserved_domain
 
-    with reserved_domain(97):
+    with reserved_domain() as dom:  # any free one: a fixed ID may be another session's
         p = subprocess.run([sys.executable, "-m", "hydraulic_loading", "run", "constant_force", "--duration", "0.01",
-                            "--domain-id", "97"], capture_output=True, text=True, timeout=60, cwd=ROOT)
-    assert p.returncode == 2 and "97 is busy" in p.stderr
+                            "--domain-id", str(dom)], capture_output=True, text=True, timeout=60, cwd=ROOT)
+    assert p.returncode == 2 and f"{dom} is busy" in p.stderr
 
 
 @pytest.fixture(scope="module")

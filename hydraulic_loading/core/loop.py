@@ -40,6 +40,15 @@ class StepRecord:
     valve: ValveCommand
 
 
+@dataclass(slots=True)
+class ControlStep:
+    """What the controller computed from one sample."""
+
+    outer: OuterOutput
+    estimate: StateEstimate
+    valve: ValveCommand
+
+
 class ControlCore:
     """Steps 2-4 of one control period (outer, observer, inner): what the controller computes from sample k.
 
@@ -67,18 +76,18 @@ class ControlCore:
         if not self.observer._first:
             self.observer.skip(self.dt, periods)
 
-    def step(self, t: float, y: SensorSample | None) -> tuple[OuterOutput, StateEstimate, ValveCommand]:
+    def step(self, t: float, y: SensorSample | None) -> ControlStep:
         dt = self.dt
-        sample = None if y is None else (y.position, y.force, y.pressure_a, y.pressure_b)
-        out, (x, _, pa, pb), run = self.outer_stage.step(dt, t, sample, self.feedback)
+        outer = self.outer_stage.step(dt, t, y, self.feedback)
+        out, x, run = outer.output, outer.sample.position, outer.run
         est = self.observer.step(dt, x)
-        p_l = pa - pb
+        p_l = outer.sample.load_pressure
         valve = self.inner_stage.step(dt, x, est, out.position_command, out.feedforward, run, p_l)
         self.stopped = not run
         self.observer.applied(valve.voltage, p_l)
         fb = self.feedback  # what the supervisor of the next sample knows (updated in place: no allocation)
         fb.velocity, fb.valve_saturated, fb.voltage = est.velocity, valve.saturated, valve.voltage
-        return out, est, valve
+        return ControlStep(out, est, valve)
 
 
 class RigLoop:
@@ -121,8 +130,8 @@ class RigLoop:
         return self.bench.k
 
     def step(self) -> StepRecord:
-        y, raw, truth = self.bench.sample()
-        out, est, valve = self.control.step(self.bench.k * self.dt, y)
+        reading = self.bench.sample()
+        c = self.control.step(self.bench.k * self.dt, reading.sample)
         self.stopped = self.control.stopped
-        self.bench.advance(valve.voltage)
-        return StepRecord(raw, truth, out, est, valve)
+        self.bench.advance(c.valve.voltage)
+        return StepRecord(reading.raw, reading.truth, c.outer, c.estimate, c.valve)

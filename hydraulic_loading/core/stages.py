@@ -40,6 +40,24 @@ from .params import (
 )
 
 
+@dataclass(slots=True)
+class BenchReading:
+    """Sample k as the bench gives it."""
+
+    sample: SensorSample | None  # what the sensors send (None: a dropout)
+    raw: SensorSample  # what they measured before any injected fault
+    truth: GroundTruth
+
+
+@dataclass(slots=True)
+class OuterStep:
+    """What the outer stage gives for one sample."""
+
+    output: OuterOutput
+    sample: SensorSample  # the sample the law used: this one, or the last valid one
+    run: bool  # the inner loop may run on it (False once the supervisor stopped)
+
+
 class BenchStage:
     """The bench for one control period: ``sample()`` gives sample k (faults applied, ``None`` for a dropout)
     and the truth at t_k = k T_s; ``advance(u)`` integrates [t_k, t_k+1] with u held (a non-finite u is
@@ -55,13 +73,13 @@ class BenchStage:
         self.k = 0
         self.invalid_commands = 0
 
-    def sample(self) -> tuple[SensorSample | None, SensorSample, GroundTruth]:
-        """(what the sensors send, what they measured before any injected fault, the truth) at sample k."""
+    def sample(self) -> BenchReading:
+        """Sample k: what the sensors send, what they measured before any injected fault, the truth."""
         t = self.k * self.period
         self.plant_faults.update(self.plant, t)
         raw = self.plant.measure()
         truth = self.plant.truth()
-        return (self.faults.apply(t, raw) if self._faulty else raw), raw, truth
+        return BenchReading(self.faults.apply(t, raw) if self._faulty else raw, raw, truth)
 
     def advance(self, voltage: float) -> float:
         """Integrate one period with ``voltage`` held; returns the voltage applied."""
@@ -161,33 +179,33 @@ class OuterStage:
         self.law.set_protection(safety)
         self.supervisor = SafetySupervisor(safety, cycle_counter=spec.cycles)
         self.safety = safety
-        self.last_valid: tuple[float, float, float, float] | None = None
+        self.last_valid: SensorSample | None = None
         self.stale = 0
 
     @property
     def stopped(self) -> bool:
         return self.supervisor.action == SafetyAction.STOP
 
-    def step(self, dt: float, t: float, sample: tuple[float, float, float, float] | None,
-             feedback: Feedback) -> tuple[OuterOutput, tuple[float, float, float, float], bool]:
-        """One sample (x_p, F_1, P_A, P_B) or None; returns the law's output, the sample it used, and whether
-        the inner loop may run on it (False once the supervisor stopped, sample validity included; the
-        supervision of this sample acts from the next one, as on the graph)."""
+    def step(self, dt: float, t: float, sample: SensorSample | None, feedback: Feedback) -> OuterStep:
+        """One sample or None (a dropout); the supervision of this sample acts from the next one, as on the graph,
+        and sample validity is part of it."""
         sup = self.supervisor
-        if sample is not None and sup.sample_ok(t, *sample, dt):
+        if sample is not None and sup.sample_ok(t, sample.position, sample.force, sample.pressure_a,
+                                                sample.pressure_b, dt):
             self.last_valid, self.stale = sample, 0
         else:
             self.stale += 1
             sup.stale(t, "sensor sample", self.stale, sup.cycles_at(t))
-        used = self.last_valid if self.last_valid is not None else (sample or (0.0, 0.0, 0.0, 0.0))
-        x, f, pa, pb = used
-        out = self.law.step(dt, t, x, f)
+        used = self.last_valid if self.last_valid is not None else (sample or SensorSample(t, 0.0, 0.0, 0.0, 0.0))
+        x = used.position
+        out = self.law.step(dt, t, x, used.force)
         run = sup.action != SafetyAction.STOP
-        sig = SafetySignals(t, out.force, out.force_reference, x, feedback.velocity, pa, pb, feedback.valve_saturated,
-                            out.stiffness, out.in_contact, force_noise=out.force_noise, valve_voltage=feedback.voltage)
+        sig = SafetySignals(t, out.force, out.force_reference, x, feedback.velocity, used.pressure_a, used.pressure_b,
+                            feedback.valve_saturated, out.stiffness, out.in_contact, force_noise=out.force_noise,
+                            valve_voltage=feedback.voltage)
         action = sup.step(dt, sig)
         self.law.set_action(action, t, self.safety.unload_rate)
-        return out, used, run
+        return OuterStep(out, used, run)
 
     def set_params(self, part: str, obj: object) -> None:
         if part == "outer":

@@ -54,8 +54,8 @@ class SimulatedHardware:
             self._advance()
             if bench.k < due:
                 bench.sample()  # the DAQ's sample that nobody read
-        y, raw, truth = bench.sample()
-        self._last = HardwareSample(y, truth, raw, periods)
+        r = bench.sample()
+        self._last = HardwareSample(r.sample, r.truth, r.raw, periods)
         return self._last
 
     def write(self, t: float, voltage: float) -> None:

@@ -20,9 +20,7 @@ from rclpy.clock import Clock, ClockType
 from sensor_msgs.msg import JointState
 
 from ..contract import (
-    RECORDER_NAMES,
-    VALVE_NAMES,
-    named_values,
+    read,
     sample_index,
     stamp_ns,
 )
@@ -140,7 +138,8 @@ class BenchSimulator(RigNode):
     def publish_sample(self) -> bool:
         """Publish sample k; False if a dropout fault swallowed the sensor messages."""
         ns = self.stamp_ns(self.k)
-        y, _, g = self.stage.sample()  # an injected sensor fault is what the rig's sensors would send
+        r = self.stage.sample()  # an injected sensor fault is what the rig's sensors would send
+        y, g = r.sample, r.truth
         self._sent_at = time.monotonic()
         self._waiting_since = self._sent_at
         self.out.sample(ns, y, g, self.part("node").clock_publish_frequency)
@@ -180,12 +179,12 @@ class BenchSimulator(RigNode):
     def on_recorder(self, msg: JointState) -> None:
         # its first status (last_sample -1) says: every recorded topic is matched; each recorder (bag recorder, run
         # collector) names itself in frame_id
-        self.flow.status(msg.header.frame_id, int(named_values(msg, RECORDER_NAMES)[0]))
+        self.flow.status(msg.header.frame_id, int(read(msg, "/rig/recorder_status").last_sample))
         if self.flow.resume(self.k):
             self.publish_sample()
 
     def on_valve(self, msg: JointState) -> None:
-        got = (sample_index(stamp_ns(msg), self.period), named_values(msg, VALVE_NAMES)[0])
+        got = (sample_index(stamp_ns(msg), self.period), read(msg, "/rig/valve_command").voltage)
         ex = self.executor
         if self._valve_local and ex is not None and self.part("node").pacing == "lockstep":
             self._valve_in = got  # taken now: the publisher reuses its message object

@@ -10,14 +10,18 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import FluidPressure, JointState
 from std_srvs.srv import Trigger
 
-from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, IMPEDANCE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
+from ..contract import COMMAND_NAMES, IMPEDANCE_NAMES, read, sample_index, stamp_ns
+from ..core.bench.plant import SensorSample
 from ..core.params import EstimatorParams, OuterParams, SafetyParams, SpectrumParams
 from ..core.stages import Feedback, OuterStage
 from ..jsonio import dumps
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, stamp
 from ..ros.node import RigNode
 from ..ros.qos import for_topic
+from ..ros.sync import SampleSync
 from ._main import run_nodes
+
+SENSORS = ("joint_states", "load_cell", "pressure_a", "pressure_b")
 
 
 class ImpedanceControllerNode(RigNode):
@@ -36,22 +40,19 @@ class ImpedanceControllerNode(RigNode):
         self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(Trigger, "~/reset", self.on_reset)
-        self.sub(JointState, "/rig/state_estimate", lambda m: self._set("velocity", named_values(m, ESTIMATE_NAMES)[1]))
+        self.sub(JointState, "/rig/state_estimate", lambda m: self._set("velocity", read(m, "/rig/state_estimate").velocity))
         self.sub(JointState, "/rig/valve_command", self.on_valve)
         self.next_k = 0
         # sample k's four sensors: the step waits for all of them (the supervisor checks the pressures of the
         # sample it steps on, as offline; the simulator sends the pressures first, so this costs no wait)
-        self._pos: dict[int, float] = {}
-        self._force: dict[int, float] = {}
-        self._pa: dict[int, float] = {}
-        self._pb: dict[int, float] = {}
-        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.on_pressure("pressure_a", self._pa, m))
-        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.on_pressure("pressure_b", self._pb, m))
+        self.sync = SampleSync(SENSORS)
+        self.sub(FluidPressure, "/rig/pressure_a", lambda m: self.on_input("pressure_a", m, m.fluid_pressure))
+        self.sub(FluidPressure, "/rig/pressure_b", lambda m: self.on_input("pressure_b", m, m.fluid_pressure))
         self.p_cmd = NamedValuesPublisher(self.pub(JointState, "/rig/position_command"), COMMAND_NAMES)
         self.p_ref = StampedPublisher(self.pub(WrenchStamped, "/rig/force_reference"), WrenchStamped())
         self.p_state = NamedValuesPublisher(self.pub(JointState, "/rig/impedance_state"), IMPEDANCE_NAMES)
-        self.sub(JointState, "/rig/joint_states", self.on_joint)
-        self.sub(WrenchStamped, "/rig/load_cell", self.on_force)
+        self.sub(JointState, "/rig/joint_states", lambda m: self.on_input("joint_states", m, m.position[0]))
+        self.sub(WrenchStamped, "/rig/load_cell", lambda m: self.on_input("load_cell", m, m.wrench.force.x))
         self.start_watchdog(["joint_states", "load_cell", "pressure_a", "pressure_b"])
 
     def on_stale(self, names: list[str]) -> None:
@@ -63,29 +64,10 @@ class ImpedanceControllerNode(RigNode):
             self.core.set_action(self.supervisor.action, t, self.part("safety").unload_rate)
             self.publish_status(self.stamp_ns(self.next_k))
 
-    def on_joint(self, msg: JointState) -> None:
-        self.input_seen("joint_states")
-        self._pos[sample_index(stamp_ns(msg), self.period)] = msg.position[0]
-        self.try_step()
-
-    def on_force(self, msg: WrenchStamped) -> None:
-        self.input_seen("load_cell")
-        self._force[sample_index(stamp_ns(msg), self.period)] = msg.wrench.force.x
-        self.try_step()
-
-    def on_pressure(self, name: str, buf: dict[int, float], msg: FluidPressure) -> None:
+    def on_input(self, name: str, msg: Any, value: float) -> None:
         self.input_seen(name)
-        buf[sample_index(stamp_ns(msg), self.period)] = msg.fluid_pressure
-        self.try_step()
-
-    def try_step(self) -> None:
-        pos, force, pa, pb = self._pos, self._force, self._pa, self._pb
-        ready = sorted(k for k in force if k in pos and k in pa and k in pb and k >= self.next_k)
-        for k in ready:
-            self.step(k, (pos.pop(k), force.pop(k), pa.pop(k), pb.pop(k)))
-        for buf in (pos, force, pa, pb):
-            for k in [k for k in buf if k < self.next_k]:
-                del buf[k]
+        for k, s in self.sync.put(sample_index(stamp_ns(msg), self.period), name, value):
+            self.step(k, (s["joint_states"], s["load_cell"], s["pressure_a"], s["pressure_b"]))
 
     def _cross_check(self, values: dict[str, Any]) -> None:
         super()._cross_check(values)
@@ -98,15 +80,17 @@ class ImpedanceControllerNode(RigNode):
         self._latest[key] = value
 
     def on_valve(self, msg: JointState) -> None:
-        v = named_values(msg, VALVE_NAMES)
-        self._latest["saturated"], self._latest["voltage"] = v[2] > 0.5, v[0]
+        v = read(msg, "/rig/valve_command")
+        self._latest["saturated"], self._latest["voltage"] = v.saturated > 0.5, v.voltage
 
     def step(self, k: int, sample: tuple[float, float, float, float]) -> None:
         """Sample k = (x_p, F_1, P_A, P_B) with the previous sample's estimate and valve state."""
         dt = self.period
         self.step_boundary(dt)
         lat = self._latest
-        out, _, run = self.stage.step(dt, k * dt, sample, Feedback(lat["velocity"], lat["saturated"], lat["voltage"]))
+        y = SensorSample(k * dt, *sample)
+        result = self.stage.step(dt, k * dt, y, Feedback(lat["velocity"], lat["saturated"], lat["voltage"]))
+        out, run = result.output, result.run
         ns = self.stamp_ns(k)
         self.p_cmd.publish((out.position_command, *out.feedforward, 1.0 if run else 0.0), ns)
         self.p_ref.msg.wrench.force.x = out.force_reference

@@ -7,7 +7,7 @@ from typing import Any
 
 from sensor_msgs.msg import JointState
 
-from ..contract import ESTIMATE_NAMES, VALVE_NAMES, named_values, sample_index, stamp_ns
+from ..contract import ESTIMATE_NAMES, read, sample_index, stamp_ns
 from ..core.params import ObserverParams
 from ..core.stages import ObserverStage
 from ..ros.messages import NamedValuesPublisher
@@ -42,8 +42,8 @@ class RBFObserverNode(RigNode):
         self.advance()
 
     def on_valve(self, msg: JointState) -> None:
-        v = named_values(msg, VALVE_NAMES)
-        self._valve[self._k(msg)] = (v[0], v[5])
+        v = read(msg, "/rig/valve_command")
+        self._valve[self._k(msg)] = (v.voltage, v.load_pressure)
         self.advance()
 
     def advance(self) -> None:

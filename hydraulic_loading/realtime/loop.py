@@ -191,7 +191,8 @@ class FixedRateLoop:
                     core.skip(hs.periods - 1)
                     if hs.periods * T >= p.stall_time - 1e-12:
                         self._overrun(k * T, "stalled", hs.periods)
-                out, est, valve = core.step(k * T, hs.sample)
+                c = core.step(k * T, hs.sample)
+                valve = c.valve
                 try:
                     hw.write(clock() - t0, valve.voltage)
                 except HardwareError as exc:
@@ -211,7 +212,7 @@ class FixedRateLoop:
                 else:
                     run_misses = 0
                 if self.on_tick is not None:
-                    self.on_tick(k, hs, out, est, valve)
+                    self.on_tick(k, hs, c.outer, c.estimate, valve)
                 k += 1
                 if core.stopped:
                     self.stop_reason = f"safety stop: {core.outer_stage.supervisor.trips[-1].message}" \

@@ -2,6 +2,7 @@
 
 import math
 
+from hydraulic_loading.core.bench.plant import SensorSample
 from hydraulic_loading.core.control.position.observer import StateEstimate
 from hydraulic_loading.core.params import (
     EstimatorParams,
@@ -22,7 +23,7 @@ DT = 2e-4
 def test_bench_nulls_a_non_finite_command_and_keeps_exact_sample_times():
     bench = BenchStage(PlantParams(), SensorParams(), ValveParams(), FaultParams(), DT)
     for k in range(3):
-        y, _, _ = bench.sample()
+        y = bench.sample().sample
         assert y.time == k * DT
         assert bench.advance(math.nan if k == 1 else 1.0) == (0.0 if k == 1 else 1.0)
     assert bench.invalid_commands == 1 and bench.k == 3
@@ -41,12 +42,13 @@ def test_inner_stage_gives_valve_null_when_stopped_or_given_nan():
 
 def test_outer_stage_keeps_the_last_valid_sample_and_stops_on_repeated_invalid_ones():
     outer = OuterStage(OuterParams(), EstimatorParams(), SpectrumParams(), SafetyParams())
-    _, used, run = outer.step(DT, 0.0, (0.01, 0.0, 5e6, 5e6), Feedback())
-    assert used == (0.01, 0.0, 5e6, 5e6) and run
-    _, used, _ = outer.step(DT, DT, (math.nan, 0.0, 5e6, 5e6), Feedback())
-    assert used == (0.01, 0.0, 5e6, 5e6)  # the invalid sample is not given to the law
+    first = SensorSample(0.0, 0.01, 0.0, 5e6, 5e6)
+    step = outer.step(DT, 0.0, first, Feedback())
+    assert step.sample == first and step.run
+    step = outer.step(DT, DT, SensorSample(DT, math.nan, 0.0, 5e6, 5e6), Feedback())
+    assert step.sample == first  # the invalid sample is not given to the law
     assert outer.supervisor.invalid_samples == 1
-    runs = [outer.step(DT, (k + 2) * DT, None, Feedback())[2] for k in range(40)]  # a dropout: the watchdog
+    runs = [outer.step(DT, (k + 2) * DT, None, Feedback()).run for k in range(40)]  # a dropout: the watchdog
     assert outer.stopped and runs[-1] is False
 
 

@@ -26,7 +26,7 @@ def test_lockstep_reads_and_writes_equal_the_offline_loop_bit_for_bit():
         r = ref.step()
         hs = hw.read(k * T)
         assert hs.periods == 1
-        _, _, valve = core.step(k * T, hs.sample)
+        valve = core.step(k * T, hs.sample).valve
         hw.write(k * T, valve.voltage)
         assert hs.sample.force == r.sample.force and valve.voltage == r.valve.voltage
 
