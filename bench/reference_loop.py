@@ -123,9 +123,9 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     inv_v, inv_a = 1.0 / (2.0 * wv * wv), 1.0 / (2.0 * wa * wa)
     l0 = ob.bandwidth
     eta = ob.learning_rate_scale * l0**4
-    ob_gain, ob_leak, ob_ps = ob.input_gain, ob.leakage_rate, ob.supply_pressure
+    ob_gain, ob_leak, ob_ps = config.nominal.input_gain, ob.leakage_rate, config.nominal.supply_pressure
     # the sampled-data observer's matrices (designed once for the period, as core.control.position.observer does)
-    obs_phi, obs_gamma, obs_gain = discrete_observer(ob, dt)
+    obs_phi, obs_gamma, obs_gain = discrete_observer(ob, config.nominal, dt)
     (o11, o12, o13), (o21, o22, o23), (o31, o32, o33) = obs_phi
     (b1o, b2o, b3o), (l1o, l2o, l3o) = obs_gamma, obs_gain
     weights = [0.0] * (n_rbf * n_rbf)
@@ -142,8 +142,8 @@ def reference_run(config: RigConfig, steps: int | None = None) -> tuple[list[flo
     k1, k2, k3 = ip.k_1, ip.k_2, ip.k_3
     beta_1, beta_2, delta_1 = ip.beta_1_initial, ip.beta_2_initial, 0.0
     b1lo, b1hi, b2lo, b2hi = ip.beta_1_min, ip.beta_1_max, ip.beta_2_min, ip.beta_2_max
-    gam1, gam2, lam1, p1 = ip.gamma_1, ip.gamma_2, ip.lambda_1, ip.input_gain
-    in_ps, u_lim = ip.supply_pressure, ip.valve_input_limit
+    gam1, gam2, lam1, p1 = ip.gamma_1, ip.gamma_2, ip.lambda_1, config.nominal.input_gain
+    in_ps, u_lim = config.nominal.supply_pressure, ip.valve_input_limit
     in_floor = 0.01 * in_ps
 
     forces = [0.0] * n_steps

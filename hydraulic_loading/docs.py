@@ -20,8 +20,8 @@ README = ROOT / "README.md"
 GENERATED = ROOT / "docs" / "nodes.md"  # holds the <!-- params --> and <!-- contract --> tables
 NODE_PARTS = {
     "bench_simulator": ["plant", "sensors", "valve", "fault"],
-    "rbf_observer": ["observer"],
-    "position_controller": ["inner"],
+    "rbf_observer": ["nominal", "observer"],
+    "position_controller": ["nominal", "inner"],
     "impedance_controller": ["outer", "estimator", "spectrum", "safety"],
     "realtime_controller": [*PART_TYPES, "realtime"],
 }

@@ -75,7 +75,7 @@ def write_bag(result: Any, bag: Path) -> Path:
         clock = w.add_connection("/clock", "rosgraph_msgs/msg/Clock", typestore=TYPESTORE,
                                  offered_qos_profiles=topic_qos("/clock"))
         clock_raw = FixedLayout.probe("rosgraph_msgs/msg/Clock", 0).encode(sec, nsec, np.zeros((len(ns), 0)))
-        values = _topic_values(s, result.config.inner.supply_pressure)
+        values = _topic_values(s, result.config.nominal.supply_pressure)
         per_topic = []
         for name in SERIES_TOPICS:
             msgtype = topic(name).type

@@ -13,6 +13,7 @@ from .params import (
     EstimatorParams,
     FaultParams,
     InnerParams,
+    NominalParams,
     ObserverParams,
     OuterParams,
     ParameterError,
@@ -36,6 +37,7 @@ PART_TYPES: dict[str, type] = {
     "plant": PlantParams,
     "sensors": SensorParams,
     "valve": ValveParams,
+    "nominal": NominalParams,
     "observer": ObserverParams,
     "inner": InnerParams,
     "estimator": EstimatorParams,
@@ -54,6 +56,7 @@ class RigConfig:
     plant: PlantParams = field(default_factory=PlantParams)
     sensors: SensorParams = field(default_factory=SensorParams)
     valve: ValveParams = field(default_factory=ValveParams)
+    nominal: NominalParams = field(default_factory=NominalParams)
     observer: ObserverParams = field(default_factory=ObserverParams)
     inner: InnerParams = field(default_factory=InnerParams)
     estimator: EstimatorParams = field(default_factory=EstimatorParams)
@@ -87,8 +90,8 @@ class RigConfig:
         check_control_period(self.run.control_period, self.observer, self.inner)
         # the law against the controller's valve model and, where it is slower, the bench's valve
         for frequency in sorted({self.inner.valve_natural_frequency, self.valve.natural_frequency}):
-            check_valve(self.run.control_period, self.observer, self.inner, frequency)
-        check_force_law(self.run.control_period, self.outer, self.inner, self.estimator.initial_stiffness)
+            check_valve(self.run.control_period, self.observer, self.inner, frequency, self.nominal)
+        check_force_law(self.run.control_period, self.outer, self.inner, self.estimator.initial_stiffness, self.nominal)
         check_programme(self.run, self.plant, self.outer, self.spectrum, self.safety)
 
     def flat(self) -> dict[str, Any]:

@@ -61,8 +61,8 @@ class ControlCore:
         self.dt = config.run.control_period
         self.outer_stage = OuterStage(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum),
                                       config.safety)
-        self.observer = ObserverStage(config.observer)
-        self.inner_stage = InnerStage(config.inner, self.dt)
+        self.observer = ObserverStage(config.observer, config.nominal)
+        self.inner_stage = InnerStage(config.inner, self.dt, config.nominal)
         self.feedback = Feedback()
         self.stopped = False
         # discretise now for the period, not at the first step (a realtime loop's first tick would pay for it)

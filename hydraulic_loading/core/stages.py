@@ -29,6 +29,7 @@ from .params import (
     EstimatorParams,
     FaultParams,
     InnerParams,
+    NominalParams,
     ObserverParams,
     OuterParams,
     PlantParams,
@@ -123,8 +124,8 @@ class ObserverStage:
     The estimate starts at the first position sample, at rest.
     """
 
-    def __init__(self, params: ObserverParams) -> None:
-        self.observer = RBFObserver(params)
+    def __init__(self, params: ObserverParams, nominal: NominalParams | None = None) -> None:
+        self.observer = RBFObserver(params, nominal)
         self.last_voltage = 0.0
         self.last_load_pressure = 0.0
         self.last_position = 0.0
@@ -141,15 +142,13 @@ class ObserverStage:
         if self._first:
             self.observer.x1 = position
             self._first = False
-        p = self.observer.params
-        flow = load_flow_input(self.last_voltage, self.last_load_pressure, p.supply_pressure)
+        flow = load_flow_input(self.last_voltage, self.last_load_pressure, self.observer.nominal.supply_pressure)
         return self.observer.step(dt, position, flow)
 
     def skip(self, dt: float, periods: int) -> None:
         """``periods`` samples the controller never got (a late loop): the estimate runs on the model with the
         input that was held meanwhile, so the next sample does not look like a jump over one period."""
-        p = self.observer.params
-        flow = load_flow_input(self.last_voltage, self.last_load_pressure, p.supply_pressure)
+        flow = load_flow_input(self.last_voltage, self.last_load_pressure, self.observer.nominal.supply_pressure)
         for _ in range(periods):
             self.observer.predict(dt, flow)
 
@@ -225,8 +224,8 @@ class InnerStage:
     """``step(dt, position, estimate, command, run, load_pressure)`` -> ValveCommand; ``run`` False (the
     supervisor stopped) or an invalid input gives valve null (counted), never a NaN."""
 
-    def __init__(self, params: InnerParams, period: float) -> None:
-        self.law = build_position_controller(params, period)
+    def __init__(self, params: InnerParams, period: float, nominal: NominalParams | None = None) -> None:
+        self.law = build_position_controller(params, period, nominal)
         self.invalid_inputs = 0
         self.last_error: str | None = None
 
@@ -243,3 +242,6 @@ class InnerStage:
 
     def set_params(self, params: InnerParams) -> None:
         self.law.set_params(params)
+
+    def set_nominal(self, nominal: NominalParams) -> None:
+        self.law.set_nominal(nominal)

@@ -8,7 +8,7 @@ from sensor_msgs.msg import FluidPressure, JointState
 
 from ..contract import VALVE_NAMES, read, sample_index, stamp_ns
 from ..core.control.position.observer import StateEstimate
-from ..core.params import InnerParams
+from ..core.params import InnerParams, NominalParams
 from ..core.stages import InnerStage
 from ..ros.messages import NamedValuesPublisher
 from ..ros.node import RigNode
@@ -20,8 +20,9 @@ INPUTS = ("pos", "pa", "pb", "est", "cmd")
 
 class PositionControllerNode(RigNode):
     def __init__(self) -> None:
-        super().__init__("position_controller", {"inner": ("inner.", InnerParams())})
-        self.stage = InnerStage(self.part("inner"), self.period)
+        super().__init__("position_controller", {"inner": ("inner.", InnerParams()),
+                                                "nominal": ("nominal.", NominalParams())})
+        self.stage = InnerStage(self.part("inner"), self.period, self.part("nominal"))
         self.invalid_inputs = 0
         self.stale_inputs: list[str] = []
         self.sync = SampleSync(tuple(INPUTS))
@@ -70,6 +71,8 @@ class PositionControllerNode(RigNode):
     def apply_params(self, part: str, obj: Any) -> None:
         if part == "inner":
             self.stage.set_params(obj)
+        elif part == "nominal":
+            self.stage.set_nominal(obj)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -8,7 +8,7 @@ from typing import Any
 from sensor_msgs.msg import JointState
 
 from ..contract import ESTIMATE_NAMES, read, sample_index, stamp_ns
-from ..core.params import ObserverParams
+from ..core.params import NominalParams, ObserverParams
 from ..core.stages import ObserverStage
 from ..ros.messages import NamedValuesPublisher
 from ..ros.node import RigNode
@@ -22,8 +22,9 @@ class RBFObserverNode(RigNode):
     pressure topic (two deliveries a step fewer: bench/graph_hops.py)."""
 
     def __init__(self) -> None:
-        super().__init__("rbf_observer", {"observer": ("observer.", ObserverParams())})
-        self.stage = ObserverStage(self.part("observer"))
+        super().__init__("rbf_observer", {"observer": ("observer.", ObserverParams()),
+                                         "nominal": ("nominal.", NominalParams())})
+        self.stage = ObserverStage(self.part("observer"), self.part("nominal"))
         self.next_k = 0
         self.applied_k = -1  # index of the last valve command whose input U is known
         self._pos: dict[int, float] = {}
@@ -73,7 +74,7 @@ class RBFObserverNode(RigNode):
         if not (math.isfinite(est.velocity) and math.isfinite(est.acceleration)):
             # the estimate diverged (e.g. realtime inputs out of step): restart it at the measurement
             self.get_logger().error(f"sample {k}: estimate diverged; observer restarted at x_p", throttle_duration_sec=1.0)
-            self.stage = ObserverStage(self.part("observer"))
+            self.stage = ObserverStage(self.part("observer"), self.part("nominal"))
             est = self.stage.step(dt, position)
         self.p_est.publish((est.position, est.velocity, est.acceleration), self.stamp_ns(k))
         self.next_k = k + 1
@@ -81,6 +82,8 @@ class RBFObserverNode(RigNode):
     def apply_params(self, part: str, obj: Any) -> None:
         if part == "observer":
             self.stage.observer.set_params(obj)
+        elif part == "nominal":
+            self.stage.observer.set_nominal(obj)
 
 
 def main(args: list[str] | None = None) -> int:

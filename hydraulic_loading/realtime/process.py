@@ -108,6 +108,9 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
             core.observer.observer.set_params(obj)
         elif part == "inner":
             core.inner_stage.set_params(obj)
+        elif part == "nominal":
+            core.observer.observer.set_nominal(obj)
+            core.inner_stage.set_nominal(obj)
         elif part in ("plant", "sensors", "valve") and getattr(hw, "bench", None) is not None:
             hw.bench.set_params(part, obj)  # type: ignore[attr-defined]
         elif part == "realtime":

@@ -57,8 +57,19 @@ def _check_value(name: str, f: Any, value: Any) -> Any:
 
 
 # parameters that were renamed: an old name is refused with the new one (params files, --set, -p)
+NOMINAL = "the observer and the position laws share one nominal model of the plant (nominal.*)"
 GROUPED = "the force loop's parameters are grouped by concern (outer.tare, impedance, variable, scheduled, hold, harmonic)"
 RENAMED: dict[str, tuple[str, str]] = {
+    "observer.input_gain": ("nominal.input_gain", NOMINAL),
+    "inner.input_gain": ("nominal.input_gain", NOMINAL),
+    "observer.supply_pressure": ("nominal.supply_pressure", NOMINAL),
+    "inner.supply_pressure": ("nominal.supply_pressure", NOMINAL),
+    "observer.nominal_beta_1": ("nominal.beta_1", NOMINAL),
+    "inner.nominal_beta_1": ("nominal.beta_1", NOMINAL),
+    "observer.nominal_beta_2": ("nominal.beta_2", NOMINAL),
+    "inner.nominal_beta_2": ("nominal.beta_2", NOMINAL),
+    "inner.piston_area": ("nominal.piston_area", NOMINAL),
+    "inner.piston_mass": ("nominal.piston_mass", NOMINAL),
     "outer.tare_time": ("outer.tare.time", GROUPED),
     "outer.force_noise_floor": ("outer.tare.noise_floor", GROUPED),
     "outer.impedance_mass": ("outer.impedance.mass", GROUPED),

@@ -14,6 +14,19 @@ _NOMINAL_BETA = _NOMINAL.nominal_beta()
 
 
 @dataclass(frozen=True)
+class NominalParams:
+    """The controllers' one nominal model of the plant, model (7): the observer and both position laws use it."""
+
+    input_gain: float = param(_NOMINAL.input_gain(), "p_1, nominal valve input gain of model (7)", "m/(s^3 V sqrt(Pa))",
+                              1e-6, 1e6)
+    supply_pressure: float = param(10e6, "P_s known to the controllers (U of the applied u)", "Pa", 1e5, 1e8)
+    beta_1: float = param(_NOMINAL_BETA[0], "beta_1 of model (7) (the observer's network corrects it)", "1/s^2", 0.0, 1e8)
+    beta_2: float = param(_NOMINAL_BETA[1], "beta_2 of model (7) (E2)", "1/s", 0.0, 1e6)
+    piston_area: float = param(4.71e-4, "A_p (the classical law's load pressure from acceleration)", "m^2", 1e-6, 1.0)
+    piston_mass: float = param(10.0, "m_p", "kg", 0.1, 1e4)
+
+
+@dataclass(frozen=True)
 class ObserverParams:
     """RBF neural-network state observer, eqs. (13)-(17), E5-E6."""
 
@@ -21,10 +34,6 @@ class ObserverParams:
     omega_1: float = param(3.0, "omega_1 of eq. (13)", "", 0.0, 100.0)
     omega_2: float = param(3.0, "omega_2 of eq. (13)", "", 0.0, 100.0)
     omega_3: float = param(1.0, "omega_3 of eq. (13)", "", 0.0, 100.0)
-    input_gain: float = param(_NOMINAL.input_gain(), "p_1, nominal valve input gain of model (7)", "m/(s^3 V sqrt(Pa))", 1e-6, 1e6)
-    supply_pressure: float = param(10e6, "P_s known to the observer (for U of the applied u)", "Pa", 1e5, 1e8)
-    nominal_beta_1: float = param(_NOMINAL_BETA[0], "beta_1 of the nominal model the network corrects", "1/s^2", 0.0, 1e8)
-    nominal_beta_2: float = param(_NOMINAL_BETA[1], "beta_2 of the nominal model the network corrects (E2)", "1/s", 0.0, 1e6)
     velocity_range: float = param(1.2, "RBF centres span +-this piston velocity", "m/s", 1e-3, 100.0)
     acceleration_range: float = param(200.0, "RBF centres span +-this piston acceleration", "m/s^2", 1e-3, 1e5)
     nodes_per_axis: int = param(3, "RBF centres per input axis (grid over velocity x acceleration)", "", 1, 15)
@@ -50,8 +59,6 @@ class InnerParams:
     gamma_1: float = param(5e-3, "adaptation rate of beta_1 (Gamma, E7)", "", 0.0, 1e6)
     gamma_2: float = param(1e-2, "adaptation rate of beta_2 (Gamma, E7)", "", 0.0, 1e6)
     lambda_1: float = param(8e-5, "lambda_1, adaptation rate of Delta_1_hat (eq. 25)", "1/s", 0.0, 1e6)
-    input_gain: float = param(_NOMINAL.input_gain(), "p_1, nominal valve input gain of model (7)", "m/(s^3 V sqrt(Pa))", 1e-6, 1e6)
-    supply_pressure: float = param(10e6, "P_s known to the controller", "Pa", 1e5, 1e8)
     valve_input_limit: float = param(10.0, "|u| limit of the valve command", "V", 0.1, 100.0)
     command_filter_bandwidth: float = param(
         750.0, "omega_f of the 4th-order critically damped command filter making x_c C^3 (E10)", "rad/s", 1.0, 1e5
@@ -83,13 +90,6 @@ class InnerParams:
         "V/Pa", -1.0, 1e-4)
     pressure_highpass: float = param(150.0, "classical: w_hp, corner of the load-pressure feedback's high-pass",
                                      "rad/s", 0.01, 1e4)
-    nominal_beta_1: float = param(_NOMINAL_BETA[0], "classical: beta_1 of the nominal model (7) it inverts",
-                                  "1/s^2", 1.0, 1e8)
-    nominal_beta_2: float = param(_NOMINAL_BETA[1], "classical: beta_2 of the nominal model (7) it inverts (E2)",
-                                  "1/s", 0.0, 1e6)
-    piston_area: float = param(4.71e-4, "classical: A_p of the nominal model (load pressure from acceleration)",
-                               "m^2", 1e-6, 1.0)
-    piston_mass: float = param(10.0, "classical: m_p of the nominal model", "kg", 0.1, 1e4)
 
     @property
     def resolved_law(self) -> str:

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING
 from ..schema import ParameterError
 
 if TYPE_CHECKING:  # the parameter sets are only read here: no import circle with params.check()
-    from ..params import InnerParams, ObserverParams, OuterParams
+    from ..params import InnerParams, NominalParams, ObserverParams, OuterParams
 
 MARGIN = 0.9
 
@@ -77,7 +77,8 @@ def valve_frequency_limit(observer: ObserverParams, inner: InnerParams) -> float
     return 225.0 * (observer.bandwidth / 1000.0) ** 0.57 * (k / 1000.0) ** 1.2 * (inner.k_3 / 1500.0) ** 0.17
 
 
-def check_valve(period: float, observer: ObserverParams, inner: InnerParams, valve_frequency: float) -> None:
+def check_valve(period: float, observer: ObserverParams, inner: InnerParams, valve_frequency: float,
+                nominal: NominalParams | None = None) -> None:
     """Raise ParameterError if the position law would limit-cycle with a valve of ``valve_frequency`` (Hz):
     backstepping below its measured limit, the classical law with modelled margins below 6 dB / 30 deg."""
     if inner.resolved_law == "backstepping":
@@ -107,7 +108,7 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
 
     model = inner if valve_frequency == inner.valve_natural_frequency else replace(
         inner, valve_natural_frequency=valve_frequency)
-    gain, kp, met = automatic_design_status(inner, period)
+    gain, kp, met = automatic_design_status(inner, period, nominal=nominal)
     if not met:
         valve = "a static valve" if math.isinf(inner.valve_natural_frequency) else \
             f"the modelled {inner.valve_natural_frequency:g} Hz valve"
@@ -119,7 +120,7 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
             f"inner.pressure_highpass {inner.pressure_highpass:g} rad/s and {valve} at T_s {period * 1e3:g} ms "
             "(a fast integral costs phase at the crossover); lower inner.position_integral, or set "
             "inner.position_gain and inner.pressure_feedback yourself")
-    m = classical_margins(model, period, gain, kp)
+    m = classical_margins(model, period, gain, kp, nominal=nominal)
     if m.gain_margin_db < MIN_GAIN_MARGIN_DB or m.phase_margin_deg < MIN_PHASE_MARGIN_DEG:
         raise ParameterError(
             "inner.position_gain",
@@ -170,7 +171,7 @@ def check_force_integral(outer: OuterParams, inner: InnerParams) -> None:
 
 
 @functools.lru_cache(maxsize=64)
-def tracking_integral_limit(period: float, inner: InnerParams) -> float:
+def tracking_integral_limit(period: float, inner: InnerParams, nominal: NominalParams | None = None) -> float:
     """Fastest outer.hold.tracking_bandwidth (rad/s): the position loop's bandwidth, the classical law's
     modelled gain crossover (core.control.position.loop_model) or, for backstepping, the command filter's -3 dB bandwidth
     (cached: the design behind it takes ~0.1 s and a configuration is checked at every load and live change)."""
@@ -178,20 +179,22 @@ def tracking_integral_limit(period: float, inner: InnerParams) -> float:
     if inner.resolved_law == "classical":
         from ..control.position.loop_model import automatic_design, classical_margins
 
-        crossover = classical_margins(inner, period, *automatic_design(inner, period)).crossover_rad_s
+        design = automatic_design(inner, period, nominal=nominal)
+        crossover = classical_margins(inner, period, *design, nominal=nominal).crossover_rad_s
         if math.isfinite(crossover):
             limit = min(limit, crossover)
     return limit
 
 
-def check_tracking_integral(period: float, outer: OuterParams, inner: InnerParams) -> None:
+def check_tracking_integral(period: float, outer: OuterParams, inner: InnerParams,
+                            nominal: NominalParams | None = None) -> None:
     """Reject a tracking integral at or above the position loop's bandwidth. It closes a first-order loop of
     bandwidth w_x around the position loop, which rings as w_x nears that loop's crossover. Measured (R1 + 100 Hz
     valve, modelled crossover 97 rad/s, 4.1 steady state, 2 seeds): 50 rad/s 0.021 N, 100 0.024 N, 200 0.036 N,
     400 6.0 N, 800 9.2 N."""
     if outer.hold.tracking_bandwidth <= 0.0:
         return
-    limit = tracking_integral_limit(period, inner)
+    limit = tracking_integral_limit(period, inner, nominal)
     if outer.hold.tracking_bandwidth >= limit:
         raise ParameterError(
             "outer.hold.tracking_bandwidth",
@@ -223,7 +226,8 @@ def check_damping(outer: OuterParams, stiffness: float) -> None:
         )
 
 
-def check_force_law(period: float, outer: OuterParams, inner: InnerParams, stiffness: float) -> None:
+def check_force_law(period: float, outer: OuterParams, inner: InnerParams, stiffness: float,
+                    nominal: NominalParams | None = None) -> None:
     """The checks of the force law ``outer.damping_mode`` names: the paper's laws their damping floor (at the
     stiffness estimate ``stiffness``), the scheduled law its force and tracking integrals."""
     from ..control.force.controller import FORCE_LAWS
@@ -232,4 +236,4 @@ def check_force_law(period: float, outer: OuterParams, inner: InnerParams, stiff
         check_damping(outer, stiffness)
     else:
         check_force_integral(outer, inner)
-        check_tracking_integral(period, outer, inner)
+        check_tracking_integral(period, outer, inner, nominal)

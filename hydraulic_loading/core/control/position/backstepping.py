@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 
-from ...params import InnerParams
+from ...params import InnerParams, NominalParams
 from .command import CommandFilter
 from .law import ControllerInputError, ValveCommand, load_flow_voltage, project
 from .observer import StateEstimate, load_flow_input
@@ -32,13 +32,18 @@ class BacksteppingController:
     The command filter starts at the first measured position, at rest.
     """
 
-    def __init__(self, params: InnerParams) -> None:
+    def __init__(self, params: InnerParams, nominal: NominalParams | None = None) -> None:
         self.params = params
+        self.nominal = nominal or NominalParams()
         self.beta_1 = params.beta_1_initial
         self.beta_2 = params.beta_2_initial
         self.delta_1 = 0.0
         self.filter = CommandFilter(params.command_filter_bandwidth, 0.0)
         self._first = True
+
+    def set_nominal(self, nominal: NominalParams) -> None:
+        """A new nominal model (p_1, P_s) at a step boundary."""
+        self.nominal = nominal
 
     def set_params(self, params: InnerParams) -> None:
         """New gains and bounds at a step boundary; the adapted estimates are kept (re-projected)."""
@@ -78,8 +83,8 @@ class BacksteppingController:
         a1dd = xc3 - k1 * (x3 - xc2)
         a2d = a1dd - k2 * (x3 - a1d)
         u_p = self.beta_1 * xc1 + self.beta_2 * xc2 - k3 * z3 - self.delta_1 + a2d
-        big_u = u_p / p.input_gain
-        u = load_flow_voltage(big_u, load_pressure, p.supply_pressure)
+        big_u = u_p / self.nominal.input_gain
+        u = load_flow_voltage(big_u, load_pressure, self.nominal.supply_pressure)
         lim = p.valve_input_limit
         saturated = abs(u) > lim
         if saturated:
@@ -88,4 +93,4 @@ class BacksteppingController:
         self.beta_1 = project(self.beta_1 + dt * p.gamma_1 * (-xc1) * z3, p.beta_1_min, p.beta_1_max)
         self.beta_2 = project(self.beta_2 + dt * p.gamma_2 * (-xc2) * z3, p.beta_2_min, p.beta_2_max)
         self.delta_1 += dt * p.lambda_1 * z3
-        return ValveCommand(u, load_flow_input(u, load_pressure, p.supply_pressure), saturated, xc, xc1)
+        return ValveCommand(u, load_flow_input(u, load_pressure, self.nominal.supply_pressure), saturated, xc, xc1)

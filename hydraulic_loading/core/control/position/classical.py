@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 
-from ...params import InnerParams
+from ...params import InnerParams, NominalParams
 from .command import CommandFilter
 from .law import ControllerInputError, ValveCommand, load_flow_voltage
 from .loop_model import automatic_design
@@ -52,7 +52,7 @@ class ClassicalPositionController:
     """``step(dt, position, estimate, raw_command, load_pressure, feedforward)`` -> ValveCommand
     (the same interface as the backstepping controller; the estimate is not used)."""
 
-    def __init__(self, params: InnerParams, period: float = 2e-4) -> None:
+    def __init__(self, params: InnerParams, period: float = 2e-4, nominal: NominalParams | None = None) -> None:
         self.filter = CommandFilter(params.command_filter_bandwidth, 0.0)
         self.integral = 0.0  # K_x K_i int e dt, the integral's velocity demand, m/s (kept across gain changes)
         self.pressure_lowpass = 0.0
@@ -61,29 +61,36 @@ class ClassicalPositionController:
         self._first = True
         self._period = period
         self.params = params
+        self.nominal = nominal or NominalParams()
         self._configure()
 
     def _configure(self) -> None:
         p = self.params
-        self.gain, self.pressure_gain = automatic_design(p, self._period)
+        nm = self.nominal
+        self.gain, self.pressure_gain = automatic_design(p, self._period, nominal=nm)
         if math.isinf(p.valve_natural_frequency):
             c1, c2 = 0.0, 0.0
         else:
             w = 2.0 * math.pi * p.valve_natural_frequency
             c1, c2 = 2.0 * p.valve_damping_ratio / w, 1.0 / (w * w)
         c1 += 0.5 * self._period + p.feedforward_extra_lead  # the zero-order hold's lag, from the period
-        b1, b2, p1 = p.nominal_beta_1, p.nominal_beta_2, p.input_gain
+        b1, b2, p1 = nm.beta_1, nm.beta_2, nm.input_gain
         self._ff = (b1 / p1, (b2 + b1 * c1) / p1, (1.0 + b2 * c1 + b1 * c2) / p1, (c1 + b2 * c2) / p1)
         self._fb = b1 / p1
-        self._inertia = p.piston_mass / p.piston_area  # m_p / A_p
-        self._drag = b2 * p.piston_mass / p.piston_area  # B_p / A_p, with B_p / m_p ~ beta_2
+        self._inertia = nm.piston_mass / nm.piston_area  # m_p / A_p
+        self._drag = b2 * nm.piston_mass / nm.piston_area  # B_p / A_p, with B_p / m_p ~ beta_2
         w = p.command_filter_bandwidth  # the 4th derivative of x_c from the filter's own equation
         self._filter_gains = (w**4, 4 * w**3, 6 * w * w, 4 * w)
         self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)  # the pressure low-pass, per period
         # gamma_ff is given at the design period; the error it learns from lags the command by the loop's delay,
         # which grows with T_s, so a longer period adapts slower: bandwidth x delay stays as designed
         self._adaptation = p.feedforward_adaptation * min(1.0, ADAPTATION_DESIGN_PERIOD / self._period)
-        self._root_supply = math.sqrt(p.supply_pressure)  # k_p (V/Pa at P_L = 0) as a flow demand
+        self._root_supply = math.sqrt(nm.supply_pressure)  # k_p (V/Pa at P_L = 0) as a flow demand
+
+    def set_nominal(self, nominal: NominalParams) -> None:
+        """A new nominal model at a step boundary (the gains are designed again for it)."""
+        self.nominal = nominal
+        self._configure()
 
     def set_params(self, params: InnerParams) -> None:
         """New gains at a step boundary; the integral and the filters keep their state (bumpless)."""
@@ -114,7 +121,7 @@ class ClassicalPositionController:
         f = self._ff
         big_u = f[0] * xc1 + f[1] * xc2 + f[2] * xc3 + f[3] * xc4
         e = xc - position  # x_c at t_k+1: where the piston must be when u_k has acted
-        ps = p.supply_pressure
+        ps = self.nominal.supply_pressure
         big_u += self._fb * (self.gain * e + self.integral + self.theta_velocity * xc1
                              + self.theta_pressure * load_pressure / ps)
         # pressure feedback on what the command does not explain: the piston's own inertia and drag,
@@ -122,7 +129,7 @@ class ClassicalPositionController:
         p_dev = load_pressure - self._inertia * xc2 - self._drag * xc1
         self.pressure_lowpass += self._highpass * (p_dev - self.pressure_lowpass)
         big_u -= self.pressure_gain * (p_dev - self.pressure_lowpass) * self._root_supply
-        u = load_flow_voltage(big_u, load_pressure, p.supply_pressure)
+        u = load_flow_voltage(big_u, load_pressure, self.nominal.supply_pressure)
         lim = p.valve_input_limit
         saturated = abs(u) > lim
         if saturated:
@@ -134,4 +141,4 @@ class ClassicalPositionController:
             g = dt * self._adaptation * e
             self.theta_velocity = min(0.5, max(-0.5, self.theta_velocity + g * xc1))
             self.theta_pressure = min(0.5, max(-0.5, self.theta_pressure + g * load_pressure / ps))
-        return ValveCommand(u, load_flow_input(u, load_pressure, p.supply_pressure), saturated, xc, xc1)
+        return ValveCommand(u, load_flow_input(u, load_pressure, self.nominal.supply_pressure), saturated, xc, xc1)

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-from ...params import InnerParams
+from ...params import InnerParams, NominalParams
 from .backstepping import BacksteppingController
 from .classical import ClassicalPositionController
 from .law import PositionLaw
 
 
-def build_position_controller(params: InnerParams, period: float) -> PositionLaw:
-    """The position law ``params.law`` names (resolved once; core.control.position.classical for ``classical``)."""
+def build_position_controller(params: InnerParams, period: float, nominal: NominalParams | None = None) -> PositionLaw:
+    """The position law ``params.law`` names (resolved once; core.control.position.classical for ``classical``), on
+    the nominal model ``nominal`` (default: the code's)."""
     if params.resolved_law == "classical":
-        return ClassicalPositionController(params, period)
-    return BacksteppingController(params)
+        return ClassicalPositionController(params, period, nominal)
+    return BacksteppingController(params, nominal)

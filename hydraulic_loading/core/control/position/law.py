@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Protocol
 
-from ...params import InnerParams
+from ...params import InnerParams, NominalParams
 from .observer import StateEstimate
 
 
@@ -47,6 +47,8 @@ class PositionLaw(Protocol):
     params: InnerParams
 
     def set_params(self, params: InnerParams) -> None: ...
+
+    def set_nominal(self, nominal: NominalParams) -> None: ...
 
     def step(self, dt: float, position: float, estimate: StateEstimate, raw_command: float, load_pressure: float,
              feedforward: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> ValveCommand: ...

@@ -26,6 +26,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ...params import NominalParams
+
 if TYPE_CHECKING:
     from ...params import InnerParams
 
@@ -60,19 +62,22 @@ def valve_response(w: np.ndarray, natural_frequency: float, damping_ratio: float
 
 
 def loop_response(inner: InnerParams, period: float, w: np.ndarray, position_gain: float | None = None,
-                  pressure_feedback: float | None = None, bulk_scale: float = 1.0, flow_scale: float = 1.0) -> np.ndarray:
-    """L(jw) of the classical loop for these parameters (``position_gain``, ``pressure_feedback`` override); the
-    plant's bulk modulus and valve flow gain may differ from the controller's model by the given factors."""
+                  pressure_feedback: float | None = None, bulk_scale: float = 1.0, flow_scale: float = 1.0, *,
+                  nominal: NominalParams | None = None) -> np.ndarray:
+    """L(jw) of the classical loop for these parameters (``position_gain``, ``pressure_feedback`` override) and the
+    nominal model (model 7; default the code's); the plant's bulk modulus and valve flow gain may differ from that
+    model by the given factors."""
+    nm = nominal or NominalParams()
     s = 1j * w
     kx = inner.position_gain if position_gain is None else position_gain
     ki = kx * inner.position_integral
-    b1, b2, p1 = inner.nominal_beta_1, inner.nominal_beta_2, inner.input_gain
-    root = math.sqrt(inner.supply_pressure)
+    b1, b2, p1 = nm.beta_1, nm.beta_2, nm.input_gain
+    root = math.sqrt(nm.supply_pressure)
     plant = p1 * bulk_scale * flow_scale * root / (s * (s * s + b2 * s + b1 * bulk_scale))
     plant = plant * valve_response(w, inner.valve_natural_frequency, inner.valve_damping_ratio) * np.exp(-s * period / 2)
     position = (b1 / p1) / root * (kx + ki / s)
     kp = inner.pressure_feedback if pressure_feedback is None else pressure_feedback
-    pressure = max(kp, 0.0) * s / (s + inner.pressure_highpass) * (inner.piston_mass / inner.piston_area) * (
+    pressure = max(kp, 0.0) * s / (s + inner.pressure_highpass) * (nm.piston_mass / nm.piston_area) * (
         s * s + b2 * s)
     return (position + pressure) * plant
 
@@ -98,26 +103,27 @@ def margins(w: np.ndarray, loop: np.ndarray) -> Margins:
 
 
 def classical_margins(inner: InnerParams, period: float, position_gain: float | None = None,
-                      pressure_feedback: float | None = None) -> Margins:
+                      pressure_feedback: float | None = None, *, nominal: NominalParams | None = None) -> Margins:
     w = frequencies(period)
-    return margins(w, loop_response(inner, period, w, position_gain, pressure_feedback))
+    return margins(w, loop_response(inner, period, w, position_gain, pressure_feedback, nominal=nominal))
 
 
 PRESSURE_FEEDBACK_GRID = (0.0, 5e-8, 1e-7, 1.5e-7, 2e-7, 2.5e-7)  # V/Pa, for the automatic design
 
 
-def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback: float | None = None) -> float:
+def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback: float | None = None, *,
+                            nominal: NominalParams | None = None) -> float:
     """The largest K_x (1/s, a 1.5x grid from 10, then bisection to 1 %) whose modelled loop keeps TARGET
     margins with this pressure feedback, and ROBUST margins on the ROBUST_PLANTS (coarse 300-point grid)."""
     w = frequencies(period, 300)
     model = inner if pressure_feedback is None else replace(inner, pressure_feedback=pressure_feedback)
 
     def ok(kx: float) -> bool:
-        m = margins(w, loop_response(model, period, w, kx))
+        m = margins(w, loop_response(model, period, w, kx, nominal=nominal))
         if m.gain_margin_db < TARGET_GAIN_MARGIN_DB or m.phase_margin_deg < TARGET_PHASE_MARGIN_DEG:
             return False
         for bulk, flow in ROBUST_PLANTS:
-            m = margins(w, loop_response(model, period, w, kx, bulk_scale=bulk, flow_scale=flow))
+            m = margins(w, loop_response(model, period, w, kx, bulk_scale=bulk, flow_scale=flow, nominal=nominal))
             if m.gain_margin_db < ROBUST_GAIN_MARGIN_DB or m.phase_margin_deg < ROBUST_PHASE_MARGIN_DEG:
                 return False
         return True
@@ -134,31 +140,33 @@ def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback
     return lo
 
 
-def automatic_design(inner: InnerParams, period: float) -> tuple[float, float]:
+def automatic_design(inner: InnerParams, period: float, *, nominal: NominalParams | None = None) -> tuple[float, float]:
     """(K_x, k_p): ``inner.position_gain`` and ``inner.pressure_feedback`` where set (> 0), else the pair with the
     largest K_x that keeps TARGET modelled margins (k_p from PRESSURE_FEEDBACK_GRID; the largest k_p on a tie).
     Where no K_x keeps them, K_x falls back to 10 1/s (``automatic_design_status`` says so; the stability check
     refuses such a setting)."""
-    kx, kp, _ = automatic_design_status(inner, period)
+    kx, kp, _ = automatic_design_status(inner, period, nominal=nominal)
     return kx, kp
 
 
-def automatic_design_status(inner: InnerParams, period: float) -> tuple[float, float, bool]:
+def automatic_design_status(inner: InnerParams, period: float, *,
+                            nominal: NominalParams | None = None) -> tuple[float, float, bool]:
     """``automatic_design`` and whether it met its targets: False when no K_x keeps the TARGET and ROBUST margins
     (the 10 1/s fallback is not a design: e.g. a position integral too fast for the valve)."""
     if inner.position_gain > 0.0 and inner.pressure_feedback >= 0.0:
         return inner.position_gain, inner.pressure_feedback, True
     if inner.pressure_feedback >= 0.0:
-        kx = automatic_position_gain(inner, period)
+        kx = automatic_position_gain(inner, period, nominal=nominal)
         return max(10.0, kx), inner.pressure_feedback, kx > 0.0
     if inner.position_gain > 0.0:  # K_x given: the k_p with the largest modelled gain margin
         w = frequencies(period, 300)
         kps = PRESSURE_FEEDBACK_GRID
-        gm = [margins(w, loop_response(inner, period, w, inner.position_gain, kp)).gain_margin_db for kp in kps]
+        gm = [margins(w, loop_response(inner, period, w, inner.position_gain, kp, nominal=nominal)).gain_margin_db
+              for kp in kps]
         return inner.position_gain, kps[int(np.argmax(gm))], True
     best = (0.0, 0.0)
     for kp in PRESSURE_FEEDBACK_GRID:
-        kx = automatic_position_gain(inner, period, kp)
+        kx = automatic_position_gain(inner, period, kp, nominal=nominal)
         if kx >= best[0] * 0.98:
             best = (kx, kp)
     return max(10.0, best[0]), best[1], best[0] > 0.0

@@ -37,17 +37,18 @@ import math
 from dataclasses import dataclass
 from operator import mul
 
-from ...params import ObserverParams
+from ...params import NominalParams, ObserverParams
 from .discrete import observer_gain, zoh
 
 
-def discrete_observer(params: ObserverParams, period: float) -> tuple[list[list[float]], list[float], list[float]]:
+def discrete_observer(params: ObserverParams, nominal: NominalParams, period: float,
+                      ) -> tuple[list[list[float]], list[float], list[float]]:
     """(Phi, Gamma, L_d) of the sampled-data observer for ``period`` (module docstring)."""
     import numpy as np
 
     l0 = params.bandwidth
     gains = np.array([params.omega_1 * l0, params.omega_2 * l0 * l0, params.omega_3 * l0**3])
-    a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, -params.nominal_beta_1, -params.nominal_beta_2]])
+    a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, -nominal.beta_1, -nominal.beta_2]])
     c = np.array([[1.0, 0.0, 0.0]])
     poles = np.exp(np.linalg.eigvals(a - np.outer(gains, c)) * period)
     phi, gamma = zoh(a, np.array([[0.0], [0.0], [1.0]]), period)
@@ -76,8 +77,10 @@ def load_flow_input(u: float, load_pressure: float, supply_pressure: float) -> f
 class RBFObserver:
     """The observer; ``step(dt, position, flow_input)`` advances it one control period."""
 
-    def __init__(self, params: ObserverParams, initial_position: float = 0.0) -> None:
+    def __init__(self, params: ObserverParams, nominal: NominalParams | None = None,
+                 initial_position: float = 0.0) -> None:
         self.params = params
+        self.nominal = nominal or NominalParams()
         self.x1 = initial_position
         self.x2 = 0.0
         self.x3 = 0.0
@@ -108,6 +111,11 @@ class RBFObserver:
         self.params = params
         self._configure()
 
+    def set_nominal(self, nominal: NominalParams) -> None:
+        """A new nominal model (model 7), applied at the next step; the state and weights are kept."""
+        self.nominal = nominal
+        self._period = -1.0  # redesigned at the next step
+
     def basis(self, v: float, a: float) -> list[float]:
         """h(x_hat): Gaussian node outputs at velocity v, acceleration a."""
         # separable: exp(-dv^2/2wv^2 - da^2/2wa^2) = exp(-dv^2/2wv^2) exp(-da^2/2wa^2), 2n exps not n^2
@@ -119,16 +127,15 @@ class RBFObserver:
     def design(self, dt: float) -> None:
         """The sampled-data matrices for period ``dt`` (computed at the first step of a new period otherwise)."""
         if dt != self._period:
-            self._phi, self._gamma, self._gain = discrete_observer(self.params, dt)
+            self._phi, self._gamma, self._gain = discrete_observer(self.params, self.nominal, dt)
             self._period = dt
 
     def predict(self, dt: float, flow_input: float) -> None:
         """One period without a measurement (a sample the controller never got): the model alone, x_hat(k+1) =
         Phi x_hat(k) + Gamma (W^T h + p_1 U); the weights hold."""
-        p = self.params
         self.design(dt)
         nn = sum(map(mul, self.weights, self.basis(self.x2, self.x3)))
-        drive = nn + p.input_gain * flow_input
+        drive = nn + self.nominal.input_gain * flow_input
         x = (self.x1, self.x2, self.x3)
         self.x1, self.x2, self.x3 = (sum(a * xi for a, xi in zip(row, x, strict=True)) + g * drive
                                      for row, g in zip(self._phi, self._gamma, strict=True))
@@ -148,7 +155,7 @@ class RBFObserver:
         b1, b2, b3 = self._gamma
         l1, l2, l3 = self._gain
         x1_, x2_, x3_ = self.x1, self.x2, self.x3
-        drive = nn + p.input_gain * flow_input
+        drive = nn + self.nominal.input_gain * flow_input
         x1 = a11 * x1_ + a12 * x2_ + a13 * x3_ + b1 * drive + l1 * e
         x2 = a21 * x1_ + a22 * x2_ + a23 * x3_ + b2 * drive + l2 * e
         x3 = a31 * x1_ + a32 * x2_ + a33 * x3_ + b3 * drive + l3 * e

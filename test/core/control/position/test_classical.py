@@ -11,7 +11,7 @@ from hydraulic_loading.core.control.position.backstepping import BacksteppingCon
 from hydraulic_loading.core.control.position.classical import ClassicalPositionController
 from hydraulic_loading.core.control.position.factory import build_position_controller
 from hydraulic_loading.core.loop import ObserverStage
-from hydraulic_loading.core.params import InnerParams, ObserverParams, PlantParams, ValveParams
+from hydraulic_loading.core.params import InnerParams, NominalParams, ObserverParams, PlantParams, ValveParams
 
 DT = 2e-4
 FREE = PlantParams(disturbance_amplitude=0.0, initial_position=0.05, contact_position=0.9)
@@ -187,7 +187,7 @@ def test_the_pressure_feedback_is_a_flow_demand_on_the_valve_branch_it_drives():
 
     from hydraulic_loading.core.control.position.observer import load_flow_input
 
-    p_l, ps = 3.0e6, INNER.supply_pressure
+    p_l, ps = 3.0e6, NominalParams().supply_pressure
     base = ClassicalPositionController(INNER, DT)
     base.step(DT, 0.05, None, 0.05, p_l)  # at rest under load: the demand is ~0, the high-pass state at p_l
     flows = []

@@ -8,7 +8,7 @@ import pytest
 
 from hydraulic_loading.core.bench.plant import BenchPlant
 from hydraulic_loading.core.control.position.observer import ObserverInputError, RBFObserver, load_flow_input
-from hydraulic_loading.core.params import ObserverParams, PlantParams
+from hydraulic_loading.core.params import NominalParams, ObserverParams, PlantParams
 
 
 def _expm(a: np.ndarray) -> np.ndarray:
@@ -25,8 +25,8 @@ def _expm(a: np.ndarray) -> np.ndarray:
 def test_error_poles_are_s_plus_l0_cubed_in_the_linear_case():
     """No network, no model error: the estimation error follows e' = l0 A0 e with A0's poles at -1 (E5)."""
     l0 = 1000.0
-    p = ObserverParams(bandwidth=l0, learning_rate_scale=0.0, nominal_beta_1=0.0, nominal_beta_2=0.0)
-    obs = RBFObserver(p)
+    p = ObserverParams(bandwidth=l0, learning_rate_scale=0.0)
+    obs = RBFObserver(p, NominalParams(beta_1=0.0, beta_2=0.0))
     obs.x2 = 0.3  # initial error: true state is at rest at 0
     dt, n = 1e-7, 30000  # 3 ms
     errs = []
@@ -72,8 +72,9 @@ def test_converges_on_a_plant_trajectory():
 def test_learning_reduces_the_error_of_a_wrong_nominal_model():
     """With the nominal model off by 30 %, the network's learning shrinks the velocity error."""
     def run(scale):
-        p = replace(ObserverParams(), learning_rate_scale=scale, nominal_beta_1=0.7 * ObserverParams().nominal_beta_1)
-        plant, obs = BenchPlant(PlantParams(disturbance_amplitude=0.0)), RBFObserver(p)
+        p = replace(ObserverParams(), learning_rate_scale=scale)
+        wrong = NominalParams(beta_1=0.7 * NominalParams().beta_1)
+        plant, obs = BenchPlant(PlantParams(disturbance_amplitude=0.0)), RBFObserver(p, wrong)
         err, u = [], 0.0
         for k in range(10000):
             y = plant.measure()
@@ -102,14 +103,14 @@ def test_basis_is_bounded_and_peaks_at_centres():
 def test_samples_never_given_to_the_observer_are_predicted_not_jumped():
     """A late loop hands the observer a sample n periods after the last: predicted over the gap it stays near
     the true velocity; stepped once it reads the n-period move as one period's (n times the velocity)."""
-    from hydraulic_loading.core.params import ObserverParams
+    from hydraulic_loading.core.params import NominalParams, ObserverParams
     from hydraulic_loading.core.stages import ObserverStage
 
     dt, v, n = 2e-4, 0.5, 10
-    p = ObserverParams(nominal_beta_1=0.0, nominal_beta_2=0.0)  # a free mass, driven by nothing: x = v t
+    p, free = ObserverParams(), NominalParams(beta_1=0.0, beta_2=0.0)  # a free mass, driven by nothing: x = v t
 
     def run(skip: bool) -> float:
-        st = ObserverStage(p)
+        st = ObserverStage(p, free)
         st.observer.x2 = v
         for k in range(200):
             st.step(dt, v * k * dt)
