@@ -12,6 +12,7 @@ from ..core.params import NominalParams, ObserverParams
 from ..core.stages import ObserverStage
 from ..ros.messages import NamedValuesPublisher
 from ..ros.node import RigNode
+from ..ros.sync import SampleSync
 from ._main import run_nodes
 
 
@@ -25,10 +26,12 @@ class RBFObserverNode(RigNode):
         super().__init__("rbf_observer", {"observer": ("observer.", ObserverParams()),
                                          "nominal": ("nominal.", NominalParams())})
         self.stage = ObserverStage(self.part("observer"), self.part("nominal"))
-        self.next_k = 0
-        self.applied_k = -1  # index of the last valve command whose input U is known
-        self._pos: dict[int, float] = {}
-        self._valve: dict[int, tuple[float, float]] = {}  # k -> (u_k, P_L,k)
+        # sample k needs x_p,k and, in lockstep, the command answering sample k - 1 (the input applied over the last
+        # period: its u and the P_L it was computed with); in realtime it steps on x_p,k with the newest command
+        self.lockstep = self.part("node").pacing == "lockstep"
+        self.sync = SampleSync(("pos", "valve") if self.lockstep else ("pos",))
+        if self.lockstep:
+            self.sync.put(0, "valve", (0.0, 0.0))  # sample 0: the valve at rest before the first command
         self.p_est = NamedValuesPublisher(self.pub(JointState, "/rig/state_estimate"), ESTIMATE_NAMES)
         self.sub(JointState, "/rig/joint_states", self.on_joint)
         self.sub(JointState, "/rig/valve_command", self.on_valve)
@@ -39,33 +42,20 @@ class RBFObserverNode(RigNode):
 
     def on_joint(self, msg: JointState) -> None:
         self.input_seen("joint_states")
-        self._pos[self._k(msg)] = msg.position[0]
-        self.advance()
+        self._run(self.sync.put(self._k(msg), "pos", msg.position[0]))
 
     def on_valve(self, msg: JointState) -> None:
         v = read(msg, "/rig/valve_command")
-        self._valve[self._k(msg)] = (v.voltage, v.load_pressure)
-        self.advance()
+        if self.lockstep:
+            self._run(self.sync.put(self._k(msg) + 1, "valve", (v.voltage, v.load_pressure)))
+        else:
+            self.stage.applied(v.voltage, v.load_pressure)  # realtime: the newest command, as it comes
 
-    def advance(self) -> None:
-        lockstep = self.part("node").pacing == "lockstep"
-        while True:
-            # take in the valve commands, in order
-            nxt = self.applied_k + 1
-            if nxt in self._valve:
-                self.stage.applied(*self._valve.pop(nxt))
-                self.applied_k = nxt
-                continue
-            k = self.next_k
-            if k in self._pos and (self.applied_k >= k - 1 or not lockstep):
-                self.step(k, self._pos.pop(k))
-                continue
-            if not lockstep and self._pos:
-                newest = max(self._pos)
-                if newest > k:  # realtime: skip what we fell behind on
-                    self.next_k = newest
-                    continue
-            break
+    def _run(self, ready: list[tuple[int, dict[str, Any]]]) -> None:
+        for k, inputs in ready:
+            if "valve" in inputs:
+                self.stage.applied(*inputs["valve"])
+            self.step(k, inputs["pos"])
 
     def step(self, k: int, position: float) -> None:
         dt = self.period
@@ -77,7 +67,6 @@ class RBFObserverNode(RigNode):
             self.stage = ObserverStage(self.part("observer"), self.part("nominal"))
             est = self.stage.step(dt, position)
         self.p_est.publish((est.position, est.velocity, est.acceleration), self.stamp_ns(k))
-        self.next_k = k + 1
 
     def apply_params(self, part: str, obj: Any) -> None:
         if part == "observer":
