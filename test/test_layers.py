@@ -116,3 +116,29 @@ def test_files_and_folders_stay_small():
         folders[p.parent] = folders.get(p.parent, 0) + n
     heavy = [f"{d.relative_to(ROOT)} {100 * n / total:.0f} %" for d, n in folders.items() if n > 0.2 * total]
     assert not big and not heavy
+
+
+def test_no_circle_between_the_packages():
+    """Folders import one another one way only (bags does not import analysis, realtime not runs, ...)."""
+
+    def folder(module: str) -> str:  # a top-level folder or module; in the core, its layer's folder or module
+        parts = module.split(".")[1:]
+        return ".".join(parts[:2]) if parts[:1] == ["core"] else (parts[0] if parts else "")
+
+    edges: dict[str, set[str]] = {}
+    for module, deps in GRAPH.items():
+        for dep in deps:
+            a, b = folder(module), folder(dep)
+            if a and b and a != b:
+                edges.setdefault(a, set()).add(b)
+
+    def reach(start: str) -> set[str]:
+        seen, todo = set(), [start]
+        while todo:
+            for nxt in edges.get(todo.pop(), ()):
+                if nxt not in seen:
+                    seen.add(nxt)
+                    todo.append(nxt)
+        return seen
+
+    assert not sorted({tuple(sorted((a, b))) for a in edges for b in edges[a] if a in reach(b)})

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..analysis.analyze import config_from_manifest, parameter_changes
 from ..paramsfile import params_yaml
 from .reader import open_bag
+from .run_config import config_from_manifest, parameter_changes
 
 
 def params_file_of(bag: Path) -> tuple[str, int]:

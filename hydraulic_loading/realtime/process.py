@@ -191,7 +191,7 @@ def _write_bag(config: RigConfig, rows: list[tuple[float, ...]], summary: dict[s
 
     from ..bags.offline_bag import write_run
     from ..core.analysis.run_metrics import run_metrics
-    from ..runs.offline import RunResult
+    from ..result import RunResult
     from ..series import to_series
 
     series = to_series(rows)

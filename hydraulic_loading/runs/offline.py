@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
-from typing import Any
+from dataclasses import asdict
 
 import numpy as np
 
@@ -13,43 +12,11 @@ from ..core.analysis.run_metrics import run_events, run_metrics
 from ..core.config import RigConfig
 from ..core.control.spectra import LoadSpectrum, build_spectrum
 from ..core.loop import RigLoop
+from ..result import RunResult
 from ..series import SERIES_FIELDS, row, to_series
 
 __all__ = ["SERIES_FIELDS", "RunResult", "run_events", "run_metrics", "simulate", "to_series"]
 
-@dataclass
-class RunResult:
-    """A finished run: its configuration, time series, metrics and timing."""
-
-    config: RigConfig
-    series: dict[str, np.ndarray]
-    metrics: dict[str, Any]
-    wall_time_s: float
-    extra: dict[str, Any] = field(default_factory=dict)
-
-    def summary(self) -> dict[str, Any]:
-        """The JSON object ``simulate --json`` prints."""
-        run = self.config.run
-        return {
-            "scenario": run.scenario,
-            "damping": self.config.outer.damping_mode,
-            "position_law": self.config.inner.resolved_law,
-            "valve_natural_frequency_hz": self.config.valve.natural_frequency,
-            "control_period_s": run.control_period,
-            "duration_s": run.duration,
-            "wall_time_s": self.wall_time_s,
-            "real_time_factor": run.duration / self.wall_time_s if self.wall_time_s > 0 else None,
-            "headline": self.metrics["headline"],
-            "events": self.metrics["events"],
-            "estimator": self.metrics["estimator"],
-            "observer": self.metrics["observer"],
-            "sine": self.metrics["sine"],
-            "contact": self.metrics["contact"],
-            "valve": self.metrics["valve"],
-            "detections": self.metrics["detections"],
-            "headline_measured": self.metrics["headline_measured"],
-            **self.extra,
-        }
 
 
 def simulate(
