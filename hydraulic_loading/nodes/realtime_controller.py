@@ -28,17 +28,7 @@ from std_srvs.srv import Trigger
 from ..contract import COMMAND_NAMES, ESTIMATE_NAMES, VALVE_NAMES
 from ..core.config import PART_TYPES, RigConfig
 from ..core.params import (
-    EstimatorParams,
-    FaultParams,
-    InnerParams,
-    ObserverParams,
-    OuterParams,
     ParameterError,
-    PlantParams,
-    SafetyParams,
-    SensorParams,
-    SpectrumParams,
-    ValveParams,
 )
 from ..jsonio import dumps
 from ..realtime.loop import LoopParams, ShellParams
@@ -58,10 +48,8 @@ class RealtimeNodeParams(NodeParams, ShellParams):
 
 class RealtimeController(RigNode):
     def __init__(self) -> None:
-        parts = {"plant": PlantParams(), "sensors": SensorParams(), "valve": ValveParams(), "fault": FaultParams(),
-                 "outer": OuterParams(), "estimator": EstimatorParams(), "spectrum": SpectrumParams(),
-                 "safety": SafetyParams(), "observer": ObserverParams(), "inner": InnerParams(),
-                 "realtime": LoopParams()}
+        parts: dict[str, Any] = {k: cls() for k, cls in PART_TYPES.items()}  # every part of the rig, one authority
+        parts["realtime"] = LoopParams()
         super().__init__("realtime_controller", {k: (k + ".", v) for k, v in parts.items()}, RealtimeNodeParams())
         config = RigConfig(run=self.part("run"), **{k: self.part(k) for k in PART_TYPES})
         node = self.part("node")

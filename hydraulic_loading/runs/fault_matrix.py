@@ -74,8 +74,9 @@ CASES: list[FaultCase] = [
     FaultCase("limit: chamber pressure above 6 MPa", "constant_force", {"safety.pressure_high": 6.0e6},
               "pressure A high", "indicate", 0.3, "indicate", False, 5.0, onset=0.0, note="P_A reaches 6.06 MPa"),
     FaultCase("in range but unstable: the controller's supply pressure 100x too low", "constant_force",
-              {"nominal.supply_pressure": 1e5}, "valve chatter", "stop", 0.01, "stop", True, 5.0, onset=0.0,
-              note="chatter detector: the command's step-to-step change above 3 V RMS"),
+              {"nominal.supply_pressure": 1e5}, "valve chatter", "stop", 0.2, "stop", True, 5.0, onset=0.0,
+              note="chatter detector: the command's step-to-step change above 3 V RMS; the observer and the position "
+                   "law share the wrong P_s (one nominal model), so the chatter builds over 0.18 s"),
     FaultCase("control loop stalled 50 ms (realtime: SIGSTOP, a higher-priority hog)", "constant_force", {},
               "overrun", "unload", 0.05 + 2 * P, "unload", False, 5.0, read_cost=(0.05, 1, T0),
               note="overrun policy: a read 10 ms or more after the last"),

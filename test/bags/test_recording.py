@@ -34,13 +34,15 @@ def recorded(tmp_path_factory, request):
 def recorded_with_change(tmp_path_factory):
     """A recorded lockstep run with a live parameter change in the middle."""
     out = tmp_path_factory.mktemp("rec_change")
-    over = {**OVER, "duration": 1.0}
+    # 3 s of bench time: on a busy machine the `param set` process takes seconds to start, and it must land while
+    # the run (and its recorder) is still going
+    over = {**OVER, "duration": 3.0}
     config, path = load_scenario("constant_force", over)
     done: dict[str, subprocess.CompletedProcess] = {}
 
     def tuner(domain: int) -> None:
         def work() -> None:
-            time.sleep(1.5)
+            time.sleep(1.0)
             done["set"] = subprocess.run(
                 [sys.executable, "-m", "hydraulic_loading", "param", "set", "impedance_controller",
                  "outer.variable.range", "150000.0"], env=env_for(domain), capture_output=True, text=True, timeout=60)
@@ -103,7 +105,7 @@ def test_parameter_change_is_recorded_with_its_time(recorded_with_change):
     hit = [c for c in changes if c["name"] == "outer.variable.range"]
     assert hit and hit[0]["value"] == 150000.0 and hit[0]["node"].endswith("impedance_controller")
     # a sim-time stamp inside the run (0 when the change landed before sample 0: the run waits for the graph)
-    assert 0.0 <= hit[0]["time_s"] <= 1.0
+    assert 0.0 <= hit[0]["time_s"] <= 3.0
 
 
 def _kill_at_1_5_s(graph, victim: str) -> tuple[float, list[tuple[float, int]]]:
