@@ -30,11 +30,11 @@ paper: venv
 test: venv
 	. $(BIN)/activate && $(COLCON) build $(COLCON_PATHS) --event-handlers console_cohesion- && \
 	$(COLCON) test $(COLCON_PATHS) --return-code-on-test-failure --event-handlers console_direct+ \
-	  --pytest-args -q -p no:cacheprovider
+	  --pytest-args -q -p no:cacheprovider -n 2 --dist loadfile
 
-# the fast loop while developing: the unit tests (no ROS process, no long study), about 30 s on 2 cores
+# the fast loop while developing: the unit tests (no ROS process, no long study), about 20 s on 2 cores
 check: venv
-	$(BIN)/python -m pytest -q -p no:cacheprovider -m unit test
+	$(BIN)/python -m pytest -q -p no:cacheprovider -n 2 -m unit test
 
 lint: venv
 	$(BIN)/ruff check hydraulic_loading test bench

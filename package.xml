@@ -22,11 +22,13 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
-  <!-- the mcap Python library has no rosdep key in rosdistro (checked 2026-08): pip install mcap, see README -->
+  <!-- the mcap Python library has no key of its own in rosdistro; mcap-ros2-support (a pip key) requires it -->
+  <exec_depend>mcap-ros2-support</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-xdist</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -27,7 +27,7 @@ setup(
     maintainer_email="dev@hydraulic-loading.local",
     description="Servo-hydraulic loading rig with compliance control (ROS 2 Jazzy)",
     license="Apache-2.0",
-    tests_require=["pytest"],
+    tests_require=["pytest", "pytest-xdist"],
     entry_points={
         "console_scripts": [
             "hydraulic-loading = hydraulic_loading.cli:main",

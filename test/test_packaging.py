@@ -7,9 +7,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-# keys of rosdistro's rosdep/python.yaml used here (checked against ros/rosdistro, 2026-08-22); every other
-# dependency is a ROS package of the distribution (common_interfaces, rclpy, launch)
-ROSDEP_PYTHON_KEYS = {"python3-numpy", "python3-yaml", "python3-matplotlib", "python3-rosbags-pip", "python3-pytest"}
+# keys of rosdistro's rosdep/python.yaml used here (checked against ros/rosdistro, 2026-08-22: mcap-ros2-support is a
+# pip key whose package requires mcap); every other dependency is a ROS package of the distribution
+ROSDEP_PYTHON_KEYS = {"python3-numpy", "python3-yaml", "python3-matplotlib", "python3-rosbags-pip", "python3-pytest",
+                      "python3-pytest-xdist", "mcap-ros2-support"}
 ROS_PACKAGES = {"rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic_msgs", "std_srvs", "rcl_interfaces",
                 "builtin_interfaces", "rosgraph_msgs", "launch", "launch_ros"}
 
