@@ -90,7 +90,16 @@ def contract_markdown() -> str:
     return "\n".join(out) + "\n"
 
 
-SECTIONS = {"essential": essential_markdown, "params": params_markdown, "contract": contract_markdown}
+def renamed_markdown() -> str:
+    from .core.params.checks import RENAMED
+
+    rows = ["| old name | new name | why |", "|---|---|---|"]
+    rows += [f"| `{old}` | `{new}` | {why} |" for old, (new, why) in RENAMED.items()]
+    return "\n".join(rows) + "\n"
+
+
+SECTIONS = {"essential": essential_markdown, "params": params_markdown, "contract": contract_markdown,
+            "renamed": renamed_markdown}
 
 
 def render(text: str) -> str:

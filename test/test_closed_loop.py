@@ -70,6 +70,6 @@ def test_on_the_ideal_bench_the_classical_law_tracks_the_sine_as_backstepping_do
 
     paper = max_error({"inner.law": "backstepping"})
     fixed = max_error({"inner.law": "classical"})
-    adapted = max_error({"inner.law": "classical", "inner.feedforward_adaptation": 1e4})
+    adapted = max_error({"inner.law": "classical", "inner.classical.feedforward_adaptation": 1e4})
     assert fixed <= 1.2 * paper
     assert adapted > 2.0 * fixed

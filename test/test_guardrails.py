@@ -17,7 +17,7 @@ from hydraulic_loading.core.params import ParameterError
     ({"valve.natural_frequency": 150.0}, "inner.law", "use inner.law classical"),
     ({"inner.valve_natural_frequency": 150.0, "inner.law": "backstepping"}, "inner.law", "lower the gains"),
     # the classical law with a position gain beyond what the valve allows (modelled margins)
-    ({"inner.valve_natural_frequency": 150.0, "inner.position_gain": 600.0}, "inner.position_gain", "lower"),
+    ({"inner.valve_natural_frequency": 150.0, "inner.classical.position_gain": 600.0}, "inner.classical.position_gain", "lower"),
 ])
 def test_rejected_with_a_reason(values, field, hint):
     base = RigConfig()

@@ -5,9 +5,10 @@
     inner:
       valve_natural_frequency: 100.0
       valve_damping_ratio: 0.7
-      position_integral: 14.0
       command_filter_bandwidth: 500.0
-      feedforward_adaptation: 1000.0
+      classical:
+        position_integral: 14.0
+        feedforward_adaptation: 1000.0
     outer:
       scheduled:
         approach_speed: 0.8

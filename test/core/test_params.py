@@ -60,7 +60,7 @@ def test_param_helper_carries_metadata_and_copies_list_defaults():
 
 
 def test_a_renamed_parameter_is_refused_with_its_new_name():
-    with pytest.raises(ParameterError, match=r"inner\.feedforward_lead: renamed to inner\.feedforward_extra_lead"):
+    with pytest.raises(ParameterError, match=r"inner\.feedforward_lead: renamed to inner\.classical\.feedforward_extra_lead"):
         RigConfig().with_values({"inner.feedforward_lead": 1e-4})
 
 

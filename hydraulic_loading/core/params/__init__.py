@@ -9,7 +9,7 @@ The parameter sets import nothing of the rig but ``core.schema``: every other la
 from ..schema import ParameterError, get_leaf, group, leaves, param, replace_leaves
 from .bench import PLANT_FAULTS, SENSOR_FAULTS, FaultParams, PlantParams, SensorParams, ValveParams, series_stiffness
 from .checks import RENAMED, choices_of, coerce, cross_check, describe, renamed
-from .control import EstimatorParams, InnerParams, NominalParams, ObserverParams, SpectrumParams
+from .control import ClassicalParams, EstimatorParams, InnerParams, NominalParams, ObserverParams, SpectrumParams
 from .force import (
     HarmonicParams,
     HoldParams,
@@ -29,12 +29,14 @@ __all__ = [
     "RENAMED",
     "SENSOR_FAULTS",
     "SEVERITY",
+    "ClassicalParams",
     "EstimatorParams",
     "FaultParams",
     "HarmonicParams",
     "HoldParams",
     "ImpedanceParams",
-    "InnerParams", "NominalParams",
+    "InnerParams",
+    "NominalParams",
     "ObserverParams",
     "OuterParams",
     "ParameterError",

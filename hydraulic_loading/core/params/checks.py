@@ -59,6 +59,7 @@ def _check_value(name: str, f: Any, value: Any) -> Any:
 # parameters that were renamed: an old name is refused with the new one (params files, --set, -p)
 NOMINAL = "the observer and the position laws share one nominal model of the plant (nominal.*)"
 GROUPED = "the force loop's parameters are grouped by concern (outer.tare, impedance, variable, scheduled, hold, harmonic)"
+CLASSICAL = "the classical position law's parameters are a group of their own (inner.classical)"
 RENAMED: dict[str, tuple[str, str]] = {
     "observer.input_gain": ("nominal.input_gain", NOMINAL),
     "inner.input_gain": ("nominal.input_gain", NOMINAL),
@@ -97,8 +98,16 @@ RENAMED: dict[str, tuple[str, str]] = {
     "outer.harmonic_adaptive_floor": ("outer.harmonic.adaptive_floor", GROUPED),
     "outer.harmonics": ("outer.harmonic.count", GROUPED),
 
-    "inner.feedforward_lead": ("inner.feedforward_extra_lead", "the zero-order hold's T/2 is now counted from "
-                               "control_period; give only the lead beyond it (the old default 1e-4 s is 0.0 at 0.2 ms)"),
+    "inner.feedforward_lead": ("inner.classical.feedforward_extra_lead", "the zero-order hold's T/2 is now counted "
+                               "from control_period; give only the lead beyond it (the old default 1e-4 s is 0.0 at 0.2 ms)"),
+    "inner.position_gain": ("inner.classical.position_gain", CLASSICAL),
+    "inner.feedforward_extra_lead": ("inner.classical.feedforward_extra_lead", CLASSICAL),
+    "inner.feedforward_adaptation": ("inner.classical.feedforward_adaptation", CLASSICAL),
+    "inner.position_integral": ("inner.classical.position_integral", CLASSICAL),
+    "inner.integral_speed_limit": ("inner.classical.integral_speed_limit", CLASSICAL),
+    "inner.integral_acceleration_limit": ("inner.classical.integral_acceleration_limit", CLASSICAL),
+    "inner.pressure_feedback": ("inner.classical.pressure_feedback", CLASSICAL),
+    "inner.pressure_highpass": ("inner.classical.pressure_highpass", CLASSICAL),
 }
 
 

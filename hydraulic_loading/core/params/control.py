@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..schema import param
+from ..schema import group, param
 from .bench import PlantParams
 
 _NOMINAL = PlantParams()
@@ -44,8 +44,35 @@ class ObserverParams:
 
 
 @dataclass(frozen=True)
+class ClassicalParams:
+    """Our classical position law for a lagging valve (``inner.classical.*``): a P + I loop on the LVDT, the
+    model-inverse feed-forward and the high-passed load-pressure feedback."""
+
+    position_gain: float = param(
+        0.0, "K_x, position-loop gain (0: designed for 12 dB / 65 deg margins)", "1/s", 0.0, 1e4)
+    feedforward_extra_lead: float = param(
+        0.0, "feed-forward lead beyond the zero-order hold's T/2 (e.g. the sensors' lag)", "s", 0.0, 0.01)
+    feedforward_adaptation: float = param(
+        0.0, "gamma_ff, feed-forward adaptation rate at T_s 0.2 ms, scaled by 0.2 ms / T_s above it (0: fixed)",
+        "1/(m s)", 0.0, 5e4)
+    position_integral: float = param(
+        10.0, "w_i, integral corner of the position loop (0: none)", "rad/s", 0.0, 1e3)
+    integral_speed_limit: float = param(
+        0.5, "the position integral holds while the command moves faster (inf: never)", "m/s", 0.0, math.inf)
+    integral_acceleration_limit: float = param(
+        20.0, "the position integral holds while the command accelerates harder (inf: never)",
+        "m/s^2", 0.0, math.inf)
+    pressure_feedback: float = param(
+        -1.0, "k_p, high-passed load-pressure feedback (< 0: designed with position_gain)",
+        "V/Pa", -1.0, 1e-4)
+    pressure_highpass: float = param(150.0, "w_hp, corner of the load-pressure feedback's high-pass",
+                                     "rad/s", 0.01, 1e4)
+
+
+@dataclass(frozen=True)
 class InnerParams:
-    """Adaptive backstepping position controller, eqs. (18)-(25), E7-E10, gains of section 4."""
+    """The position controller (``inner.*``): adaptive backstepping, eqs. (18)-(25), E7-E10, gains of section 4, and
+    our classical law (``inner.classical.*``); the command filter, the valve limit and the valve model are shared."""
 
     k_1: float = param(1000.0, "k_1, eq. (19)", "1/s", 1.0, 1e5)
     k_2: float = param(1000.0, "k_2, eq. (20)", "1/s", 1.0, 1e5)
@@ -71,25 +98,7 @@ class InnerParams:
         "Hz", 1.0, math.inf)
     valve_damping_ratio: float = param(0.7, "the controller's model of the servo valve: spool damping ratio", "",
                                        0.05, 5.0)
-    position_gain: float = param(
-        0.0, "classical: K_x, position-loop gain (0: designed for 12 dB / 65 deg margins)", "1/s", 0.0, 1e4)
-    feedforward_extra_lead: float = param(
-        0.0, "classical: feed-forward lead beyond the zero-order hold's T/2 (e.g. the sensors' lag)", "s", 0.0, 0.01)
-    feedforward_adaptation: float = param(
-        0.0, "classical: gamma_ff, feed-forward adaptation rate at T_s 0.2 ms, scaled by 0.2 ms / T_s above it (0: fixed)",
-        "1/(m s)", 0.0, 5e4)
-    position_integral: float = param(
-        10.0, "classical: w_i, integral corner of the position loop (0: none)", "rad/s", 0.0, 1e3)
-    integral_speed_limit: float = param(
-        0.5, "classical: the position integral holds while the command moves faster (inf: never)", "m/s", 0.0, math.inf)
-    integral_acceleration_limit: float = param(
-        20.0, "classical: the position integral holds while the command accelerates harder (inf: never)",
-        "m/s^2", 0.0, math.inf)
-    pressure_feedback: float = param(
-        -1.0, "classical: k_p, high-passed load-pressure feedback (< 0: designed with position_gain)",
-        "V/Pa", -1.0, 1e-4)
-    pressure_highpass: float = param(150.0, "classical: w_hp, corner of the load-pressure feedback's high-pass",
-                                     "rad/s", 0.01, 1e4)
+    classical: ClassicalParams = group(ClassicalParams, "our classical law for a lagging valve")
 
     @property
     def resolved_law(self) -> str:

@@ -113,21 +113,21 @@ def check_valve(period: float, observer: ObserverParams, inner: InnerParams, val
         valve = "a static valve" if math.isinf(inner.valve_natural_frequency) else \
             f"the modelled {inner.valve_natural_frequency:g} Hz valve"
         raise ParameterError(
-            "inner.position_integral",
+            "inner.classical.position_integral",
             f"the automatic design finds no position gain that keeps {TARGET_GAIN_MARGIN_DB:g} dB / "
             f"{TARGET_PHASE_MARGIN_DEG:g} deg (and {ROBUST_GAIN_MARGIN_DB:g} dB / {ROBUST_PHASE_MARGIN_DEG:g} deg on the "
-            f"mismatched plants) with inner.position_integral {inner.position_integral:g} rad/s, "
-            f"inner.pressure_highpass {inner.pressure_highpass:g} rad/s and {valve} at T_s {period * 1e3:g} ms "
-            "(a fast integral costs phase at the crossover); lower inner.position_integral, or set "
-            "inner.position_gain and inner.pressure_feedback yourself")
+            f"mismatched plants) with inner.classical.position_integral {inner.classical.position_integral:g} rad/s, "
+            f"inner.classical.pressure_highpass {inner.classical.pressure_highpass:g} rad/s and {valve} at T_s {period * 1e3:g} ms "
+            "(a fast integral costs phase at the crossover); lower inner.classical.position_integral, or set "
+            "inner.classical.position_gain and inner.classical.pressure_feedback yourself")
     m = classical_margins(model, period, gain, kp, nominal=nominal)
     if m.gain_margin_db < MIN_GAIN_MARGIN_DB or m.phase_margin_deg < MIN_PHASE_MARGIN_DEG:
         raise ParameterError(
-            "inner.position_gain",
+            "inner.classical.position_gain",
             f"the classical position loop with K_x {gain:.0f} 1/s, k_p {kp:g} V/Pa and a "
             f"{valve_frequency:g} Hz valve has modelled margins {m.gain_margin_db:.1f} dB / {m.phase_margin_deg:.0f} deg "
             f"(at least {MIN_GAIN_MARGIN_DB:g} dB / {MIN_PHASE_MARGIN_DEG:g} deg are needed, or it rings and "
-            "limit-cycles); lower inner.position_gain or inner.pressure_feedback (0 and -1: the automatic design)")
+            "limit-cycles); lower inner.classical.position_gain or inner.classical.pressure_feedback (0 and -1: the automatic design)")
 
 
 # The position command reaches the piston through the 4th-order critically damped command filter (E10), whose

@@ -4,7 +4,15 @@ import math
 
 import pytest
 
-from hydraulic_loading.core.params import HoldParams, ImpedanceParams, InnerParams, ObserverParams, OuterParams, ScheduledParams
+from hydraulic_loading.core.params import (
+    HoldParams,
+    ImpedanceParams,
+    InnerParams,
+    ObserverParams,
+    OuterParams,
+    ScheduledParams,
+    replace_leaves,
+)
 from hydraulic_loading.core.schema import ParameterError
 from hydraulic_loading.core.validation.stability import (
     check_control_period,
@@ -73,12 +81,12 @@ def test_an_integral_too_fast_for_the_valve_is_refused_not_designed_around():
     inner = InnerParams(law="classical", valve_natural_frequency=100.0, valve_damping_ratio=0.7,
                         command_filter_bandwidth=600.0)
     check_valve(2e-4, obs, inner, 100.0)  # the default w_i = 10 rad/s
-    check_valve(2e-4, obs, replace(inner, position_integral=15.0), 100.0)
-    fast = replace(inner, position_integral=20.0)
+    check_valve(2e-4, obs, replace_leaves(inner, {"classical.position_integral": 15.0}), 100.0)
+    fast = replace_leaves(inner, {"classical.position_integral": 20.0})
     assert not automatic_design_status(fast, 2e-4)[2]
     kx, kp = automatic_design(fast, 2e-4)
     assert classical_margins(fast, 2e-4, kx, kp).phase_margin_deg < TARGET_PHASE_MARGIN_DEG - 20.0
-    with pytest.raises(ParameterError, match=r"lower inner\.position_integral"):
+    with pytest.raises(ParameterError, match=r"lower inner\.classical\.position_integral"):
         check_valve(2e-4, obs, fast, 100.0)
     check_valve(2e-4, obs, replace(fast, valve_natural_frequency=150.0), 150.0)  # a faster valve allows it
 

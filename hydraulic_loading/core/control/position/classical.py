@@ -73,7 +73,7 @@ class ClassicalPositionController:
         else:
             w = 2.0 * math.pi * p.valve_natural_frequency
             c1, c2 = 2.0 * p.valve_damping_ratio / w, 1.0 / (w * w)
-        c1 += 0.5 * self._period + p.feedforward_extra_lead  # the zero-order hold's lag, from the period
+        c1 += 0.5 * self._period + p.classical.feedforward_extra_lead  # the zero-order hold's lag, from the period
         b1, b2, p1 = nm.beta_1, nm.beta_2, nm.input_gain
         self._ff = (b1 / p1, (b2 + b1 * c1) / p1, (1.0 + b2 * c1 + b1 * c2) / p1, (c1 + b2 * c2) / p1)
         self._fb = b1 / p1
@@ -81,10 +81,10 @@ class ClassicalPositionController:
         self._drag = b2 * nm.piston_mass / nm.piston_area  # B_p / A_p, with B_p / m_p ~ beta_2
         w = p.command_filter_bandwidth  # the 4th derivative of x_c from the filter's own equation
         self._filter_gains = (w**4, 4 * w**3, 6 * w * w, 4 * w)
-        self._highpass = 1.0 - math.exp(-p.pressure_highpass * self._period)  # the pressure low-pass, per period
+        self._highpass = 1.0 - math.exp(-p.classical.pressure_highpass * self._period)  # the pressure low-pass, per period
         # gamma_ff is given at the design period; the error it learns from lags the command by the loop's delay,
         # which grows with T_s, so a longer period adapts slower: bandwidth x delay stays as designed
-        self._adaptation = p.feedforward_adaptation * min(1.0, ADAPTATION_DESIGN_PERIOD / self._period)
+        self._adaptation = p.classical.feedforward_adaptation * min(1.0, ADAPTATION_DESIGN_PERIOD / self._period)
         self._root_supply = math.sqrt(nm.supply_pressure)  # k_p (V/Pa at P_L = 0) as a flow demand
 
     def set_nominal(self, nominal: NominalParams) -> None:
@@ -136,8 +136,8 @@ class ClassicalPositionController:
             u = lim if u > 0 else -lim
         if not saturated or (e > 0.0) != (u > 0.0):  # conditional integration: no wind-up
             # not in travel (the approach) nor braking or speeding up at its ends: no wind-up on the lag
-            if abs(xc1) <= p.integral_speed_limit and abs(xc2) <= p.integral_acceleration_limit:
-                self.integral += dt * self.gain * p.position_integral * e
+            if abs(xc1) <= p.classical.integral_speed_limit and abs(xc2) <= p.classical.integral_acceleration_limit:
+                self.integral += dt * self.gain * p.classical.position_integral * e
             g = dt * self._adaptation * e
             self.theta_velocity = min(0.5, max(-0.5, self.theta_velocity + g * xc1))
             self.theta_pressure = min(0.5, max(-0.5, self.theta_pressure + g * load_pressure / ps))

@@ -69,15 +69,15 @@ def loop_response(inner: InnerParams, period: float, w: np.ndarray, position_gai
     model by the given factors."""
     nm = nominal or NominalParams()
     s = 1j * w
-    kx = inner.position_gain if position_gain is None else position_gain
-    ki = kx * inner.position_integral
+    kx = inner.classical.position_gain if position_gain is None else position_gain
+    ki = kx * inner.classical.position_integral
     b1, b2, p1 = nm.beta_1, nm.beta_2, nm.input_gain
     root = math.sqrt(nm.supply_pressure)
     plant = p1 * bulk_scale * flow_scale * root / (s * (s * s + b2 * s + b1 * bulk_scale))
     plant = plant * valve_response(w, inner.valve_natural_frequency, inner.valve_damping_ratio) * np.exp(-s * period / 2)
     position = (b1 / p1) / root * (kx + ki / s)
-    kp = inner.pressure_feedback if pressure_feedback is None else pressure_feedback
-    pressure = max(kp, 0.0) * s / (s + inner.pressure_highpass) * (nm.piston_mass / nm.piston_area) * (
+    kp = inner.classical.pressure_feedback if pressure_feedback is None else pressure_feedback
+    pressure = max(kp, 0.0) * s / (s + inner.classical.pressure_highpass) * (nm.piston_mass / nm.piston_area) * (
         s * s + b2 * s)
     return (position + pressure) * plant
 
@@ -116,7 +116,8 @@ def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback
     """The largest K_x (1/s, a 1.5x grid from 10, then bisection to 1 %) whose modelled loop keeps TARGET
     margins with this pressure feedback, and ROBUST margins on the ROBUST_PLANTS (coarse 300-point grid)."""
     w = frequencies(period, 300)
-    model = inner if pressure_feedback is None else replace(inner, pressure_feedback=pressure_feedback)
+    model = inner if pressure_feedback is None else replace(
+        inner, classical=replace(inner.classical, pressure_feedback=pressure_feedback))
 
     def ok(kx: float) -> bool:
         m = margins(w, loop_response(model, period, w, kx, nominal=nominal))
@@ -141,7 +142,7 @@ def automatic_position_gain(inner: InnerParams, period: float, pressure_feedback
 
 
 def automatic_design(inner: InnerParams, period: float, *, nominal: NominalParams | None = None) -> tuple[float, float]:
-    """(K_x, k_p): ``inner.position_gain`` and ``inner.pressure_feedback`` where set (> 0), else the pair with the
+    """(K_x, k_p): ``inner.classical.position_gain`` and ``inner.classical.pressure_feedback`` where set (> 0), else the pair with the
     largest K_x that keeps TARGET modelled margins (k_p from PRESSURE_FEEDBACK_GRID; the largest k_p on a tie).
     Where no K_x keeps them, K_x falls back to 10 1/s (``automatic_design_status`` says so; the stability check
     refuses such a setting)."""
@@ -153,17 +154,17 @@ def automatic_design_status(inner: InnerParams, period: float, *,
                             nominal: NominalParams | None = None) -> tuple[float, float, bool]:
     """``automatic_design`` and whether it met its targets: False when no K_x keeps the TARGET and ROBUST margins
     (the 10 1/s fallback is not a design: e.g. a position integral too fast for the valve)."""
-    if inner.position_gain > 0.0 and inner.pressure_feedback >= 0.0:
-        return inner.position_gain, inner.pressure_feedback, True
-    if inner.pressure_feedback >= 0.0:
+    if inner.classical.position_gain > 0.0 and inner.classical.pressure_feedback >= 0.0:
+        return inner.classical.position_gain, inner.classical.pressure_feedback, True
+    if inner.classical.pressure_feedback >= 0.0:
         kx = automatic_position_gain(inner, period, nominal=nominal)
-        return max(10.0, kx), inner.pressure_feedback, kx > 0.0
-    if inner.position_gain > 0.0:  # K_x given: the k_p with the largest modelled gain margin
+        return max(10.0, kx), inner.classical.pressure_feedback, kx > 0.0
+    if inner.classical.position_gain > 0.0:  # K_x given: the k_p with the largest modelled gain margin
         w = frequencies(period, 300)
         kps = PRESSURE_FEEDBACK_GRID
-        gm = [margins(w, loop_response(inner, period, w, inner.position_gain, kp, nominal=nominal)).gain_margin_db
+        gm = [margins(w, loop_response(inner, period, w, inner.classical.position_gain, kp, nominal=nominal)).gain_margin_db
               for kp in kps]
-        return inner.position_gain, kps[int(np.argmax(gm))], True
+        return inner.classical.position_gain, kps[int(np.argmax(gm))], True
     best = (0.0, 0.0)
     for kp in PRESSURE_FEEDBACK_GRID:
         kx = automatic_position_gain(inner, period, kp, nominal=nominal)

@@ -11,13 +11,21 @@ from hydraulic_loading.core.control.position.backstepping import BacksteppingCon
 from hydraulic_loading.core.control.position.classical import ClassicalPositionController
 from hydraulic_loading.core.control.position.factory import build_position_controller
 from hydraulic_loading.core.loop import ObserverStage
-from hydraulic_loading.core.params import InnerParams, NominalParams, ObserverParams, PlantParams, ValveParams
+from hydraulic_loading.core.params import (
+    ClassicalParams,
+    InnerParams,
+    NominalParams,
+    ObserverParams,
+    PlantParams,
+    ValveParams,
+    replace_leaves,
+)
 
 DT = 2e-4
 FREE = PlantParams(disturbance_amplitude=0.0, initial_position=0.05, contact_position=0.9)
 VALVE = ValveParams(natural_frequency=150.0)
 INNER = InnerParams(valve_natural_frequency=150.0, command_filter_bandwidth=600.0,
-                    feedforward_adaptation=1000.0)  # as config/valve/realistic.yaml
+                    classical=ClassicalParams(feedforward_adaptation=1000.0))  # as config/tuning/valve-realistic.yaml
 
 
 def _run(controller, command, steps, plant_params=FREE, valve=VALVE):
@@ -73,9 +81,9 @@ def test_feedforward_tracks_a_sine_through_the_valve_lag():
         _, rows = _run(ClassicalPositionController(params, DT), sine, 5000)
         return _tracking_error(rows)
 
-    with_inverse = worst(replace(INNER, feedforward_adaptation=0.0))
-    without = worst(replace(INNER, feedforward_adaptation=0.0, valve_natural_frequency=1e4, position_gain=183.0,
-                            pressure_feedback=2e-7))
+    with_inverse = worst(replace_leaves(INNER, {"classical.feedforward_adaptation": 0.0}))
+    without = worst(replace_leaves(INNER, {"classical.feedforward_adaptation": 0.0, "classical.position_gain": 183.0,
+                                           "classical.pressure_feedback": 2e-7, "valve_natural_frequency": 1e4}))
     assert with_inverse < 0.02 * 0.002
     assert with_inverse < 0.75 * without  # measured 1.7e-5 against 2.6e-5 m
 
@@ -90,9 +98,9 @@ def test_adaptation_learns_a_flow_gain_error():
     def sine(t):
         return 0.05 + 0.005 * math.sin(2 * math.pi * 2.0 * t)
 
-    fixed = ClassicalPositionController(replace(INNER, feedforward_adaptation=0.0), DT)
+    fixed = ClassicalPositionController(replace_leaves(INNER, {"classical.feedforward_adaptation": 0.0}), DT)
     _, rows_fixed = _run(fixed, sine, 40000, plant_params=weak)
-    ctrl = ClassicalPositionController(replace(INNER, feedforward_adaptation=1e4), DT)  # 10x the profile's, 8 s
+    ctrl = ClassicalPositionController(replace_leaves(INNER, {"classical.feedforward_adaptation": 1e4}), DT)  # 10x, 8 s
     _, rows = _run(ctrl, sine, 40000, plant_params=weak)
     assert 0.1 < ctrl.theta_velocity < 0.3  # measured 0.17 after 8 s
     assert _tracking_error(rows) < 0.5 * _tracking_error(rows_fixed)  # measured 2.9e-5 against 9.7e-5 m
@@ -108,7 +116,7 @@ def test_position_integral_rejects_the_flow_disturbance():
         _, rows = _run(ClassicalPositionController(params, DT), lambda t: 0.052, 10000, plant_params=disturbed)
         return max(abs(r[1] - r[2]) for r in rows[-5000:])
 
-    assert worst(INNER) < 0.4 * worst(replace(INNER, position_integral=0.0))
+    assert worst(INNER) < 0.4 * worst(replace_leaves(INNER, {"classical.position_integral": 0.0}))
 
 
 def _traverse(ctrl, steps, plant_params=FREE):
@@ -131,7 +139,7 @@ def test_position_integral_holds_during_travel():
     ``integral_speed_limit``, so the traverse's lag is not wound up; once slow again it integrates."""
     fast_changes, slow_changes = 0, 0
     for out, moved, _ in _traverse(ClassicalPositionController(INNER, DT), 1500):
-        if abs(out.velocity_command) > INNER.integral_speed_limit:
+        if abs(out.velocity_command) > INNER.classical.integral_speed_limit:
             fast_changes += moved
         else:
             slow_changes += moved
@@ -147,7 +155,7 @@ def test_position_integral_holds_while_the_command_brakes():
     target = 0.085
 
     def run(limit):
-        ctrl = ClassicalPositionController(replace(INNER, integral_acceleration_limit=limit), DT)
+        ctrl = ClassicalPositionController(replace_leaves(INNER, {"classical.integral_acceleration_limit": limit}), DT)
         peak, moved_braking, v_prev = 0.0, 0, 0.0
         for out, moved, plant in _traverse(ctrl, 4000, weak):
             accel, v_prev = (out.velocity_command - v_prev) / DT, out.velocity_command
@@ -155,7 +163,7 @@ def test_position_integral_holds_while_the_command_brakes():
             peak = max(peak, plant.position - target)
         return peak, moved_braking, plant.position - target
 
-    held, unheld = run(INNER.integral_acceleration_limit), run(math.inf)
+    held, unheld = run(INNER.classical.integral_acceleration_limit), run(math.inf)
     assert held[1] == 0
     assert held[0] < 0.5 * unheld[0], (held, unheld)
     assert abs(held[2]) < 1e-6 and abs(unheld[2]) < 1e-6  # both settle on the command
@@ -165,7 +173,7 @@ def test_set_params_is_bumpless_and_keeps_the_adapted_state():
     ctrl = ClassicalPositionController(INNER, DT)
     _, rows = _run(ctrl, lambda t: 0.052, 2000)
     theta = ctrl.theta_velocity, ctrl.theta_pressure
-    ctrl.set_params(replace(INNER, pressure_highpass=100.0, command_filter_bandwidth=500.0))
+    ctrl.set_params(replace_leaves(INNER, {"classical.pressure_highpass": 100.0, "command_filter_bandwidth": 500.0}))
     assert (ctrl.theta_velocity, ctrl.theta_pressure) == theta
     assert ctrl.filter.state[0] == pytest.approx(rows[-1][1])
 
