@@ -104,3 +104,19 @@ def test_freqresp_measures_the_margins_of_the_valve_aware_loop(tmp_path, capsys)
     assert (out / "bode.png").stat().st_size > 10_000 and (out / "freqresp.json").is_file()
     assert main(["freqresp", "constant_force", "--high", "3000.0"]) == 2
     assert "Nyquist" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("over, code", [
+    ([], 0),
+    (["--set", "fault.kind=dropout", "--set", "fault.signal=all", "--set", "fault.start=0.2"], 3),  # a safety stop
+    (["--set", "safety.velocity_limit=0.1"], 5),  # the approach is faster: a latched hold, to the end
+])
+def test_the_exit_code_says_how_the_run_ended(over, code, capsys):
+    """0 ran to its end, 3 ended early (a safety stop), 5 ran to its end under a latched hold or unload, as the
+    realtime commands say it."""
+    import json
+
+    got = main(["simulate", "constant_force", "--duration", "0.4", "--json", *over])
+    action = json.loads(capsys.readouterr().out.replace("NaN", "null"))["safety_action"]
+    assert got == code and action == {0: "none", 3: "stop", 5: "hold"}[code], (action, got)
+

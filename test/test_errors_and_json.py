@@ -21,9 +21,10 @@ def _strict(text: str):
 
 
 def test_simulate_json_is_strict_json_with_nan_trips(capsys):
-    """A NaN fault makes trips whose value is NaN: the JSON says null."""
+    """A NaN fault makes trips whose value is NaN: the JSON says null; the load cell's invalid readings stop the
+    run, and the exit code says it ended early (3)."""
     assert main(["simulate", "constant_force", "--duration", "1.1", "--set", "fault.kind=nan_value",
-                 "--json"]) == 0
+                 "--json"]) == 3
     doc = _strict(capsys.readouterr().out)
     assert any(t["value"] is None for t in doc["trips"])
 

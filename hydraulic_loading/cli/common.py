@@ -106,6 +106,23 @@ def _diverged(summary: dict[str, Any]) -> int:
     return 0
 
 
+def outcome_code(summary: dict[str, Any]) -> int:
+    """How a run ended, as the realtime commands say it: 4 an estimate diverged, 3 it ended early (a safety stop,
+    a node that left), 5 it ran to its end under a latched hold or unload, else 0."""
+    code = _diverged(summary)
+    if code:
+        return code
+    action = summary.get("safety_action") or "none"
+    if action == "stop" or summary.get("ended_early_at_s") is not None:
+        print(f"hydraulic-loading: the run ended early ({'a safety stop' if action == 'stop' else 'see above'})",
+              file=sys.stderr)
+        return 3
+    if action not in ("none", "indicate"):
+        print(f"hydraulic-loading: the run completed under a latched safety action: {action}", file=sys.stderr)
+        return 5
+    return 0
+
+
 def _report(args: argparse.Namespace, result: Any, summary: dict[str, Any], out: Path | None,
             lines: list[str]) -> None:
     """Write ``result`` as a bag into ``out`` (when it is the caller's to write), then print the summary: one JSON

@@ -11,7 +11,7 @@ from ..jsonio import dumps
 from ..runs.graph import run_on_graph
 from ..runs.launch import GraphError
 from ..scenarios import pre_test_zero
-from .common import CliError, _diverged, _load, _overrides, _prepare_out, _report, outcome_lines, realtime_lines
+from .common import CliError, _diverged, _load, _overrides, _prepare_out, _report, outcome_code, outcome_lines, realtime_lines
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
@@ -25,7 +25,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     bar.close()
     summary = result.summary()
     _report(args, result, summary, out, outcome_lines(summary))
-    return _diverged(summary)
+    return outcome_code(summary)
 
 
 def cmd_paper(args: argparse.Namespace) -> int:
@@ -144,7 +144,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"graph: {'composed' if args.composed else 'separate processes'}, pacing {args.pacing}, "
               f"{summary['steps_per_second']:.0f} steps/s, {summary['deadline_misses']} deadline misses"
               + (f", {summary['overruns']} overruns (ticks more than a period late)" if args.pacing == "realtime" else ""))
-    return _diverged(summary)
+    return outcome_code(summary)
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:

@@ -59,7 +59,7 @@ _STAMP = struct.Struct("<iI")
 @dataclass(frozen=True)
 class RecorderParams:
     bag_path: str = param("", "the rosbag2 directory to write (must not exist)")
-    status_every: int = param(100, "publish /rig/recorder_status every this many samples", "", 1, 10**6)
+    status_every: int = param(100, "publish /rig/recorder_status each time this many samples further", "", 1, 10**6)
     manifest_timeout: float = param(10.0, "wait this long for the nodes' parameters for the manifest", "s", 0.1, 120.0)
 
 
@@ -85,7 +85,7 @@ class BagRecorder(Node):
         self.counts: dict[str, int] = {}
         self._last_clock = 0
         self._last_sample = -1
-        self._since_status = 0
+        self._reported = -1  # the last sample reported on /rig/recorder_status
         self.subs = []
         for t in topics():
             if t.publisher == "bag_recorder":
@@ -146,9 +146,9 @@ class BagRecorder(Node):
                 if t > 0 and (not period_ns[0] or t < period_ns[0]):
                     period_ns[0] = t
                 self._last_sample = max(self._last_sample, round(t / period_ns[0]) if period_ns[0] else 0)
-                self._since_status += 1
-                if self._since_status >= self.params.values["node"].status_every:
-                    self._since_status = 0
+                # by progress, not by message count: after a sensor dropout the first command is far ahead
+                if self._last_sample - self._reported >= self.params.values["node"].status_every:
+                    self._reported = self._last_sample
                     self.p_status.publish((float(self._last_sample),), t)
 
         return cb, record

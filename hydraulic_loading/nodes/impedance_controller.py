@@ -86,8 +86,13 @@ class ImpedanceControllerNode(RigNode):
     def step(self, k: int, sample: tuple[float, float, float, float]) -> None:
         """Sample k = (x_p, F_1, P_A, P_B) with the previous sample's estimate and valve state."""
         dt = self.period
-        self.step_boundary(dt)
         lat = self._latest
+        if k > self.next_k and self.part("node").pacing == "lockstep":
+            # samples the bench never published (a sensor dropout): missing samples for the supervisor, as offline
+            for j in range(self.next_k, k):
+                self.step_boundary(dt)
+                self.stage.step(dt, j * dt, None, Feedback(lat["velocity"], lat["saturated"], lat["voltage"]))
+        self.step_boundary(dt)
         y = SensorSample(k * dt, *sample)
         result = self.stage.step(dt, k * dt, y, Feedback(lat["velocity"], lat["saturated"], lat["voltage"]))
         out, run = result.output, result.run

@@ -29,7 +29,7 @@ class RBFObserverNode(RigNode):
         # sample k needs x_p,k and, in lockstep, the command answering sample k - 1 (the input applied over the last
         # period: its u and the P_L it was computed with); in realtime it steps on x_p,k with the newest command
         self.lockstep = self.part("node").pacing == "lockstep"
-        self.sync = SampleSync(("pos", "valve") if self.lockstep else ("pos",))
+        self.sync = SampleSync(("pos", "valve") if self.lockstep else ("pos",), held=("valve",))
         if self.lockstep:
             self.sync.put(0, "valve", (0.0, 0.0))  # sample 0: the valve at rest before the first command
         self.p_est = NamedValuesPublisher(self.pub(JointState, "/rig/state_estimate"), ESTIMATE_NAMES)

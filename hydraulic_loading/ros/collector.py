@@ -43,12 +43,13 @@ class Collector(Node):
 
         def cb(msg: Any) -> None:
             assembler.add(name, msg)
-            if assembler.contiguous - 1 - self._reported >= STATUS_EVERY:
+            if assembler.newest - self._reported >= STATUS_EVERY:
                 self._report()
         return cb
 
     def _report(self) -> None:
-        self._reported = last = self.assembler.contiguous - 1
+        # the newest complete sample: a sensor dropout leaves a gap that never completes
+        self._reported = last = self.assembler.newest
         self.p_status.publish((float(last),), int(round(last * self.assembler.period * 1e9)))
 
     def _announce_ready(self) -> None:

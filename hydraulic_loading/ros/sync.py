@@ -8,10 +8,15 @@ from typing import Any
 
 
 class SampleSync:
-    """``put(k, name, value)`` -> the samples now complete, oldest first, as (k, {name: value})."""
+    """``put(k, name, value)`` -> the samples now complete, oldest first, as (k, {name: value}).
 
-    def __init__(self, inputs: tuple[str, ...]) -> None:
+    A ``held`` input stays in force until the next one (the valve command applied over the period): when sample k
+    comes and an earlier sample that never came holds the newest such value (the samples between were lost to a
+    sensor dropout), that value is carried to k, as the valve held it."""
+
+    def __init__(self, inputs: tuple[str, ...], held: tuple[str, ...] = ()) -> None:
         self.inputs = inputs
+        self.held = held
         self.next_k = 0  # the oldest sample still to be handed over
         self._slots: dict[int, dict[str, Any]] = {}
 
@@ -20,6 +25,12 @@ class SampleSync:
             return []
         slot = self._slots.setdefault(k, {})
         slot[name] = value
+        if name not in self.held:
+            for h in self.held:
+                if h not in slot:
+                    earlier = [j for j, s in self._slots.items() if j < k and h in s and name not in s]
+                    if earlier:
+                        slot[h] = self._slots[max(earlier)][h]
         if len(slot) < len(self.inputs):
             return []
         ready = sorted(j for j, s in self._slots.items() if len(s) == len(self.inputs))

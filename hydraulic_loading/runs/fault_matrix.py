@@ -47,6 +47,8 @@ CASES: list[FaultCase] = [
               "invalid force", "stop", 3 * P, "stop", True, 5.0, note="validity check"),
     FaultCase("load cell stuck, sine loading", "sine", {**SENSOR, "fault.kind": "stuck", "fault.signal": "force"},
               "stuck force", "stop", 30 * P, "stop", True, 5.0, note="frozen reading while the piston moves"),
+    FaultCase("pressure B stuck, sine loading", "sine", {**SENSOR, "fault.kind": "stuck", "fault.signal": "pressure_b"},
+              "stuck pressure_b", "stop", 30 * P, "stop", True, 5.0, note="frozen reading while the piston moves"),
     FaultCase("spike +500 N on the load cell (one sample)", "constant_force",
               {**SENSOR, "fault.kind": "spike", "fault.signal": "force", "fault.magnitude": 500.0},
               "implausible force", "indicate", 3 * P, "indicate", False, 5.0, note="sample rejected"),

@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from ros.helpers import env_for
+from ros.helpers import env_for, wait_until
 
 from hydraulic_loading.bags.reader import bag_series, open_bag
 from hydraulic_loading.contract import SERIES_TOPICS
@@ -41,8 +41,10 @@ def recorded_with_change(tmp_path_factory):
     done: dict[str, subprocess.CompletedProcess] = {}
 
     def tuner(domain: int) -> None:
-        def work() -> None:
-            time.sleep(1.0)
+        def work() -> None:  # once the run has started (every subscriber matched, the recorder's too)
+            log = out / "logs" / "bench_simulator.log"
+            wait_until(lambda: log.exists() and "graph complete: starting" in log.read_text(), 120.0)
+            time.sleep(0.3)
             done["set"] = subprocess.run(
                 [sys.executable, "-m", "hydraulic_loading", "param", "set", "impedance_controller",
                  "outer.variable.range", "150000.0"], env=env_for(domain), capture_output=True, text=True, timeout=60)

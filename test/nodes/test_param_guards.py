@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import time
 
 from ros.helpers import SCENARIOS, env_for, node_process
 
@@ -50,7 +51,12 @@ def test_live_guardrails_param_output_and_dump_load(tmp_path, domain):
             ("alive", ("get", "bench_simulator", "duration")),
         )}
     finally:
+        asked = time.monotonic()
         graph.stop()
+    # SIGINT ends the composed lockstep run at once (its executor ran the cascade of steps to the run's end: 96 s),
+    # and its exit code says it ended early
+    assert time.monotonic() - asked < 10.0 and graph.exit_codes == {"composed": 3}, graph.exit_codes
+    assert "the run ended early at step" in (tmp_path / "composed.log").read_text()
     # refused with the reason on stderr and exit code 0, as `ros2 param set` does; the run goes on
     for key in ("bandwidth", "k1"):
         err = got[key].stderr

@@ -36,6 +36,23 @@ PHYSICAL_RANGE = {
 }
 
 
+class _Frozen:
+    """How long one sensor's reading has stayed identical, and how far the piston moved meanwhile."""
+
+    __slots__ = ("at", "count", "last")
+
+    def __init__(self) -> None:
+        self.last, self.count, self.at = math.nan, 0, 0.0
+
+    def update(self, value: float, position: float, samples: int) -> float:
+        """The piston's travel while ``value`` has been frozen for at least ``samples`` samples, else 0."""
+        if value == self.last and value != 0.0:
+            self.count += 1
+            if self.count == 1:
+                self.at = position
+            return abs(position - self.at) if self.count >= samples else 0.0
+        self.last, self.count = value, 0
+        return 0.0
 
 
 @dataclass(frozen=True)
@@ -90,8 +107,7 @@ class SafetySupervisor:
         self._tripped: set[str] = set()
         self._ref_last: float | None = None
         self._last_force: float | None = None
-        self._frozen = 0
-        self._frozen_at = 0.0
+        self._frozen = {name: _Frozen() for name in ("force", "pressure_a", "pressure_b")}
         self._drop_time = 0.0
         self._ref_jump = -math.inf
         self._u_last: float | None = None
@@ -122,18 +138,17 @@ class SafetySupervisor:
                 and -1e6 <= pressure_b <= 1e8):
             last = self._last_force
             self._last_force = force  # compared with the previous raw sample: a spike is 2 jumps, a step 1
-            if force == last and force != 0.0:  # a frozen reading while the piston moves: a stuck load cell
-                self._frozen += 1
-                if self._frozen == 1:
-                    self._frozen_at = position
-                if self._frozen >= self.params.stuck_samples and abs(position - self._frozen_at) > self.params.stuck_motion:
+            # a reading frozen while the piston moves: a stuck sensor
+            p, fr = self.params, self._frozen
+            for name, value, unit in (("force", force, "N"), ("pressure_a", pressure_a, "Pa"),
+                                      ("pressure_b", pressure_b, "Pa")):
+                moved = fr[name].update(value, position, p.stuck_samples)
+                if moved > p.stuck_motion:
                     self.invalid_samples += 1
-                    self.trip(t, "stuck force", force, float(self._frozen), self.params.validity_action,
-                              self.cycles_at(t), f"load cell frozen at {force:.3f} N for {self._frozen} samples "
-                              f"while the piston moved {abs(position - self._frozen_at) * 1e3:.3f} mm")
+                    self.trip(t, f"stuck {name}", value, float(fr[name].count), p.validity_action, self.cycles_at(t),
+                              f"{name} frozen at {value:.6g} {unit} for {fr[name].count} samples while the piston "
+                              f"moved {moved * 1e3:.3f} mm")
                     return False
-            else:
-                self._frozen = 0
             if dt > 0.0 and last is not None and abs(force - last) > self.params.max_force_rate * dt:
                 self.invalid_samples += 1
                 self.trip(t, "implausible force", force - last, self.params.max_force_rate * dt,

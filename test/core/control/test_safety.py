@@ -59,3 +59,18 @@ def test_the_chatter_detector_trips_on_a_limit_cycle_not_on_a_step():
     assert run([0.0] * 10 + [9.5] * 500) == []  # the approach's jump to the rail
     assert run([0.1 * ((-1) ** k) for k in range(2000)]) == []  # 0.2 V of chatter: below the 1 V limit
     assert run([5.0 * ((-1) ** k) for k in range(2000)]) == ["valve chatter"]  # rail to rail
+
+
+def test_a_reading_frozen_while_the_piston_moves_is_a_stuck_sensor_on_every_channel():
+    """The load cell and both chamber pressures: 25 identical readings while the piston travels more than 20 µm
+    stop the run; the same readings with the piston still (a static hold) do not."""
+    for channel in ("force", "pressure_a", "pressure_b"):
+        sup = SafetySupervisor(SafetyParams())
+        values = {"force": 1000.0, "pressure_a": 6e6, "pressure_b": 4e6}
+        oks = []
+        for k in range(40):
+            varying = {name: v + 1e-3 * k for name, v in values.items() if name != channel}
+            oks.append(sup.sample_ok(k * DT, 0.10 + 1e-5 * k, **{channel: values[channel]}, **varying))
+        assert oks.index(False) == 25 and sup.trips[0].source == f"stuck {channel}" and sup.action == "stop"
+        still = SafetySupervisor(SafetyParams())
+        assert all(still.sample_ok(k * DT, 0.10, 1000.0, 6e6, 4e6) for k in range(100)) and still.trips == []
