@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing as mp
 import os
 import sys
 from pathlib import Path
@@ -23,16 +22,13 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from hogs import cpu_hogs
+
 from hydraulic_loading.runs.offline import simulate
 from hydraulic_loading.scenarios import ScenarioError, load_scenario, pre_test_zero, rig_profile
 
 SLOW_GAINS = {"observer.bandwidth": 250.0, "inner.k_1": 250.0, "inner.k_2": 250.0, "inner.k_3": 375.0}  # issue 29's
 METRICS = ("overshoot_pct", "settling_time_s", "steady_state_error_n", "max_error_n", "mean_error_n", "std_error_n")
-
-
-def _hog() -> None:
-    while True:
-        pass
 
 
 def config_for(scenario: str, period: float, duration: float, seed: int = 0) -> Any:
@@ -105,15 +101,9 @@ def main() -> None:
     ap.add_argument("--hogs", type=int, default=2, help="CPU hogs beside the runs (default 2)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
-    hogs = [mp.Process(target=_hog, daemon=True) for _ in range(a.hogs)]
-    for h in hogs:
-        h.start()
-    try:
+    with cpu_hogs(a.hogs):
         rows = [one(sc, float(p), a.duration) for p in a.periods.split(",") for sc in a.scenarios.split(",")]
         rows.append(one("constant_force", 2e-4, 6.0, stall=0.05))
-    finally:
-        for h in hogs:
-            h.terminate()
     if a.json:
         print(json.dumps(rows, default=str))
         return

@@ -6,7 +6,8 @@
   outside the graph (composed: every message delivered in-process but the valve command);
 - offline runner on the same scenario for reference;
 - realtime: the fastest control rate with under 1 % deadline misses, with p50/p99 loop latency
-  (sample published -> valve command back). Gains and observer bandwidth are scaled with the
+  (sample published -> valve command back). The bench's plant keeps the wall clock: the rate held is that of the
+  samples its timer published (a late tick skips the samples it passed). Gains and observer bandwidth are scaled with the
   period (l0 = k_i = 1000 x 0.25 ms / T_s) so every period stays inside its stability limit.
 Not a test: prints a table (or --json). Run on an idle machine.
 """
@@ -92,7 +93,9 @@ def realtime(periods: list[float], duration: float, composed: bool) -> list[dict
                          "latency_p50_ms": float("nan"), "latency_p99_ms": float("nan"), "error": str(exc).splitlines()[0]})
             continue
         rows.append({"control_period_ms": ts * 1e3, "rate_hz": 1 / ts, "composed": composed,
-                     "achieved_hz": r.extra["steps_per_second"],  # a late tick is no miss, but it slows the loop
+                     # the plant keeps the wall clock; a late tick of the bench skips samples: the rate held is
+                     # that of the samples published and answered
+                     "achieved_hz": (n - r.extra["samples_skipped"]) / duration, "skipped": r.extra["samples_skipped"],
                      "miss_pct": 100.0 * r.extra["deadline_misses"] / n,
                      "latency_p50_ms": r.extra["latency_p50_s"] * 1e3, "latency_p99_ms": r.extra["latency_p99_s"] * 1e3})
     return rows

@@ -155,6 +155,7 @@ class SeriesAssembler:
         self._parts: dict[int, dict[str, Any]] = {}
         self.rows: dict[int, tuple[float, ...]] = {}
         self.contiguous = 0  # rows 0..contiguous-1 are all complete
+        self.newest = -1  # the newest complete row
 
     def add(self, topic_name: str, msg: Any) -> None:
         if topic_name not in SERIES_TOPICS:
@@ -166,6 +167,7 @@ class SeriesAssembler:
         parts[topic_name] = msg
         if len(parts) == len(SERIES_TOPICS):
             self.rows[k] = self._row(k, parts)
+            self.newest = max(self.newest, k)
             del self._parts[k]
             while self.contiguous in self.rows:
                 self.contiguous += 1
@@ -198,6 +200,10 @@ class SeriesAssembler:
     def complete_rows(self) -> list[tuple[float, ...]]:
         """Rows 0..n-1 with no gap (stops at the first missing sample)."""
         return [self.rows[k] for k in range(self.contiguous)]
+
+    def rows_in_order(self) -> list[tuple[float, ...]]:
+        """Every complete row by sample index, gaps left where samples were skipped (realtime)."""
+        return [self.rows[k] for k in sorted(self.rows)]
 
     def missing(self) -> int:
         """Samples seen partially but never completed."""

@@ -36,7 +36,12 @@ class HardwareSample:
 
 @runtime_checkable
 class SystemInterface(Protocol):
-    """What a driver implements (see docs/nodes.md, "A driver of one's own")."""
+    """What a driver implements (see docs/nodes.md, "A driver of one's own").
+
+    A driver whose device is the timing master (a DAQ or EtherCAT master that samples on its own clock, a driver in
+    another process) sets a class attribute ``paces_the_loop = True``: its ``read`` blocks until the next sample
+    (at most two periods, then it reports a missing one), and the loop runs on those samples instead of its own
+    deadlines, so the command answers each sample one compute time after it came."""
 
     def configure(self, config: RigConfig) -> None: ...
 

@@ -34,6 +34,13 @@ class SimulatedHardware:
         self._last: HardwareSample | None = None
         self.active = False
 
+    @classmethod
+    def around(cls, bench: BenchStage) -> SimulatedHardware:
+        """The hardware interface on an existing bench (the bench_simulator node's, in realtime pacing), active."""
+        hw = cls()
+        hw.bench, hw.period, hw.active = bench, bench.period, True
+        return hw
+
     def configure(self, config: RigConfig) -> None:
         self.period = config.run.control_period
         self.bench = BenchStage(config.plant, config.sensors, config.valve, config.fault, self.period)

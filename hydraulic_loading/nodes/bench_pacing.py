@@ -4,16 +4,21 @@
                sent again, twice, then the valve is nulled for that step; a controller that left the graph ends
                the run. With a recorder (``recorder_window`` > 0) the bench pauses while the slowest recorder
                lags more than the window and resumes once it is within half of it.
-    realtime   a tick every period on the wall clock takes the newest command for this sample; without one the
-               last command is held, and after ``stale_periods`` ticks the valve is nulled (the valve driver's
-               safe action). A tick that comes more than a period late is counted (the rate was not held).
+    realtime   the plant runs on the wall clock; a tick every period publishes the newest sample. Without a command
+               for the previous sample the last command is held (a miss), and after ``stale_periods`` ticks the
+               valve is nulled (the valve driver's safe action). A tick that comes more than a period late is
+               counted (the rate was not held), and the samples it passed are counted as skipped.
 """
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from dataclasses import dataclass, field
 from enum import StrEnum
+
+from ..hardware.interface import HardwareSample
+from ..hardware.simulated import SimulatedHardware
 
 
 @dataclass(slots=True)
@@ -24,6 +29,7 @@ class PacingStats:
     overruns: int = 0  # realtime: ticks more than a period behind their schedule
     resends: int = 0  # lockstep: samples sent again
     stale_commands: int = 0  # steps run on a stale or null command
+    skipped: int = 0  # realtime: samples the bench's late timer integrated past without publishing them
     latencies: deque[float] = field(default_factory=lambda: deque(maxlen=5000))  # sample -> its command, s
 
     def values(self, pacing: str, k: int, steps: int, run_wall: float) -> list[tuple[str, str]]:
@@ -31,6 +37,7 @@ class PacingStats:
         return [(key, str(v)) for key, v in (
             ("pacing", pacing), ("step", k), ("steps_total", steps), ("deadline_misses", self.misses),
             ("overruns", self.overruns), ("resends", self.resends), ("stale_commands", self.stale_commands),
+            ("samples_skipped", self.skipped),
             ("latency_p50_s", f"{self.latency(0.5):.6g}"), ("latency_p99_s", f"{self.latency(0.99):.6g}"),
             ("run_wall_s", f"{run_wall:.6g}"))]
 
@@ -105,3 +112,51 @@ class RealtimeTicks:
         self.stats.misses += 1
         self._stale += 1
         return held if self._stale < self.stale_periods else 0.0
+
+
+class WallClockBench:
+    """Realtime pacing: the bench (the simulated hardware) on the wall clock, as a rig's plant is. A valve command
+    acts from the moment it comes, whichever sample it answers; a tick publishes the newest due sample, having
+    integrated every period since the last one (their samples are skipped, and counted)."""
+
+    def __init__(self, hw: SimulatedHardware, steps: int, ticks: RealtimeTicks, stats: PacingStats) -> None:
+        self.hw, self.period, self.steps, self.ticks, self.stats = hw, hw.period, steps, ticks, stats
+        self.latest: tuple[int, float] | None = None  # the newest command: (the sample it answers, V)
+        self.held = 0.0
+
+    def command(self, now: float, k: int, voltage: float) -> None:
+        """The command answering sample ``k`` came at ``now`` (s since the start): the valve takes it (NaN: null),
+        unless it answers an older sample than the command in force (out of order: a valve driver never goes back)."""
+        if self.latest is not None and k < self.latest[0]:
+            self.stats.stale_commands += 1
+            return
+        self.latest = (k, voltage)
+        self.hw.write(now, voltage if math.isfinite(voltage) else 0.0)
+
+    def null(self, now: float) -> None:
+        """Valve null from ``now`` (a safety stop)."""
+        self.held = 0.0
+        self.hw.write(now, 0.0)
+
+    def due(self, now: float, k: int) -> int | None:
+        """The sample due at ``now`` with sample ``k`` the last published (None: not yet; ``steps``: the end). Once
+        the controller has answered, a sample whose command had not come counts as a miss, and a command stale for
+        ``stale_periods`` ticks nulls the valve."""
+        due = min(self.steps, int(now / self.period + 1e-6))
+        if due <= k:
+            return None  # the timer ran early
+        if self.latest is not None:  # before the controller's first command the valve is null and nothing is missed
+            voltage = self.ticks.voltage(now - (k + 1) * self.period, k, self.latest, self.held)
+            if voltage != self.held and voltage == 0.0:
+                self.hw.write(now, 0.0)
+            self.held = voltage
+        self.stats.skipped += max(0, min(due, self.steps - 1) - k - 1)
+        return due
+
+    def read(self, due: int) -> HardwareSample:
+        """The plant integrated up to sample ``due`` with the commands as they came; that sample."""
+        return self.hw.read(due * self.period)
+
+    def end(self) -> None:
+        """The plant up to the run's end with what was written, then valve null."""
+        self.hw.deactivate(self.steps * self.period)

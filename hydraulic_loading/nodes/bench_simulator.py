@@ -2,8 +2,8 @@
 
 Publishes the sensor samples stamped t_k = k T_s (then the ground truth and /clock), integrates
 [t_k, t_k+1] with the valve command answering sample k. Pacing ``lockstep``: step k+1 only after
-command k arrived (deterministic); ``realtime``: a wall-clock timer at T_s, a late command is not waited for (the
-previous one is held and counted as a deadline miss), misses and latency go to /diagnostics.
+command k arrived (deterministic); ``realtime``: the plant on the wall clock (``bench_pacing.WallClockBench``),
+a late command acts late and is not waited for; misses, skipped samples and latency go to /diagnostics.
 """
 
 from __future__ import annotations
@@ -12,43 +12,25 @@ import copy
 import math
 import sys
 import time
-from dataclasses import dataclass
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.clock import Clock, ClockType
 from sensor_msgs.msg import JointState
 
-from ..contract import (
-    read,
-    sample_index,
-    stamp_ns,
-)
-from ..core.params import FaultParams, PlantParams, SensorParams, ValveParams, param
+from ..contract import read, sample_index, stamp_ns
+from ..core.params import FaultParams, PlantParams, SensorParams, ValveParams
 from ..core.stages import BenchStage
+from ..hardware.simulated import SimulatedHardware
 from ..ros import inprocess
-from ..ros.graph import contract_complete
-from ..ros.node import NodeParams, RigNode
+from ..ros.graph import contract_complete, controller_connected
+from ..ros.node import RigNode
 from ..ros.qos import for_topic
+from ..ros.spin import STOP
 from ._main import run_nodes
-from .bench_pacing import PacingStats, RealtimeTicks, RecorderFlow, Watch, lockstep_watch
+from .bench_pacing import PacingStats, RealtimeTicks, RecorderFlow, WallClockBench, Watch, lockstep_watch
+from .bench_params import SimulatorParams
 from .bench_topics import BenchPublishers
-
-
-@dataclass(frozen=True)
-class SimulatorParams(NodeParams):
-    lockstep_timeout: float = param(1.0, "lockstep: resend the sample when no command came for this long", "s", 0.01, 60.0)
-    wait_for_graph: bool = param(True, "wait until every contract topic has its publisher and subscribers")
-    graph_timeout: float = param(30.0, "give up waiting for the graph after this long", "s", 0.1, 600.0)
-    exit_at_end: bool = param(True, "exit when the run's duration is reached")
-    extra_subscribers: int = param(0, "wait for this many more subscribers (recorders) on every series topic", "", 0, 16)
-    stale_periods: int = param(20, "realtime: a valve command stale this many periods means valve null", "", 1, 10**6)
-    recorder_window: int = param(
-        0, "lockstep: pause while a recorder lags more than this many samples behind (0: no flow control)", "", 0, 10**9
-    )
-    clock_publish_frequency: float = param(
-        1000.0, "publish /clock at this rate of sim time, at most once a step (0: every step)", "Hz", 0.0, 1e6,
-    )
 
 
 class BenchSimulator(RigNode):
@@ -68,7 +50,8 @@ class BenchSimulator(RigNode):
         self._sent_at = 0.0
         self._t_first = time.monotonic()
         self._run_wall = float("nan")
-        self._latest: tuple[int, float] | None = None
+        self._published_k = -1  # the last sample whose sensor messages went out
+        self.wall: WallClockBench | None = None  # realtime: the bench on the wall clock
         self._waiting_since = time.monotonic()
         self.started = False
         self.out = BenchPublishers(self)
@@ -102,7 +85,8 @@ class BenchSimulator(RigNode):
         p = self.part("node")
         now = time.monotonic()
         waiting_recorder = p.recorder_window > 0 and not self.flow.ready  # recording: loss-free from sample 0
-        if p.wait_for_graph and (not contract_complete(self, p.extra_subscribers) or waiting_recorder):
+        complete = contract_complete(self, p.extra_subscribers) if p.start_on == "contract" else controller_connected(self)
+        if p.wait_for_graph and (not complete or waiting_recorder):
             if now - self._start_t0 > p.graph_timeout:
                 self.get_logger().error("the graph did not come up: a node of the contract is missing; stopping")
                 self.finish_process(4)
@@ -129,20 +113,25 @@ class BenchSimulator(RigNode):
         self.get_logger().info("graph complete: starting")
         self._t_first = time.monotonic()
         if p.pacing == "realtime":
+            self.wall = WallClockBench(SimulatedHardware.around(self.stage), self.n_steps, self.ticks, self.stats)
             self.t_watch = self.create_timer(self.period, self.realtime_tick, clock=self._steady)
         else:
             self.t_watch = self.create_timer(0.05, self.lockstep_watch, clock=self._steady)
         self.publish_sample()
 
     # -- stepping ---------------------------------------------------------------------------
-    def publish_sample(self) -> bool:
-        """Publish sample k; False if a dropout fault swallowed the sensor messages."""
-        ns = self.stamp_ns(self.k)
-        r = self.stage.sample()  # an injected sensor fault is what the rig's sensors would send
+    def publish_sample(self, due: int = 0) -> bool:
+        """Publish sample k (realtime: the plant integrated up to sample ``due`` first); False if a dropout fault
+        swallowed the sensor messages."""
+        # an injected sensor fault is what the rig's sensors would send
+        r = self.stage.sample() if self.wall is None else self.wall.read(due)
         y, g = r.sample, r.truth
+        ns = self.stamp_ns(self.k)
         self._sent_at = time.monotonic()
         self._waiting_since = self._sent_at
         self.out.sample(ns, y, g, self.part("node").clock_publish_frequency)
+        if y is not None:
+            self._published_k = self.k
         return y is not None  # False: a sensor dropout, nothing on the sensor topics
 
     def on_safety(self, msg: DiagnosticStatus) -> None:
@@ -151,6 +140,8 @@ class BenchSimulator(RigNode):
         if self.safety_action == "stop" and self.started and self.k < self.n_steps:
             self.get_logger().error(f"safety stop: {msg.message}; valve null, the run ends")
             self.held_voltage = 0.0
+            if self.wall is not None:
+                self.wall.null(time.monotonic() - self._t_first)
             self.finish()
 
     def advance(self, voltage: float) -> None:
@@ -167,7 +158,8 @@ class BenchSimulator(RigNode):
             if self.k >= self.n_steps:
                 self.finish()
                 return
-            if self.part("node").pacing == "lockstep" and self.flow.pause(self.k):
+            # the recorders can only be as far as the last sample the controllers got (a dropout publishes none)
+            if self.part("node").pacing == "lockstep" and self.flow.pause(self._published_k + 1):
                 return  # flow control: resumed by on_recorder
             if self.publish_sample() or self.part("node").pacing == "realtime":
                 return
@@ -180,13 +172,15 @@ class BenchSimulator(RigNode):
         # its first status (last_sample -1) says: every recorded topic is matched; each recorder (bag recorder, run
         # collector) names itself in frame_id
         self.flow.status(msg.header.frame_id, int(read(msg, "/rig/recorder_status").last_sample))
-        if self.flow.resume(self.k):
+        if self.flow.resume(self._published_k + 1):
             self.publish_sample()
 
     def on_valve(self, msg: JointState) -> None:
         got = (sample_index(stamp_ns(msg), self.period), read(msg, "/rig/valve_command").voltage)
         ex = self.executor
         if self._valve_local and ex is not None and self.part("node").pacing == "lockstep":
+            if STOP.is_set():  # SIGINT / SIGTERM: the executor would run the cascade of tasks to the end
+                return
             self._valve_in = got  # taken now: the publisher reuses its message object
             ex.create_task(self._valve_task)  # the step that follows it: from the executor
         else:
@@ -203,8 +197,8 @@ class BenchSimulator(RigNode):
             return
         if k == self.k:
             self.stats.latencies.append(time.monotonic() - self._sent_at)
-        if self.part("node").pacing == "realtime":
-            self._latest = (k, voltage)
+        if self.wall is not None:  # realtime: the valve takes it now, whichever sample it answers
+            self.wall.command(time.monotonic() - self._t_first, k, voltage)
         elif k == self.k:
             self.advance(voltage)
 
@@ -245,10 +239,18 @@ class BenchSimulator(RigNode):
         return [n for n in ("impedance_controller", "rbf_observer", "position_controller") if n not in present]
 
     def realtime_tick(self) -> None:
-        if self.k >= self.n_steps:
+        wall = self.wall
+        if wall is None or self.k >= self.n_steps:
             return
-        late = time.monotonic() - (self._t_first + self.k * self.period)
-        self.advance(self.ticks.voltage(late, self.k, self._latest, self.held_voltage))
+        due = wall.due(time.monotonic() - self._t_first, self.k)
+        if due is None:
+            return
+        self.step_boundary((due - self.k) * self.period)
+        if due >= self.n_steps:
+            wall.end()
+            self.finish()
+            return
+        self.publish_sample(due)
 
     def finish(self, code: int = 0) -> None:
         if self.t_watch is not None:
@@ -258,7 +260,10 @@ class BenchSimulator(RigNode):
         self.publish_diagnostics()
         self.get_logger().info(
             f"run complete: {self.k} steps in {self._run_wall:.2f} s ({self.k / max(self._run_wall, 1e-9):.0f} steps/s), "
-            f"{self.stats.misses} deadline misses, {self.stats.overruns} overruns, {self.stats.resends} resends"
+            f"{self.stats.misses} deadline misses, {self.stats.overruns} overruns, {self.stats.resends} resends, "
+            f"{self.stats.stale_commands} stale commands, "
+            f"{self.stats.skipped} skipped samples, sample -> command latency p50 {self.stats.latency(0.5) * 1e6:.0f} us, "
+            f"p99 {self.stats.latency(0.99) * 1e6:.0f} us"
         )
         if self.part("node").exit_at_end:
             # a grace period lets in-flight answers to the last sample reach recorders before exit

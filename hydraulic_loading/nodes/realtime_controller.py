@@ -73,13 +73,18 @@ class RealtimeController(RigNode):
         self.action = "none"
         self.result: dict[str, Any] | None = None
         self._window: deque[tuple[float, float]] = deque(maxlen=max(1, int(round(1.0 / self.period))))
-        self.p_joint = StampedPublisher(self.pub(JointState, "/rig/joint_states"), joint("piston", 0.0, 0))
-        self.p_force = StampedPublisher(self.pub(WrenchStamped, "/rig/load_cell"), WrenchStamped())
-        self.p_pa = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_a"), FluidPressure())
-        self.p_pb = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_b"), FluidPressure())
+        # through the topics bridge the sensor topics and the valve command are the driver's and the bridge's own:
+        # the shell neither copies them nor holds a publisher there (a driver would take a copy of an older command
+        # for a new one, and count the idle publisher as a controller)
+        self._own_io = node.hardware != "topics"
+        if self._own_io:
+            self.p_joint = StampedPublisher(self.pub(JointState, "/rig/joint_states"), joint("piston", 0.0, 0))
+            self.p_force = StampedPublisher(self.pub(WrenchStamped, "/rig/load_cell"), WrenchStamped())
+            self.p_pa = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_a"), FluidPressure())
+            self.p_pb = StampedPublisher(self.pub(FluidPressure, "/rig/pressure_b"), FluidPressure())
+            self.p_valve = NamedValuesPublisher(self.pub(JointState, "/rig/valve_command"), VALVE_NAMES)
         self.p_cmd = NamedValuesPublisher(self.pub(JointState, "/rig/position_command"), COMMAND_NAMES)
         self.p_est = NamedValuesPublisher(self.pub(JointState, "/rig/state_estimate"), ESTIMATE_NAMES)
-        self.p_valve = NamedValuesPublisher(self.pub(JointState, "/rig/valve_command"), VALVE_NAMES)
         self.p_ref = StampedPublisher(self.pub(WrenchStamped, "/rig/force_reference"), WrenchStamped())
         self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -149,21 +154,25 @@ class RealtimeController(RigNode):
             self.publish_status()
 
     def publish_monitor(self, snap: Snapshot) -> None:
+        """The loop's newest tick on the contract's topics (through the ``topics`` bridge: not the driver's)."""
         if snap.sample is None:
             return
         ns = self.stamp_ns(snap.k)
         _, x, f, pa, pb = snap.sample
-        self.p_joint.msg.position[0] = x
-        self.p_joint.publish_stamped(ns)
-        self.p_force.msg.wrench.force.x = f
-        self.p_force.publish_stamped(ns)
-        self.p_pa.msg.fluid_pressure = pa
-        self.p_pa.publish_stamped(ns)
-        self.p_pb.msg.fluid_pressure = pb
-        self.p_pb.publish_stamped(ns)
+        own = self._own_io
+        if own:
+            self.p_joint.msg.position[0] = x
+            self.p_joint.publish_stamped(ns)
+            self.p_force.msg.wrench.force.x = f
+            self.p_force.publish_stamped(ns)
+            self.p_pa.msg.fluid_pressure = pa
+            self.p_pa.publish_stamped(ns)
+            self.p_pb.msg.fluid_pressure = pb
+            self.p_pb.publish_stamped(ns)
         self.p_cmd.publish(snap.command, ns)
         self.p_est.publish(snap.estimate, ns)
-        self.p_valve.publish((*snap.valve, pa - pb), ns)
+        if own:
+            self.p_valve.publish((*snap.valve, pa - pb), ns)
         self.p_ref.msg.wrench.force.x = snap.force_reference
         self.p_ref.publish_stamped(ns)
 

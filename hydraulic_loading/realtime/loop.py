@@ -3,7 +3,9 @@
 Tick k is due at t_k = k T_s after activation. The loop sleeps until shortly before t_k, spins to it, then
 ``read`` -> ``ControlCore.step`` -> ``write``, and hands the tick to the recorder after the command is out. A tick
 whose command is written after t_k+1 is a **deadline miss**; when the loop wakes after t_k+1 it skips to the
-newest due tick (the hardware sampled on without it: **skipped samples**). The **overrun policy** trips the
+newest due tick (the hardware sampled on without it: **skipped samples**). A hardware interface that
+``paces_the_loop`` (its device is the timing master) times the loop instead: ``read`` blocks until its next sample
+and the command is due one period after that sample came. The **overrun policy** trips the
 supervisor's action when ``overrun_misses`` ticks in a row miss, or one read comes ``stall_time`` or more after
 the previous one (a stall, detected at the first read after it): the action is in force from the next tick. Garbage collection is
 kept out of the loop (collected before, disabled during).
@@ -168,16 +170,18 @@ class FixedRateLoop:
         enabled = gc.isenabled()
         gc.disable()
         hw.activate(0.0)  # before the clock starts: a driver may wait for its device here
+        paced = bool(getattr(hw, "paces_the_loop", False))  # the device's clock: its samples time the loop
         t0 = clock()
         k, run_misses = 0, 0
         try:
             while k < n:
                 deadline = k * T
-                now = clock() - t0
-                if deadline - now > margin:
-                    sleep(deadline - now - margin)
-                while clock() - t0 < deadline:
-                    pass
+                if not paced:
+                    now = clock() - t0
+                    if deadline - now > margin:
+                        sleep(deadline - now - margin)
+                    while clock() - t0 < deadline:
+                        pass
                 t_read = clock() - t0
                 try:
                     hs = hw.read(t_read)
@@ -185,6 +189,8 @@ class FixedRateLoop:
                     self.stop_reason = f"hardware read failed: {exc}"
                     break
                 t_sample = clock() - t0
+                if paced:  # the deadline is one period after the sample came
+                    deadline = t_read = t_sample
                 if hs.periods > 1:
                     st.skipped_samples += hs.periods - 1
                     k += hs.periods - 1  # the hardware sampled on: control the newest sample
@@ -203,7 +209,7 @@ class FixedRateLoop:
                 late.append(t_read - deadline)
                 cyc.append(t_done - t_read)
                 st.ticks += 1
-                if t_done > (k + 1) * T:
+                if t_done > (deadline + T if paced else (k + 1) * T):
                     st.misses += 1
                     run_misses += 1
                     st.max_consecutive_misses = max(st.max_consecutive_misses, run_misses)

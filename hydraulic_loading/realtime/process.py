@@ -88,6 +88,9 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
     stop = {"flag": False}
     signal.signal(signal.SIGTERM, lambda *_: stop.update(flag=True))
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides (it sends stop)
+    # realtime priority before the hardware is configured: the threads a driver starts there (the topics bridge's
+    # middleware threads, which deliver its samples) inherit it
+    fifo = set_realtime_priority(loop_params.priority)
     try:
         hw = load(hardware)
         hw.configure(config)
@@ -156,7 +159,6 @@ def loop_process(config: RigConfig, hardware: str, loop_params: LoopParams, conn
 
     loop = FixedRateLoop(hw, core, loop_params, on_tick)
     loop.should_stop = lambda: stop["flag"]
-    fifo = set_realtime_priority(loop_params.priority)
     try:
         loop.run(config.run.duration)
     except HardwareError as exc:

@@ -23,3 +23,17 @@ def contract_complete(node: Any, extra_subscribers: int) -> bool:
         if node.count_publishers(full) < 1 or node.count_subscribers(full) + node.in_process_subscribers(t.name) < need:
             return False
     return True
+
+
+DRIVER_TOPICS = ("/rig/joint_states", "/rig/load_cell", "/rig/pressure_a", "/rig/pressure_b")
+
+
+def controller_connected(node: Any) -> bool:
+    """A controller takes every sensor topic and publishes the valve command (what a driver needs to start: the
+    realtime controller's ``topics`` hardware, with none of the contract's other nodes)."""
+    ns = node.get_namespace().rstrip("/")
+    def full(name: str) -> str:
+        return ns + "/" + node.relative(name)
+
+    return node.count_publishers(full("/rig/valve_command")) >= 1 and all(
+        node.count_subscribers(full(t)) >= 1 for t in DRIVER_TOPICS)

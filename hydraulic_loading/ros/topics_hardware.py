@@ -4,8 +4,9 @@
 
 The sensor subscriptions are best effort (``SensorDataQoS``-compatible: they match a best-effort or a reliable
 driver) with a short queue: a realtime controller wants the newest sample, not a backlog. ``read`` takes what
-arrived (without blocking) and returns the newest sample whose four channels (x_p, F_1, P_A, P_B) all came, or no
-sample when nothing new is complete within half a period (a missing sample for the supervisor). ``write`` publishes
+arrived and returns the newest sample whose four channels (x_p, F_1, P_A, P_B) all came, waiting for it when none
+is new (the driver's samples time the loop), or no sample when nothing new is complete within two periods (a
+missing sample for the supervisor). ``write`` publishes
 the voltage stamped with the sample it answers.
 """
 
@@ -21,7 +22,10 @@ CHANNELS = ("position", "force", "pressure_a", "pressure_b")
 
 
 class TopicsHardware:
-    """A SystemInterface over the contract's topics (its own node ``/rig/realtime_hardware``)."""
+    """A SystemInterface over the contract's topics (its own node ``/rig/realtime_hardware``). The driver's
+    samples time the loop (``paces_the_loop``): two free-running clocks at one rate would drift in phase."""
+
+    paces_the_loop = True
 
     def __init__(self) -> None:
         self.node: Any = None
@@ -105,14 +109,14 @@ class TopicsHardware:
         self._slots.setdefault(k, {})[channel] = float(value)
 
     def read(self, t: float) -> HardwareSample:
-        """The newest complete sample; if none is new yet, wait for it up to half a period (the driver's clock
-        leads: the loop falls into step with it), then report a missing sample."""
+        """The newest complete sample; if none is new yet, wait for the next one up to two periods (the driver's
+        clock times the loop), then report a missing sample."""
         import time
 
         self._take()
         done = [k for k, s in self._slots.items() if len(s) == len(CHANNELS)]
         if not done:
-            give_up = time.perf_counter() + 0.5 * self.period
+            give_up = time.perf_counter() + 2.0 * self.period
             while not done and time.perf_counter() < give_up:
                 time.sleep(5e-5)  # a realtime loop must leave the CPU to the middleware's threads that deliver
                 self._take()

@@ -103,12 +103,16 @@ def run_on_graph(
             safety = {kv.key: kv.value for kv in status[-1].values} if status else {}
         else:
             trips, safety = collector.trips, {}
-            rows = collector.assembler.complete_rows()
+            # gaps where the bench published no sample: a late realtime tick skipped it, or a sensor dropout
+            rows = collector.assembler.rows_in_order()
             series = to_series(rows) if rows else None
             loss = {"samples_complete": len(rows), "samples_seen": n_steps, "samples_lost": n_steps - len(rows)}
         if series is None or len(series["time"]) < 2:
             raise GraphError(f"the graph produced {loss['samples_complete']} of {n_steps} complete samples; see {log_dir}")
-        ended_early = len(series["time"]) < n_steps
+        # samples the bench never published (skipped by a late realtime tick, lost to a dropout) are gaps: its own
+        # count says how far it got
+        step = diagnostics.get("step")
+        ended_early = int(step) < n_steps if step is not None else len(series["time"]) < n_steps
         if out is None and record:
             bag = None  # the temporary bag is gone with the run
     graph_wall = float(diagnostics.get("run_wall_s", "nan"))
@@ -118,6 +122,7 @@ def run_on_graph(
         "steps_per_second": n_steps / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else n_steps / wall,
         "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
         "overruns": int(diagnostics.get("overruns", 0) or 0),  # realtime: ticks more than a period late
+        "samples_skipped": int(diagnostics.get("samples_skipped", 0) or 0),  # realtime: passed by a late tick
         "latency_p50_s": float(diagnostics.get("latency_p50_s", "nan")),
         "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),
         "bag": str(bag) if record and bag is not None else None,

@@ -30,7 +30,7 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
     try:
         assert wait_until(lambda: _cli(domain, "param", "get", "realtime_controller", "duration").returncode == 0, 30)
         wait = ("--timeout", "30")  # the loop takes a core at realtime priority: the shell may answer late under load
-        refused = _cli(domain, "param", "set", "realtime_controller", "inner.position_integral", "40.0", *wait)
+        refused = _cli(domain, "param", "set", "realtime_controller", "inner.classical.position_integral", "40.0", *wait)
         accepted = _cli(domain, "param", "set", "realtime_controller", "outer.scheduled.bandwidth", "100.0", *wait)
         startup = _cli(domain, "param", "set", "realtime_controller", "hardware", "topics", *wait)
         widen = _cli(domain, "param", "set", "realtime_controller", "safety.contact_force_high", "10000000.0", *wait)

@@ -85,3 +85,29 @@ def test_a_hardware_error_ends_the_run_with_the_valve_written_null():
 def test_a_stall_shorter_than_the_stall_time_is_counted_but_does_not_trip():
     _, st, _, _, _ = _run(lambda k: 5e-3 if k == 300 else 0.1 * T, stall_time=0.01)
     assert st.skipped_samples == pytest.approx(5e-3 / T, abs=2) and st.overrun_trips == 0
+
+
+class _DeviceClock(SlowHardware):
+    """A device that samples on its own clock, 0.9 T out of phase with the loop's: ``read`` blocks until its next
+    sample (the virtual clock moves to it), as the topics bridge's does."""
+
+    paces_the_loop = True
+
+    def read(self, t: float):
+        self.clock.now = max(self.clock.now, (self.reads + 0.9) * T)
+        return super().read(self.clock.now)
+
+
+def test_a_device_that_paces_the_loop_is_answered_one_compute_time_after_each_sample():
+    cfg = RigConfig().with_values({"duration": 0.1})
+    clock = VirtualClock()
+    hw = _DeviceClock(clock, lambda k: 0.2 * T)  # each read -> write takes 0.2 T
+    hw.configure(cfg)
+    written: list[float] = []
+    rt = FixedRateLoop(hw, ControlCore(cfg), LoopParams(spin_margin=0.0), clock=clock, sleep=clock.sleep,
+                       on_tick=lambda k, hs, o, e, v: written.append(clock.now))
+    st = rt.run(0.1)
+    # every sample controlled, none skipped, each command 0.2 T after its sample; the deadline is a period after
+    # the sample came (on the loop's own deadlines every command, 1.1 T after its tick, would be a miss)
+    assert st.ticks == cfg.run.steps and st.misses == 0 and st.skipped_samples == 0 and st.overrun_trips == 0
+    assert all(w == pytest.approx((j + 1.1) * T) for j, w in enumerate(written))

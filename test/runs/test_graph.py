@@ -137,16 +137,37 @@ def test_freqresp_force_loop_on_the_graph_equals_offline(tmp_path, capfd):
     assert any((tmp_path / "fr" / "bag").glob("*.mcap"))
 
 
-def test_realtime_pacing_reports_a_rate_it_does_not_hold():
-    """Realtime at 5 kHz with the collector attached: a tick that comes late is no deadline miss (the command
-    may be there) but the loop slows; then the run must report overruns (ticks more than a period late)."""
+def test_realtime_pacing_runs_the_plant_on_the_wall_clock():
+    """Realtime at 5 kHz with the collector attached: the plant keeps the wall clock whatever the bench's own timer
+    does (a rig does not wait): the run takes its duration; a tick more than a period late integrates the periods
+    it passed and skips their samples (counted, and absent from the series); every other sample is published."""
     over = {"duration": 0.4, "safety.enforce": False}
     config, path = load_scenario("constant_force", over)
     r = run_on_graph(config, path, over, "realtime", True, None)
-    held = r.extra["steps_per_second"]
-    assert 0 <= r.extra["overruns"] <= config.run.steps
-    if held < 0.98 / config.run.control_period:
-        assert r.extra["overruns"] > 0, held
+    n = config.run.steps
+    assert r.extra["steps_per_second"] == pytest.approx(1.0 / config.run.control_period, rel=0.05)
+    skipped, got = r.extra["samples_skipped"], len(r.series["time"])
+    # every sample not skipped is published; the collector completes those the controllers answered
+    assert r.extra["ended_early_at_s"] is None and 0 < got <= n - skipped, (got, skipped)
+    assert skipped == 0 or r.extra["overruns"] > 0, r.extra
+    k = np.rint(r.series["time"] / config.run.control_period).astype(int)
+    assert np.all(np.diff(k) >= 1) and k[-1] < n  # sample times on the bench's clock, gaps where skipped
+
+
+@pytest.mark.parametrize("composed", [False, True], ids=["separate", "composed"])
+def test_a_dropout_of_every_sensor_stops_on_the_graph_as_offline(composed):
+    """0.1 s without any sensor message (the bench publishes nothing): the graph once hung (the recorder flow
+    control waited for samples nobody could answer, the observer for a command answering a sample that never
+    came); now the supervisor counts the samples that never came and stops at the time it stops offline."""
+    over = {"duration": 0.5, "fault.kind": "dropout", "fault.signal": "all", "fault.start": 0.2,
+            "fault.duration": 0.1}
+    config, path = load_scenario("constant_force", over)
+    ref = simulate(config)
+    first = [(tr["source"], tr["action"], round(tr["time"], 6)) for tr in ref.extra["trips"]][:1]
+    assert first and first[0][1] == "stop"
+    run = run_on_graph(config, path, over, "lockstep", composed, None)
+    assert [(tr["source"], tr["action"], round(float(tr["time"]), 6)) for tr in run.extra["trips"]][:1] == first
+    assert run.extra["ended_early_at_s"] is not None  # and it says the run ended early
 
 
 @pytest.mark.parametrize("composed", [False, True], ids=["separate", "composed"])
