@@ -24,6 +24,8 @@
   <exec_depend>python3-rosbags-pip</exec_depend>
   <!-- the mcap Python library has no key of its own in rosdistro; mcap-ros2-support (a pip key) requires it -->
   <exec_depend>mcap-ros2-support</exec_depend>
+  <!-- rainflow counting (ASTM E1049): a pip key of our own, config/rosdep/hydraulic_loading.yaml (docs/recording.md) -->
+  <exec_depend>python3-rainflow-pip</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
 

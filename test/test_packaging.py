@@ -15,10 +15,28 @@ ROS_PACKAGES = {"rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic
                 "builtin_interfaces", "rosgraph_msgs", "launch", "launch_ros"}
 
 
+def _own_keys() -> dict:
+    """The keys the package ships for rosdep (config/rosdep/hydraulic_loading.yaml), each a pip package."""
+    import yaml
+
+    return yaml.safe_load((ROOT / "config" / "rosdep" / "hydraulic_loading.yaml").read_text())
+
+
 def test_every_package_xml_key_resolves():
     root = ET.parse(ROOT / "package.xml").getroot()
     keys = {e.text.strip() for e in root if e.tag.endswith("depend")}
-    assert keys <= ROSDEP_PYTHON_KEYS | ROS_PACKAGES, keys - ROSDEP_PYTHON_KEYS - ROS_PACKAGES
+    known = ROSDEP_PYTHON_KEYS | ROS_PACKAGES | set(_own_keys())
+    assert keys <= known, keys - known
+
+
+def test_the_shipped_rosdep_keys_name_what_requirements_installs():
+    """Each key of our own resolves to a pip package that requirements.txt pins (what this machine tests with)."""
+    reqs = {re.split(r"[=<>\[]", line)[0].strip().lower()
+            for line in (ROOT / "requirements.txt").read_text().splitlines() if line and not line.startswith("#")}
+    for key, rule in _own_keys().items():
+        assert key.endswith("-pip")
+        for os_name in ("ubuntu", "debian"):
+            assert set(rule[os_name]["pip"]["packages"]) <= reqs, (key, os_name)
 
 
 def test_launch_file_names_installed_executables_and_files():

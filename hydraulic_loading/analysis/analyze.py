@@ -10,14 +10,17 @@ from ..bags.finalize import BagError
 from ..bags.reader import bag_series, open_bag
 from ..bags.run_config import config_from_manifest, parameter_changes
 from ..contract import SERIES_TOPICS
+from ..core.analysis.fatigue import BasquinCurve, fatigue_summary
 from ..core.analysis.run_metrics import run_metrics
 from ..core.config import RigConfig
+from ..core.control.spectra import build_spectrum
 from ..jsonio import dumps
 from ..tables import UNITS, fmt, grid
 
 
-def analyze_bag(path: Path) -> dict[str, Any]:
-    """Metrics of a bag, with its manifest summary and what (if anything) was lost."""
+def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, Any]:
+    """Metrics of a bag, with its manifest summary, what (if anything) was lost and the rainflow count of the
+    measured force (with ``sn_curve``, the Miner damage)."""
     t0 = time.perf_counter()
     # only what the analysis reads (skipping /clock and /rosout saves ~10 % of the reading)
     wanted = {*SERIES_TOPICS, "/rig/run_manifest", "/diagnostics", "/parameter_events"}
@@ -38,7 +41,9 @@ def analyze_bag(path: Path) -> dict[str, Any]:
                         f"the metrics cover {loss['analysed_s'][0]:.4f}-{loss['analysed_s'][1]:.4f} s")
     if series["time"].size < 2:
         raise BagError(f"bag '{path}' holds fewer than two complete samples")
-    metrics = run_metrics(config, series)
+    spectrum = build_spectrum(config.spectrum)
+    metrics = run_metrics(config, series, spectrum)
+    rainflow = fatigue_summary(series, spectrum.cycles(float(series["time"][-1])), sn_curve)
     m = contents.manifest
     summary = {
         "bag": str(path),
@@ -52,6 +57,7 @@ def analyze_bag(path: Path) -> dict[str, Any]:
         "parameter_changes": parameter_changes(contents),
         "safety_trips": safety_trips(contents),
         **metrics,
+        "rainflow": rainflow,
         "warnings": warnings,
         "analyze_time_s": time.perf_counter() - t0,
     }
@@ -122,7 +128,18 @@ def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:
         lines += ["## Parameter changes during the run", "",
                   grid(["t (s)", "node", "parameter", "value"],
                        [[fmt(c["time_s"]), c["node"], c["name"], fmt(c["value"])] for c in s["parameter_changes"]], True), ""]
-    lines += ["## Plots", ""]
+    rf = s["rainflow"]
+    lines += ["## Cycles (rainflow of the measured force)", "",
+              f"- {rf['cycles_applied']:g} cycles applied ({rf['reversals']} reversals) against "
+              f"{fmt(rf.get('cycles_programmed'))} in the programme's reference; the programme counted "
+              f"{fmt(rf['programme_cycles'])} complete cycles",
+              f"- reversal gate {rf['gate_n']:.3g} N = {rf['gate_sigmas']:g} x the measured noise "
+              f"{rf['noise_n']:.3g} N ({rf['noise_source']}); largest range {rf['largest_range_n']:.1f} N"]
+    if "damage_applied" in rf:
+        sn = rf["sn_curve"]
+        lines.append(f"- Miner damage {rf['damage_applied']:.4g} applied, {fmt(rf.get('damage_programmed'))} "
+                     f"programmed (Basquin F_f' {sn['strength_coefficient_n']:g} N, b {sn['exponent']:g})")
+    lines += ["", "## Plots", ""]
     for name, path in plots.items():
         lines += [f"### {name}", "", f"![{name}]({path.name})", ""]
     return "\n".join(lines)
@@ -130,10 +147,11 @@ def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:
 
 def write_report(result: dict[str, Any], out: Path) -> Path:
     """Plots, report.md and metrics.json of an analysed bag in ``out``; returns the report path."""
-    from .plots import plot_run
+    from .plots import plot_rainflow, plot_run
 
     s = result["summary"]
     plots = plot_run(result["series"], out, f"{s['scenario']} / {s['damping']}:")
+    plots["rainflow"] = plot_rainflow(s["rainflow"], out, f"{s['scenario']}:")
     (out / "metrics.json").write_text(dumps(s, indent=1))
     report = out / "report.md"
     report.write_text(report_markdown(s, plots))

@@ -116,3 +116,29 @@ def plot_overlay(runs: list[tuple[str, dict[str, np.ndarray]]], out: Path) -> di
         ax.legend(loc="best")
         paths[name] = _save(fig, out / f"overlay_{name}.png")
     return paths
+
+
+def plot_rainflow(rainflow: dict, out: Path, title: str = "") -> Path:
+    """The rainflow count of the measured force: cycles per range beside the programme's, and the range–mean
+    matrix (``core.analysis.fatigue.fatigue_summary``'s histograms)."""
+    out.mkdir(parents=True, exist_ok=True)
+    fig, (a, b) = plt.subplots(1, 2, figsize=SIZE)
+    rh = rainflow["range_histogram"]
+    edges = np.asarray(rh["edges_n"])
+    width = np.diff(edges)
+    a.bar(edges[:-1], rh["applied"], width=0.45 * width, align="edge", label="measured F_1")
+    a.bar(edges[:-1] + 0.5 * width, rh["programmed"], width=0.45 * width, align="edge", label="programme F_r")
+    a.set_xlabel("cycle range (N)")
+    a.set_ylabel("cycles")
+    a.legend(loc="best")
+    a.set_title(f"{title} rainflow: {rainflow['cycles_applied']:g} cycles applied".strip())
+    h = rainflow["histogram"]
+    counts = np.asarray(h["counts"])
+    if counts.size:
+        re_, me = np.asarray(h["range_edges_n"]), np.asarray(h["mean_edges_n"])
+        im = b.pcolormesh(me, re_, np.ma.masked_equal(counts, 0.0), shading="flat", cmap="viridis")
+        fig.colorbar(im, ax=b, label="cycles")
+    b.set_xlabel("cycle mean (N)")
+    b.set_ylabel("cycle range (N)")
+    b.set_title(f"range-mean matrix (gate {rainflow['gate_n']:.3g} N = {rainflow['gate_sigmas']:g} sigma)")
+    return _save(fig, out / "rainflow.png")

@@ -130,6 +130,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("analyze", help="metrics, plots and report.md from a bag")
     p.add_argument("bag")
     p.add_argument("--out", help="where to write plots and report.md (default: BAG_report next to the bag)")
+    p.add_argument("--sn-curve", metavar="F_F,B", help="Basquin S-N curve F_a = F_f' (2 N_f)^b for the Miner damage "
+                   "of the rainflow count, e.g. 20000,-0.1 (F_f' in N)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_analyze)
 

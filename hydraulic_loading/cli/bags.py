@@ -15,10 +15,16 @@ def _report_dir(bag: Path, suffix: str) -> Path:
 
 def cmd_analyze(args: argparse.Namespace) -> int:
     from ..analysis.analyze import analyze_bag, write_report
+    from ..core.analysis.fatigue import BasquinCurve
     from ..tables import run_table
+    from .common import CliError
 
+    try:
+        curve = BasquinCurve.parse(args.sn_curve) if args.sn_curve else None
+    except ValueError as exc:
+        raise CliError(f"--sn-curve: {exc}") from None
     bag = Path(args.bag)
-    result = analyze_bag(bag)
+    result = analyze_bag(bag, curve)
     out = Path(args.out) if args.out else _report_dir(bag, "report")
     report = write_report(result, out)
     s = result["summary"]

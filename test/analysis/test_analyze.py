@@ -125,3 +125,29 @@ def test_paper_report(tmp_path, capsys):
     assert "reproduced" in report and "Table 2" in report
     assert len(list((tmp_path / "paper").glob("*_*/bag/metadata.yaml"))) == 20  # 4 cases x 5 runs (PAPER_RUNS)
     assert {c["verdict"] for c in doc["claims"]} <= {"reproduced", "not reproduced", "not measurable"}
+
+
+def test_analyze_counts_the_cycles_of_the_measured_force(tmp_path, capsys):
+    """A realistic sine's bag: analyze --json carries the rainflow count of the recorded load cell (the same as the
+    run's own series gives), about the programme's cycles, and the Miner damage of the given S-N curve."""
+    import json
+
+    from hydraulic_loading.core.analysis.fatigue import BasquinCurve, fatigue_summary
+    from hydraulic_loading.scenarios import rig_profile
+
+    config, _ = load_scenario("sine", {**rig_profile("realistic", "realistic"), "duration": 3.0})
+    res = simulate(config)
+    bag = write_run(res, tmp_path / "sine")
+    assert main(["analyze", str(bag), "--sn-curve", "20000,-0.1", "--json", "--out", str(tmp_path / "rep")]) == 0
+    rf = json.loads(capsys.readouterr().out)["rainflow"]
+    direct = fatigue_summary(res.series, None, BasquinCurve(20_000.0, -0.1))
+    assert rf["cycles_applied"] == direct["cycles_applied"]
+    assert rf["damage_applied"] == pytest.approx(direct["damage_applied"], rel=1e-6)
+    # 1 Hz for 3 s: 3 cycles of the programme (the last half open) and the first loading from zero, a half cycle
+    assert rf["cycles_applied"] == pytest.approx(3.5, abs=0.5)
+    assert rf["cycles_programmed"] == pytest.approx(rf["cycles_applied"], abs=0.5)
+    assert rf["noise_source"] == "before contact" and 0.5 < rf["noise_n"] < 3.0  # R1's load cell: about 1 N
+    assert (tmp_path / "rep" / "rainflow.png").stat().st_size > 10_000
+    assert "## Cycles (rainflow of the measured force)" in (tmp_path / "rep" / "report.md").read_text()
+    assert main(["analyze", str(bag), "--sn-curve", "20000,0.1"]) == 2
+    assert "exponent b must be negative" in capsys.readouterr().err
