@@ -61,8 +61,9 @@ class OuterStep:
 
 class BenchStage:
     """The bench for one control period: ``sample()`` gives sample k (faults applied, ``None`` for a dropout)
-    and the truth at t_k = k T_s; ``advance(u)`` integrates [t_k, t_k+1] with u held (a non-finite u is
-    valve null) and moves to k + 1."""
+    and the truth at t_k = k T_s, the same reading however often it is asked for (a resent sample is the sample
+    the sensors took: its noise is drawn once); ``advance(u)`` integrates [t_k, t_k+1] with u held (a non-finite
+    u is valve null) and moves to k + 1."""
 
     def __init__(self, plant: PlantParams, sensors: SensorParams, valve: ValveParams, fault: FaultParams,
                  period: float) -> None:
@@ -73,14 +74,19 @@ class BenchStage:
         self._faulty = fault.kind != "none"
         self.k = 0
         self.invalid_commands = 0
+        self._reading: tuple[int, BenchReading] | None = None
 
     def sample(self) -> BenchReading:
         """Sample k: what the sensors send, what they measured before any injected fault, the truth."""
+        if self._reading is not None and self._reading[0] == self.k:
+            return self._reading[1]
         t = self.k * self.period
         self.plant_faults.update(self.plant, t)
         raw = self.plant.measure()
         truth = self.plant.truth()
-        return BenchReading(self.faults.apply(t, raw) if self._faulty else raw, raw, truth)
+        reading = BenchReading(self.faults.apply(t, raw) if self._faulty else raw, raw, truth)
+        self._reading = (self.k, reading)
+        return reading
 
     def advance(self, voltage: float) -> float:
         """Integrate one period with ``voltage`` held; returns the voltage applied."""

@@ -122,6 +122,7 @@ def run_on_graph(
         "steps_per_second": n_steps / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else n_steps / wall,
         "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
         "overruns": int(diagnostics.get("overruns", 0) or 0),  # realtime: ticks more than a period late
+        "resends": int(diagnostics.get("resends", 0) or 0),  # lockstep: samples sent again (a command came late)
         "samples_skipped": int(diagnostics.get("samples_skipped", 0) or 0),  # realtime: passed by a late tick
         "latency_p50_s": float(diagnostics.get("latency_p50_s", "nan")),
         "latency_p99_s": float(diagnostics.get("latency_p99_s", "nan")),

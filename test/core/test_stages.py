@@ -67,3 +67,24 @@ def test_the_observer_stage_holds_the_last_valid_position_over_a_nan():
     assert math.isfinite(est.position) and st.invalid_inputs == 1 and st.last_position == 0.01
     st.step(2e-4, 5.0)  # outside the LVDT's physical range
     assert st.invalid_inputs == 2
+
+
+
+def test_a_sample_asked_for_twice_is_the_same_reading_and_the_run_stays_the_same():
+    """A resent sample (the lockstep graph's watchdog resends when a command is late) is the one the sensors took:
+    the noisy R1 readings of a bench asked twice per sample equal those of a bench asked once, sample by sample."""
+    from hydraulic_loading.scenarios import load_scenario, rig_profile
+
+    config, _ = load_scenario("constant_force", rig_profile("realistic"))
+    once = BenchStage(config.plant, config.sensors, ValveParams(), FaultParams(), DT)
+    twice = BenchStage(config.plant, config.sensors, ValveParams(), FaultParams(), DT)
+    forces = []
+    for k in range(200):
+        a = once.sample()
+        first = twice.sample()
+        assert twice.sample() == first and a == first, k
+        forces.append(a.sample.force)
+        u = 2.0 * math.sin(0.05 * k)
+        once.advance(u)
+        twice.advance(u)
+    assert len(set(forces)) > 20  # the load cell is noisy here: a second draw would differ

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import threading
@@ -33,6 +34,56 @@ def test_lockstep_graph_equals_offline(offline, composed):
         assert np.max(np.abs(a.series[name] - values)) <= 1e-6 * max(1.0, np.max(np.abs(values))), name
     assert np.max(np.abs(a.series["force"] - ref.series["force"])) <= 1e-6
     assert a.extra["deadline_misses"] == 0
+
+
+def _node_pid(name: str, domain: int) -> int | None:
+    """The PID of node ``name`` running in ROS domain ``domain`` (other tests' rigs run beside this one)."""
+    from pathlib import Path
+
+    for proc in Path("/proc").iterdir():
+        try:
+            cmd = (proc / "cmdline").read_bytes()
+            env = (proc / "environ").read_bytes().split(b"\0")
+        except (OSError, ValueError):
+            continue
+        if f"hydraulic_loading.nodes.{name}".encode() in cmd and f"ROS_DOMAIN_ID={domain}".encode() in env:
+            return int(proc.name)
+    return None
+
+
+def test_a_stopped_controller_makes_the_bench_resend_and_the_run_still_equals_offline():
+    """The position controller stopped for 1.3 s mid-run (SIGSTOP): the bench resends the sample it waits on (its
+    lockstep timeout is 1 s) and the run goes on as if nothing happened: the resent sample is the one the noisy R1
+    sensors took, so the graph still equals offline to 1e-6 N."""
+    import signal
+
+    from hydraulic_loading.scenarios import rig_profile
+
+    over = {**rig_profile("realistic"), "duration": 1.0, "safety.enforce": False}
+    config, path = load_scenario("constant_force", over)
+    ref = simulate(config)
+    stopped: dict[str, bool] = {}
+
+    def stopper(domain: int) -> None:
+        def work() -> None:
+            deadline = time.monotonic() + 60.0
+            pid = None
+            while pid is None and time.monotonic() < deadline:
+                pid = _node_pid("position_controller", domain)
+                time.sleep(0.1)
+            if pid is None:
+                return
+            time.sleep(3.0)  # discovery and the first samples: the run's 5000 steps take longer than that
+            os.kill(pid, signal.SIGSTOP)
+            stopped["yes"] = True
+            time.sleep(1.3)
+            os.kill(pid, signal.SIGCONT)
+        threading.Thread(target=work, daemon=True).start()
+
+    a = run_on_graph(config, path, over, "lockstep", False, None, on_start=stopper)
+    assert stopped.get("yes") and a.extra["resends"] >= 1, a.extra
+    assert a.extra["samples_lost"] == 0
+    assert np.max(np.abs(a.series["force"] - ref.series["force"])) <= 1e-6
 
 
 def test_repeat_runs_are_identical(offline):
