@@ -56,6 +56,7 @@ def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, A
         "loss": loss,
         "parameter_changes": parameter_changes(contents),
         "safety_trips": safety_trips(contents),
+        "operator_events": operator_events(contents),
         **metrics,
         "rainflow": rainflow,
         "warnings": warnings,
@@ -87,6 +88,19 @@ def safety_trips(contents: Any) -> list[dict[str, Any]]:
                 values = {kv.key: kv.value for kv in st.values}
                 out.append({"source": st.name[len("safety: "):], "time_s": float(values.get("time", "nan")),
                             "action": values.get("action"), "cycles": values.get("cycles"), "message": st.message})
+    return out
+
+
+def operator_events(contents: Any) -> list[dict[str, Any]]:
+    """Protection-relevant requests (reset, safety.* changes) recorded on /diagnostics: who, what, the answer."""
+    out = []
+    for msg in contents.decoded("/diagnostics"):
+        for st in msg.status:
+            if st.name.startswith("operator: "):
+                values = {kv.key: kv.value for kv in st.values}
+                out.append({"node": st.name[len("operator: "):], "time_s": float(values.get("time", "nan")),
+                            "request": values.get("request"), "from": values.get("from"),
+                            "accepted": values.get("accepted") == "true", "reason": values.get("reason")})
     return out
 
 
@@ -124,6 +138,12 @@ def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:
                   grid(["t (s)", "source", "action", "cycles", "message"],
                        [[fmt(tr["time_s"]), tr["source"], str(tr["action"]), str(tr["cycles"]), tr["message"]]
                         for tr in s["safety_trips"]], True), ""]
+    if s["operator_events"]:
+        lines += ["## Operator requests", "",
+                  grid(["t (s)", "node", "request", "from", "answer"],
+                       [[fmt(e["time_s"]), e["node"], str(e["request"]), str(e["from"]),
+                         "accepted" if e["accepted"] else f"refused: {e['reason']}"] for e in s["operator_events"]],
+                       True), ""]
     if s["parameter_changes"]:
         lines += ["## Parameter changes during the run", "",
                   grid(["t (s)", "node", "parameter", "value"],

@@ -15,7 +15,7 @@ from ..scenarios import ScenarioError
 from .bags import cmd_analyze, cmd_bag_params, cmd_bag_recover, cmd_compare
 from .common import CORE_INPUT_ERRORS, DAMPING_CHOICES, CliError
 from .demo import cmd_demo, cmd_freqresp
-from .params import cmd_param, cmd_reset
+from .params import cmd_operator, cmd_param, cmd_reset
 from .runs import cmd_paper, cmd_realtime, cmd_run, cmd_simulate, cmd_sweep
 
 
@@ -111,10 +111,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_param)
 
-    p = sub.add_parser("reset", help="clear the latched safety action of a running rig")
+    p = sub.add_parser("reset", help="clear the latched safety action of a running rig (the operator channel)")
     p.add_argument("--node", default="impedance_controller")
+    p.add_argument("--ros", action="store_true", help="through the ~/reset service (refused under the operator lock)")
     p.add_argument("--timeout", type=float, default=10.0)
     p.set_defaults(func=cmd_reset)
+
+    p = sub.add_parser("operator", help="protection settings (safety.*) of a running rig through the operator channel")
+    p.add_argument("action", choices=("set",))
+    p.add_argument("node", help="the node holding safety.*: impedance_controller or realtime_controller")
+    p.add_argument("name", help="the parameter, e.g. safety.contact_force_high")
+    p.add_argument("value", help="the value, typed as rcl does (3.0 double, 3 integer)")
+    p.add_argument("--timeout", type=float, default=10.0)
+    p.set_defaults(func=cmd_operator)
 
     p = sub.add_parser("paper", help="the paper's four cases under both damping laws, next to Tables 2-5")
     p.add_argument("--json", action="store_true")

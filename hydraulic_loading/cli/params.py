@@ -91,7 +91,51 @@ def _param_action(args: argparse.Namespace, client: Any, grouped: bool) -> None:
 
 
 def cmd_reset(args: argparse.Namespace) -> int:
-    """Clear the latched safety action (the std_srvs/Trigger service of the outer loop)."""
+    """Clear the latched safety action: through the operator channel (the rig's user on its machine), else, with
+    ``--ros`` or where the node has no channel here, the std_srvs/Trigger service (refused under the operator lock)."""
+    from ..operator import OperatorError, request, socket_path
+    from ..ros.param_tool import full_name
+
+    try:
+        path = socket_path(full_name(args.node))
+    except OperatorError as exc:
+        raise CliError(str(exc)) from None
+    if not args.ros and path.exists():
+        try:
+            answer = request(path, {"action": "reset"}, args.timeout)
+        except OperatorError as exc:
+            raise CliError(str(exc)) from None
+        if not answer.get("ok"):
+            raise CliError(f"reset refused: {answer.get('message')}")
+        print(answer.get("message"))
+        return 0
+    return _reset_over_ros(args)
+
+
+def cmd_operator(args: argparse.Namespace) -> int:
+    """``operator set NODE NAME VALUE``: a protection setting (safety.*) through the operator channel."""
+    from ..operator import OperatorError, request, socket_path
+    from ..ros.param_tool import full_name, parse_value
+
+    try:
+        path = socket_path(full_name(args.node))
+    except OperatorError as exc:
+        raise CliError(str(exc)) from None
+    if not path.exists():
+        raise CliError(f"{full_name(args.node)} has no operator channel here ({path}): run this on the rig's machine "
+                       "as the rig's user, with the rig's ROS_DOMAIN_ID")
+    try:
+        answer = request(path, {"action": "set", "name": args.name, "value": parse_value(args.value)}, args.timeout)
+    except OperatorError as exc:
+        raise CliError(str(exc)) from None
+    if not answer.get("ok"):  # as `param set`: the reason on stderr, exit code 0
+        print(f"Setting parameter failed: {answer.get('message')}", file=sys.stderr)
+    else:
+        print("Set parameter successful")
+    return 0
+
+
+def _reset_over_ros(args: argparse.Namespace) -> int:
     import rclpy
     from std_srvs.srv import Trigger
 
@@ -110,6 +154,8 @@ def cmd_reset(args: argparse.Namespace) -> int:
         rclpy.spin_until_future_complete(node, fut, timeout_sec=args.timeout)
         if fut.result() is None:
             raise CliError("no answer from the reset service")
+        if not fut.result().success:
+            raise CliError(f"reset refused: {fut.result().message}")
         print(fut.result().message)
     finally:
         node.destroy_node()

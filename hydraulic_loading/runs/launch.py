@@ -14,7 +14,6 @@ import os
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -32,19 +31,13 @@ class GraphError(RuntimeError):
 
 
 def lock_directory() -> Path:
-    """The domain locks' directory: private to this user (0700, owned by us, not a link), in /dev/shm where Fast DDS
-    keeps its own shared memory (so a run with another TMPDIR still sees the same locks), else the temp directory."""
-    import stat
+    """The domain locks' directory (``private_directory``: this user's only, not a link)."""
+    from ..private_dir import PrivateDirectoryError, private_directory
 
-    base = Path("/dev/shm") if os.access("/dev/shm", os.W_OK) else Path(tempfile.gettempdir())
-    path = base / f"hydraulic_loading-{os.getuid()}"
-    with contextlib.suppress(FileExistsError):
-        os.mkdir(path, 0o700)
-    st = os.lstat(path)
-    if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.getuid() or st.st_mode & 0o077:
-        raise GraphError(f"{path} is not a private directory of this user (a link, another owner, or open to "
-                         "others): remove it, or set TMPDIR to a directory of your own")
-    return path
+    try:
+        return private_directory()
+    except PrivateDirectoryError as exc:
+        raise GraphError(str(exc)) from None
 
 
 @contextlib.contextmanager

@@ -33,8 +33,16 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
         refused = _cli(domain, "param", "set", "realtime_controller", "inner.classical.position_integral", "40.0", *wait)
         accepted = _cli(domain, "param", "set", "realtime_controller", "outer.scheduled.bandwidth", "100.0", *wait)
         startup = _cli(domain, "param", "set", "realtime_controller", "hardware", "topics", *wait)
-        widen = _cli(domain, "param", "set", "realtime_controller", "safety.contact_force_high", "10000000.0", *wait)
-        off = _cli(domain, "param", "set", "realtime_controller", "safety.enforce", "false", *wait)
+        # a client of the domain: no protection setting, no reset (the operator lock)
+        widen_ros = _cli(domain, "param", "set", "realtime_controller", "safety.contact_force_high", "10000000.0", *wait)
+        tighten_ros = _cli(domain, "param", "set", "realtime_controller", "safety.contact_force_high", "2500.0", *wait)
+        reset_ros = _cli(domain, "reset", "--ros", "--node", "realtime_controller", *wait)
+        # the operator channel (the rig's user on its machine): within the envelope fixed at the test's start
+        widen = _cli(domain, "operator", "set", "realtime_controller", "safety.contact_force_high", "10000000.0", *wait)
+        off = _cli(domain, "operator", "set", "realtime_controller", "safety.enforce", "false", *wait)
+        unlock = _cli(domain, "operator", "set", "realtime_controller", "safety.operator_lock", "false", *wait)
+        tighten = _cli(domain, "operator", "set", "realtime_controller", "safety.contact_force_high", "2500.0", *wait)
+        high = _cli(domain, "param", "get", "realtime_controller", "safety.contact_force_high", *wait)
         got = _cli(domain, "param", "get", "realtime_controller", "outer.scheduled.bandwidth", *wait)
         reset = _cli(domain, "reset", "--node", "realtime_controller", *wait)
         proc.send_signal(signal.SIGINT)
@@ -46,9 +54,15 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
     assert accepted.stdout.strip() == "Set parameter successful", accepted.stderr
     assert "at start" in startup.stderr
     assert got.stdout.strip() == "Double value is: 100.0"
-    # the test's envelope is fixed at its start: no client widens a limit or switches the protections off
+    for attempt in (widen_ros, tighten_ros):
+        assert "Setting parameter failed" in attempt.stderr and "operator lock" in attempt.stderr, attempt.stderr
+    assert reset_ros.returncode == 2 and "operator lock" in reset_ros.stderr, reset_ros.stderr
+    # the test's envelope is fixed at its start: not even the operator widens a limit or switches a protection off
     assert "tightened, not widened" in widen.stderr and "cannot be switched off" in off.stderr
-    assert reset.returncode == 0, reset.stderr
+    assert "cannot be switched off" in unlock.stderr
+    assert tighten.stdout.strip() == "Set parameter successful", tighten.stderr
+    assert high.stdout.strip() == "Double value is: 2500.0"
+    assert reset.returncode == 0 and "reset sent" in reset.stdout, reset.stderr
     # SIGINT: the loop nulled the valve and wrote its bag; the exit code says the run ended early
     assert proc.returncode == 3, out[-2000:]
     assert "ended early" in out and "Traceback" not in out
@@ -56,6 +70,9 @@ def test_live_parameters_reset_and_an_early_end(tmp_path, domain):
     rt = summary["realtime"]
     assert rt["stop_reason"] == "stopped by request" and rt["ticks"] > 200
     assert (bag / "bag" / "metadata.yaml").is_file()
+    # every protection-relevant attempt is in the log with who asked
+    assert out.count("operator: set safety.contact_force_high") >= 4 and "from the operator channel, pid" in out
+    assert "operator: reset from a ROS client (~/reset): refused" in out
 
 
 def test_run_with_realtime_pacing_runs_the_realtime_controller(tmp_path, domain):

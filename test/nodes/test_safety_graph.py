@@ -66,8 +66,20 @@ def test_trip_recorded_and_reset(tmp_path):
     result: dict[str, subprocess.CompletedProcess] = {}
 
     def resetter(domain: int) -> None:
+        def cli(*argv: str) -> subprocess.CompletedProcess:
+            return subprocess.run([sys.executable, "-m", "hydraulic_loading", *argv], env=env_for(domain),
+                                  capture_output=True, text=True, timeout=60)
+
         def work() -> None:  # reset once the trip has latched (not after a fixed wait: the graph's speed varies)
             deadline = time.monotonic() + 60.0
+            # a client of the domain cannot clear it nor touch a protection (the operator lock)
+            while time.monotonic() < deadline and "ros_reset" not in result:
+                got = cli("reset", "--ros", "--timeout", "30")
+                if "operator lock" in got.stderr:
+                    result["ros_reset"] = got
+                    result["ros_set"] = cli("param", "set", "impedance_controller", "safety.contact_force_high",
+                                            "2000.0", "--timeout", "30")
+                time.sleep(0.2)
             while time.monotonic() < deadline:
                 got = subprocess.run([sys.executable, "-m", "hydraulic_loading", "reset"], env=env_for(domain),
                                      capture_output=True, text=True, timeout=60)
@@ -78,6 +90,8 @@ def test_trip_recorded_and_reset(tmp_path):
         threading.Thread(target=work, daemon=True).start()
 
     res = run_on_graph(config, path, over, "lockstep", True, tmp_path, on_start=resetter, record=True)
+    assert result["ros_reset"].returncode == 2
+    assert "operator lock" in result["ros_set"].stderr, result["ros_set"].stderr
     assert result["reset"].returncode == 0, result["reset"].stderr
     assert "was hold" in result["reset"].stdout
     assert res.series["force"][-1] == pytest.approx(1000.0, rel=0.01)  # resumed after the reset
@@ -85,6 +99,15 @@ def test_trip_recorded_and_reset(tmp_path):
     names = [st.name for msg in contents.decoded("/diagnostics") for st in msg.status]
     assert "safety: implausible force" in names
     assert contents.raw.get("/rig/safety_status")
+    # every protection-relevant attempt is in the bag: who asked, and whether it was accepted
+    attempts = [{kv.key: kv.value for kv in st.values} for msg in contents.decoded("/diagnostics") for st in msg.status
+                if st.name == "operator: impedance_controller"]
+    assert {(a["request"], a["accepted"]) for a in attempts} >= {
+        ("reset", "false"), ("set safety.contact_force_high", "false"), ("reset", "true")}
+    assert any(a["from"].startswith("the operator channel, pid") for a in attempts if a["accepted"] == "true")
+    from hydraulic_loading.analysis.analyze import operator_events
+
+    assert [e["request"] for e in operator_events(contents) if e["accepted"]] == ["reset"]
 
 
 def test_refuses_to_start_on_an_invalid_feedback_signal(domain):

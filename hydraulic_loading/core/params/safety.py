@@ -53,6 +53,8 @@ class SafetyParams:
     contact_overshoot_action: str = param("indicate", "action when the approach overshoots", choices=ACTION_CHOICES)
     approach_protection: bool = param(
         True, "approach to contact at limited speed for the paper's laws (fixed, variable)")
+    operator_lock: bool = param(True, "safety.* changes and reset only from the operator channel (the rig's user, "
+                                "its machine)")
     approach_speed: float = param(0.3, "approach protection: free-space speed limit of the command toward the "
                                   "specimen", "m/s", 1e-4, 10.0)
     approach_contact_speed: float = param(0.05, "approach protection: the command reaches the braking point "

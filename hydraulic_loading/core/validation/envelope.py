@@ -20,7 +20,7 @@ UPPER = ("contact_force_high", "position_high", "velocity_limit", "pressure_high
          "force_error_delay", "approach_speed", "approach_contact_speed", "approach_loading_speed", "chatter_limit",
          "chatter_window")
 LOWER = ("contact_force_low", "position_low", "pressure_low", "unload_rate", "approach_deceleration")
-SWITCHES = ("enforce", "approach_protection")  # on at start: stay on
+SWITCHES = ("enforce", "approach_protection", "operator_lock")  # on at start: stay on
 
 
 def check_programme(run: RunParams, plant: PlantParams, outer: OuterParams, spectrum: SpectrumParams,
