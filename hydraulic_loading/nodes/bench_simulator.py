@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import math
+import os
 import sys
 import time
 from typing import Any
@@ -23,7 +24,7 @@ from ..core.params import FaultParams, PlantParams, SensorParams, ValveParams
 from ..core.stages import BenchStage
 from ..hardware.simulated import SimulatedHardware
 from ..ros import inprocess
-from ..ros.graph import contract_complete, controller_connected
+from ..ros.graph import contract_complete, controller_connected, foreign_publishers
 from ..ros.node import RigNode
 from ..ros.qos import for_topic
 from ..ros.spin import STOP
@@ -51,6 +52,7 @@ class BenchSimulator(RigNode):
         self._t_first = time.monotonic()
         self._run_wall = float("nan")
         self._published_k = -1  # the last sample whose sensor messages went out
+        self._finish_code: int | None = None  # set when the run has ended (its exit code)
         self.wall: WallClockBench | None = None  # realtime: the bench on the wall clock
         self._waiting_since = time.monotonic()
         self.started = False
@@ -72,6 +74,7 @@ class BenchSimulator(RigNode):
         self.t_start = self.create_timer(0.05, self.try_start, clock=steady)
         self.t_watch = None
         self.t_diag = self.create_timer(1.0, self.publish_diagnostics, clock=steady)
+        self.t_foreign = self.create_timer(1.0, self.check_foreign, clock=steady)
         self._steady = steady
         self.get_logger().info(
             f"bench simulator: {self.part('run').scenario}, {self.n_steps} steps of {self.period * 1e3:g} ms, "
@@ -193,7 +196,7 @@ class BenchSimulator(RigNode):
 
     def valve_at(self, k: int, voltage: float) -> None:
         """The valve command ``voltage`` answering sample ``k``."""
-        if not self.started or self.k >= self.n_steps:
+        if not self.started or self.k >= self.n_steps or self._finish_code is not None:
             return
         if k == self.k:
             self.stats.latencies.append(time.monotonic() - self._sent_at)
@@ -238,9 +241,32 @@ class BenchSimulator(RigNode):
         present = {name for name, _ns in self.get_node_names_and_namespaces()}
         return [n for n in ("impedance_controller", "rbf_observer", "position_controller") if n not in present]
 
+    def check_foreign(self) -> None:
+        """A second publisher on the rig's topics (another rig in this ROS_DOMAIN_ID, a stray node): its messages
+        would mix with the rig's; valve null and the run ends (exit 7)."""
+        if self._finish_code is not None:
+            return
+        found = foreign_publishers(self)
+        if not found:
+            return
+        topic, nodes = next(iter(found.items()))
+        domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        self.get_logger().error(
+            f"another publisher on the rig's topics in ROS_DOMAIN_ID {domain}: {topic} is published by "
+            f"{', '.join(nodes)} ({len(found)} topic(s) so); valve null, ending the run (use a ROS_DOMAIN_ID of its "
+            "own for each rig)")
+        self.held_voltage = 0.0
+        if not self.started:
+            self.t_start.cancel()
+            self.finish_process(7)
+            return
+        if self.wall is not None:
+            self.wall.null(time.monotonic() - self._t_first)
+        self.finish(code=7)
+
     def realtime_tick(self) -> None:
         wall = self.wall
-        if wall is None or self.k >= self.n_steps:
+        if wall is None or self.k >= self.n_steps or self._finish_code is not None:
             return
         due = wall.due(time.monotonic() - self._t_first, self.k)
         if due is None:
@@ -271,7 +297,7 @@ class BenchSimulator(RigNode):
 
     def destroy_node(self) -> None:
         """A run that started and was ended before its end (a signal): the exit code says so (3), not 0."""
-        if self.started and getattr(self, "_finish_code", None) is None and self.k < self.n_steps:
+        if self.started and self._finish_code is None and self.k < self.n_steps:
             self.exit_code = self.exit_code or 3
             print(f"bench_simulator: the run ended early at step {self.k} of {self.n_steps} "
                   f"({self.k * self.period:.4g} of {self.n_steps * self.period:.4g} s)", file=sys.stderr)

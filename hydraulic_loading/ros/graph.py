@@ -37,3 +37,21 @@ def controller_connected(node: Any) -> bool:
 
     return node.count_publishers(full("/rig/valve_command")) >= 1 and all(
         node.count_subscribers(full(t)) >= 1 for t in DRIVER_TOPICS)
+
+
+SHARED_TOPICS = ("/diagnostics", "/rig/recorder_status")  # many publishers by design (every recorder reports)
+
+
+def foreign_publishers(node: Any) -> dict[str, list[str]]:
+    """Contract topics with more than one publisher (another rig, or a stray node, in this ROS_DOMAIN_ID): each
+    with the nodes that publish it."""
+    ns = node.get_namespace().rstrip("/")
+    out: dict[str, list[str]] = {}
+    for t in topics():
+        if t.name in SHARED_TOPICS:
+            continue
+        full = ns + "/" + node.relative(t.name) if t.name.startswith("/rig/") else t.name
+        infos = node.get_publishers_info_by_topic(full)
+        if len(infos) > 1:
+            out[t.name] = sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos)
+    return out

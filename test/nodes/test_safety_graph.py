@@ -119,3 +119,35 @@ def test_refuses_to_start_on_an_invalid_feedback_signal(domain):
         assert wait_until(lambda: proc.poll() is not None, 20.0)
     out = proc.stdout.read()
     assert proc.returncode == 5 and "refusing to start" in out
+
+
+STRAY = """
+import rclpy
+from sensor_msgs.msg import JointState
+rclpy.init()
+node = rclpy.create_node("bench_simulator", namespace="rig")  # another rig's simulator, by the same name
+pub = node.create_publisher(JointState, "/rig/joint_states", 10)
+while rclpy.ok():
+    rclpy.spin_once(node, timeout_sec=0.1)
+"""
+
+
+def test_another_rig_in_the_domain_ends_the_run_with_a_clear_error(tmp_path):
+    """A second publisher of the rig's sensor topic in the run's ROS_DOMAIN_ID (another rig whose lock was
+    bypassed, a stray node): its messages would mix with the rig's, so the bench nulls the valve and the run ends
+    with an error naming the topic and the publishers."""
+    config, path = load_scenario("constant_force", {"duration": 30.0})
+    strays: list[subprocess.Popen] = []
+
+    def start_stray(domain: int) -> None:
+        strays.append(subprocess.Popen([sys.executable, "-c", STRAY], env=env_for(domain)))
+
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(GraphError, match=r"another publisher on the rig's topics .* /rig/joint_states"):
+            run_on_graph(config, path, {"duration": 30.0}, "lockstep", True, tmp_path, on_start=start_stray)
+        assert time.monotonic() - t0 < 25.0  # ended by the check, not at the run's end
+    finally:
+        for p in strays:
+            p.kill()
+            p.wait(10)

@@ -51,7 +51,7 @@ def _node_pid(name: str, domain: int) -> int | None:
     return None
 
 
-def test_a_stopped_controller_makes_the_bench_resend_and_the_run_still_equals_offline():
+def test_a_stopped_controller_makes_the_bench_resend_and_the_run_still_equals_offline(tmp_path):
     """The position controller stopped for 1.3 s mid-run (SIGSTOP): the bench resends the sample it waits on (its
     lockstep timeout is 1 s) and the run goes on as if nothing happened: the resent sample is the one the noisy R1
     sensors took, so the graph still equals offline to 1e-6 N."""
@@ -63,24 +63,24 @@ def test_a_stopped_controller_makes_the_bench_resend_and_the_run_still_equals_of
     config, path = load_scenario("constant_force", over)
     ref = simulate(config)
     stopped: dict[str, bool] = {}
+    log = tmp_path / "logs" / "bench_simulator.log"
 
     def stopper(domain: int) -> None:
         def work() -> None:
-            deadline = time.monotonic() + 60.0
-            pid = None
-            while pid is None and time.monotonic() < deadline:
-                pid = _node_pid("position_controller", domain)
-                time.sleep(0.1)
-            if pid is None:
+            deadline = time.monotonic() + 120.0
+            while time.monotonic() < deadline and not (log.exists() and "graph complete: starting" in log.read_text()):
+                time.sleep(0.05)
+            pid = _node_pid("position_controller", domain)
+            if pid is None or time.monotonic() > deadline:
                 return
-            time.sleep(3.0)  # discovery and the first samples: the run's 5000 steps take longer than that
+            time.sleep(0.3)  # a few hundred samples into the run (it takes seconds)
             os.kill(pid, signal.SIGSTOP)
             stopped["yes"] = True
             time.sleep(1.3)
             os.kill(pid, signal.SIGCONT)
         threading.Thread(target=work, daemon=True).start()
 
-    a = run_on_graph(config, path, over, "lockstep", False, None, on_start=stopper)
+    a = run_on_graph(config, path, over, "lockstep", False, tmp_path, on_start=stopper)
     assert stopped.get("yes") and a.extra["resends"] >= 1, a.extra
     assert a.extra["samples_lost"] == 0
     assert np.max(np.abs(a.series["force"] - ref.series["force"])) <= 1e-6
