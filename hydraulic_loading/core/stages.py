@@ -14,6 +14,7 @@ The supervisor of the outer stage sees the velocity estimate and the valve satur
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 
@@ -87,6 +88,14 @@ class BenchStage:
         reading = BenchReading(self.faults.apply(t, raw) if self._faulty else raw, raw, truth)
         self._reading = (self.k, reading)
         return reading
+
+    def peek_values(self) -> tuple[float, ...]:
+        """(x_p, F_1, P_A, P_B) of the sample now as the sensors would send it, faults applied, without drawing the
+        sensors' noise (a check before sample 0; a dropout gives (nan,))."""
+        y: SensorSample | None = self.plant.peek()
+        if self._faulty and y is not None:
+            y = copy.deepcopy(self.faults).apply(self.k * self.period, y)
+        return (y.position, y.force, y.pressure_a, y.pressure_b) if y is not None else (math.nan,)
 
     def advance(self, voltage: float) -> float:
         """Integrate one period with ``voltage`` held; returns the voltage applied."""

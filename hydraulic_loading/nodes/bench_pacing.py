@@ -32,6 +32,13 @@ class PacingStats:
     skipped: int = 0  # realtime: samples the bench's late timer integrated past without publishing them
     latencies: deque[float] = field(default_factory=lambda: deque(maxlen=5000))  # sample -> its command, s
 
+    def summary(self, k: int, run_wall: float) -> str:
+        """The run's last log line."""
+        return (f"run complete: {k} steps in {run_wall:.2f} s ({k / max(run_wall, 1e-9):.0f} steps/s), "
+                f"{self.misses} deadline misses, {self.overruns} overruns, {self.resends} resends, "
+                f"{self.stale_commands} stale commands, {self.skipped} skipped samples, sample -> command latency "
+                f"p50 {self.latency(0.5) * 1e6:.0f} us, p99 {self.latency(0.99) * 1e6:.0f} us")
+
     def values(self, pacing: str, k: int, steps: int, run_wall: float) -> list[tuple[str, str]]:
         """The /diagnostics key-values of the pacing."""
         return [(key, str(v)) for key, v in (

@@ -8,9 +8,7 @@ a late command acts late and is not waited for; misses, skipped samples and late
 
 from __future__ import annotations
 
-import copy
 import math
-import os
 import sys
 import time
 from typing import Any
@@ -24,7 +22,7 @@ from ..core.params import FaultParams, PlantParams, SensorParams, ValveParams
 from ..core.stages import BenchStage
 from ..hardware.simulated import SimulatedHardware
 from ..ros import inprocess
-from ..ros.graph import contract_complete, controller_connected, foreign_publishers
+from ..ros.graph import contract_complete, controller_connected, foreign_report, missing_controllers
 from ..ros.node import RigNode
 from ..ros.qos import for_topic
 from ..ros.spin import STOP
@@ -48,9 +46,7 @@ class BenchSimulator(RigNode):
         self.ticks = RealtimeTicks(self.period, self.part("node").stale_periods, self.stats)
         self.flow = RecorderFlow(self.part("node").recorder_window)
         self._resent_k, self._resends_k = -1, 0  # lockstep: the sample being resent and how often
-        self._sent_at = 0.0
-        self._t_first = time.monotonic()
-        self._run_wall = float("nan")
+        self._sent_at, self._t_first, self._run_wall = 0.0, time.monotonic(), float("nan")
         self._published_k = -1  # the last sample whose sensor messages went out
         self._finish_code: int | None = None  # set when the run has ended (its exit code)
         self.wall: WallClockBench | None = None  # realtime: the bench on the wall clock
@@ -58,9 +54,8 @@ class BenchSimulator(RigNode):
         self.started = False
         self.out = BenchPublishers(self)
         self.p_clock = self.out.clock  # contract_complete counts its readers
-        # composed with the position controller, the valve command comes in-process, and the next step is a task of
-        # the executor: each step then starts from the executor, so parameter services, timers and DDS callbacks are
-        # served between steps in arrival order (stepping inside the delivery starved `param` calls: measured)
+        # composed with the position controller, the valve command comes in-process and the next step is a task of the
+        # executor, so services, timers and DDS callbacks are served between steps (stepping inside starved `param`)
         self._valve_in: tuple[int, float] | None = None
         bus = inprocess.current()
         self._valve_local = bus is not None and bus.local("/rig/valve_command")
@@ -102,10 +97,7 @@ class BenchSimulator(RigNode):
         settle = (1.0 if p.extra_subscribers else 0.3) if p.wait_for_graph else 0.0
         if now - self._graph_ok_at < settle:
             return
-        y = self.plant.peek()  # the check must not advance the sensors' noise: sample 0 is published below
-        if self.part("fault").kind != "none":
-            y = copy.deepcopy(self.stage.faults).apply(0.0, y)
-        vals = (y.position, y.force, y.pressure_a, y.pressure_b) if y is not None else (math.nan,)
+        vals = self.stage.peek_values()
         if not all(math.isfinite(v) for v in vals):
             self.get_logger().error(f"refusing to start: a feedback signal is invalid at t = 0 ({vals})")
             self.t_start.cancel()
@@ -142,10 +134,7 @@ class BenchSimulator(RigNode):
         self.safety_action = values.get("action", "none")
         if self.safety_action == "stop" and self.started and self.k < self.n_steps:
             self.get_logger().error(f"safety stop: {msg.message}; valve null, the run ends")
-            self.held_voltage = 0.0
-            if self.wall is not None:
-                self.wall.null(time.monotonic() - self._t_first)
-            self.finish()
+            self.end_valve_null()
 
     def advance(self, voltage: float) -> None:
         """Integrate one period with ``voltage`` held, then publish the next sample (or finish).
@@ -216,7 +205,7 @@ class BenchSimulator(RigNode):
             return
         if self._resent_k != self.k:
             self._resent_k, self._resends_k = self.k, 0
-        silent = self.silent_nodes()
+        silent = missing_controllers(self)
         decision = lockstep_watch(waited, self.part("node").lockstep_timeout, self._resends_k, bool(silent))
         if decision == Watch.END:
             # the valve driver's own safe action: no controller, valve null; the run cannot go on
@@ -236,33 +225,24 @@ class BenchSimulator(RigNode):
             self.get_logger().warning(f"no valve command for sample {self.k} within the timeout: resending it")
             self.publish_sample()
 
-    def silent_nodes(self) -> list[str]:
-        """Rig nodes that have left the graph (a crashed or killed process)."""
-        present = {name for name, _ns in self.get_node_names_and_namespaces()}
-        return [n for n in ("impedance_controller", "rbf_observer", "position_controller") if n not in present]
-
     def check_foreign(self) -> None:
         """A second publisher on the rig's topics (another rig in this ROS_DOMAIN_ID, a stray node): its messages
         would mix with the rig's; valve null and the run ends (exit 7)."""
-        if self._finish_code is not None:
-            return
-        found = foreign_publishers(self)
-        if not found:
-            return
-        topic, nodes = next(iter(found.items()))
-        domain = os.environ.get("ROS_DOMAIN_ID", "0")
-        self.get_logger().error(
-            f"another publisher on the rig's topics in ROS_DOMAIN_ID {domain}: {topic} is published by "
-            f"{', '.join(nodes)} ({len(found)} topic(s) so); valve null, ending the run (use a ROS_DOMAIN_ID of its "
-            "own for each rig)")
+        report = foreign_report(self) if self._finish_code is None else None
+        if report is not None:
+            self.get_logger().error(report)
+            if self.started:
+                self.end_valve_null(7)
+            else:
+                self.t_start.cancel()
+                self.finish_process(7)
+
+    def end_valve_null(self, code: int = 0) -> None:
+        """Valve null now, and the run ends."""
         self.held_voltage = 0.0
-        if not self.started:
-            self.t_start.cancel()
-            self.finish_process(7)
-            return
         if self.wall is not None:
             self.wall.null(time.monotonic() - self._t_first)
-        self.finish(code=7)
+        self.finish(code)
 
     def realtime_tick(self) -> None:
         wall = self.wall
@@ -284,13 +264,7 @@ class BenchSimulator(RigNode):
         self._finish_code = code
         self._run_wall = time.monotonic() - self._t_first
         self.publish_diagnostics()
-        self.get_logger().info(
-            f"run complete: {self.k} steps in {self._run_wall:.2f} s ({self.k / max(self._run_wall, 1e-9):.0f} steps/s), "
-            f"{self.stats.misses} deadline misses, {self.stats.overruns} overruns, {self.stats.resends} resends, "
-            f"{self.stats.stale_commands} stale commands, "
-            f"{self.stats.skipped} skipped samples, sample -> command latency p50 {self.stats.latency(0.5) * 1e6:.0f} us, "
-            f"p99 {self.stats.latency(0.99) * 1e6:.0f} us"
-        )
+        self.get_logger().info(self.stats.summary(self.k, self._run_wall))
         if self.part("node").exit_at_end:
             # a grace period lets in-flight answers to the last sample reach recorders before exit
             self._t_exit = self.create_timer(0.5, lambda: self.finish_process(self._finish_code), clock=self._steady)

@@ -55,3 +55,22 @@ def foreign_publishers(node: Any) -> dict[str, list[str]]:
         if len(infos) > 1:
             out[t.name] = sorted(f"{i.node_namespace.rstrip('/')}/{i.node_name}" for i in infos)
     return out
+
+
+def foreign_report(node: Any) -> str | None:
+    """The error to end a run with when the rig's topics have a second publisher (``foreign_publishers``), or None."""
+    import os
+
+    found = foreign_publishers(node)
+    if not found:
+        return None
+    topic, nodes = next(iter(found.items()))
+    return (f"another publisher on the rig's topics in ROS_DOMAIN_ID {os.environ.get('ROS_DOMAIN_ID', '0')}: {topic} "
+            f"is published by {', '.join(nodes)} ({len(found)} topic(s) so); valve null, ending the run (use a "
+            "ROS_DOMAIN_ID of its own for each rig)")
+
+
+def missing_controllers(node: Any) -> list[str]:
+    """Rig nodes that have left the graph (a crashed or killed process)."""
+    present = {name for name, _ns in node.get_node_names_and_namespaces()}
+    return [n for n in ("impedance_controller", "rbf_observer", "position_controller") if n not in present]
