@@ -8,8 +8,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mcap.exceptions import McapError
-from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
@@ -31,27 +29,13 @@ class Finalized:
 
 
 def read_journal(path: Path) -> tuple[dict[int, Any], dict[int, Any], list[Any], bool]:
-    """(schemas, channels, messages, truncated) from a complete or truncated MCAP file."""
-    from mcap.records import Channel, Footer, Message, Schema
+    """(schemas, channels, messages, truncated) from a complete, truncated or damaged MCAP file: every complete
+    record (``salvage``); ``truncated`` unless the file ended with its footer and nothing was damaged."""
+    from .salvage import salvage_file
 
-    schemas: dict[int, Any] = {}
-    channels: dict[int, Any] = {}
-    messages: list[Any] = []
-    truncated = True
-    with path.open("rb") as fh:
-        try:
-            for rec in StreamReader(fh, skip_magic=False).records:
-                if isinstance(rec, Message):
-                    messages.append(rec)
-                elif isinstance(rec, Channel):
-                    channels[rec.id] = rec
-                elif isinstance(rec, Schema):
-                    schemas[rec.id] = rec
-                elif isinstance(rec, Footer):
-                    truncated = False
-        except (McapError, EOFError, ValueError, OSError):
-            truncated = True
-    return schemas, channels, messages, truncated
+    found = salvage_file(path)
+    messages = [m for m in found.messages if m.channel_id in found.channels]
+    return found.schemas, found.channels, messages, not found.complete
 
 
 def write_bag(bag: Path, schemas: dict[int, Any], channels: dict[int, Any], messages: list[Any],
@@ -67,11 +51,14 @@ def write_bag(bag: Path, schemas: dict[int, Any], channels: dict[int, Any], mess
     try:
         used = {m.channel_id for m in messages}
         for cid, ch in channels.items():
-            if cid not in used:
-                continue  # no empty connection: MCAP doctor flags a channel without messages
-            msgtype = schemas[ch.schema_id].name
-            conns[cid] = w.add_connection(ch.topic, msgtype, typestore=TYPESTORE,
-                                          offered_qos_profiles=qos_profiles(ch.metadata.get("offered_qos_profiles", "")))
+            if cid not in used or ch.schema_id not in schemas or ch.topic in counts:
+                continue  # no empty connection (MCAP doctor flags one), none without its schema, one per topic
+            try:
+                conns[cid] = w.add_connection(ch.topic, schemas[ch.schema_id].name, typestore=TYPESTORE,
+                                              offered_qos_profiles=qos_profiles(ch.metadata.get("offered_qos_profiles",
+                                                                                                "")))
+            except Exception:  # a damaged schema or topic name: that channel cannot be written
+                continue
             counts[ch.topic] = 0
         for m in sorted(messages, key=lambda r: (r.log_time, r.sequence)):
             if m.channel_id in conns:
@@ -110,6 +97,8 @@ def qos_profiles(text: str) -> tuple[Any, ...]:
     try:
         spec = json.loads(text)
     except ValueError:
+        return ()
+    if not isinstance(spec, dict):  # a bag's own channel (rosbag2 writes its profiles as a list): its defaults
         return ()
     never = QosTime(sec=2147483647, nsec=4294967295)  # rosbag2's "infinite" duration
     return (Qos(
@@ -155,24 +144,38 @@ def finalize(journal: Path, bag: Path) -> Finalized:
 
 
 def find_journal(path: Path) -> Path:
-    """The journal of a bag path: PATH/recording.mcap, PATH.recording/recording.mcap, or PATH itself."""
-    for cand in (path / JOURNAL_NAME, path.with_name(path.name + ".recording") / JOURNAL_NAME, path):
+    """What to recover at a bag path: PATH/recording.mcap (a recorder's journal), PATH.recording/ (a recovery that
+    was interrupted), PATH itself (an .mcap file), or the one .mcap of a rosbag2 directory (a finished bag cut
+    short or damaged)."""
+    staged = path.with_name(path.name + ".recording")
+    for cand in (path / JOURNAL_NAME, staged / JOURNAL_NAME, path):
         if cand.is_file() and cand.suffix == ".mcap":
             return cand
-    raise BagError(f"no recording journal found at '{path}' (looked for {JOURNAL_NAME}); is it a recorder output?")
+    for folder in (path, staged):
+        files = sorted(folder.glob("*.mcap")) if folder.is_dir() else []
+        if len(files) == 1:
+            return files[0]
+    raise BagError(f"nothing to recover at '{path}': no {JOURNAL_NAME} (a recorder's journal) and no single .mcap "
+                   "file (a rosbag2 bag); give the bag directory or the .mcap file")
 
 
 def recover(path: Path, out: Path | None = None) -> Finalized:
     """Turn what a killed recorder left at ``path`` into a readable bag (``out`` or ``path``)."""
     journal = find_journal(path)
-    target = out or (journal.parent if journal.name == JOURNAL_NAME and journal.parent.suffix != ".recording"
-                     else path.with_suffix(""))
-    if journal.parent == target:
+    if out is not None:
+        target = out
+    elif journal.parent.name.endswith(".recording"):
+        target = journal.parent.with_name(journal.parent.name[:-len(".recording")])
+    elif journal.parent == path or journal.name == JOURNAL_NAME or (journal.parent / "metadata.yaml").is_file():
+        target = journal.parent
+    else:
+        target = path.with_suffix("")
+    if journal.parent == target:  # rewritten in place: the damaged files wait aside until the bag is complete
         staged = target.with_name(target.name + ".recording")
         if staged.exists():
             shutil.rmtree(staged)
         target.rename(staged)
-        journal = staged / JOURNAL_NAME
+        journal = staged / journal.name
     result = finalize(journal, target)
     if journal.parent.name.endswith(".recording"):
         shutil.rmtree(journal.parent, ignore_errors=True)

@@ -69,7 +69,7 @@ def cmd_bag_recover(args: argparse.Namespace) -> int:
     if args.json:
         print(dumps(info))
     else:
-        state = "truncated journal (the recorder was killed)" if res.truncated else "complete journal"
+        state = "cut short or damaged file (every complete record kept)" if res.truncated else "complete file"
         print(f"recovered {res.messages} messages up to t = {info['last_time_s']:.4f} s from a {state}: {res.bag}")
     return 0
 
