@@ -40,6 +40,7 @@ class Topic:
     optional: bool = False
     realtime_qos: str | None = None  # the subscriptions' QoS in realtime pacing, where it differs (sensor data)
     names: tuple[str, ...] = ()  # a named-values JointState: its name[] (position[] holds the values)
+    frame_id: str = ""  # header.frame_id (REP 105: a frame of config/rig.urdf; named values carry none)
 
 
 def contract_path() -> Path:
@@ -65,7 +66,7 @@ def load_contract() -> dict[str, Any]:
     doc["topics"] = [
         Topic(t["name"], t["type"], t["publisher"], tuple(t.get("subscribers") or ()), t["qos"],
               dict(t.get("fields") or {}), bool(t.get("optional", False)), t.get("realtime_qos"),
-              tuple(t.get("names") or ()))
+              tuple(t.get("names") or ()), str(t.get("frame_id") or ""))
         for t in doc["topics"]
     ]
     return doc
@@ -80,6 +81,14 @@ def topic(name: str) -> Topic:
         if t.name == name:
             return t
     raise KeyError(f"topic {name} is not in msg_defs/contract.yaml")
+
+
+def frame_of(name: str) -> str:
+    """The contract's header.frame_id of a topic ("" for one outside the contract)."""
+    try:
+        return topic(name).frame_id
+    except KeyError:
+        return ""
 
 
 def published_by(node: str) -> list[Topic]:

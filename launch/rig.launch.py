@@ -2,11 +2,15 @@
 
 Starts the rig's four nodes (bench_simulator, impedance_controller, rbf_observer, position_controller, all
 in /rig) with a scenario's params file layered under a sensor and a servo-valve profile and the controller tuning
-measured with them (config/tuning), and the bag recorder. On a real rig,
+measured with them (config/tuning), the bag recorder, and robot_state_publisher with config/rig.urdf (the TF of
+the frames the messages name, tf:=false leaves it out). On a real rig,
 leave out bench_simulator (simulator:=false) and start the hardware driver that publishes the same topics.
 This machine has no `launch` package (PyPI ships none); `hydraulic-loading run` does the same job here.
 """
 
+from pathlib import Path
+
+from ament_index_python.packages import get_package_share_directory
 from launch.actions import DeclareLaunchArgument
 from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, PythonExpression
@@ -44,6 +48,11 @@ def generate_launch_description() -> LaunchDescription:
                       condition=IfCondition(LaunchConfiguration("simulator"))))
     nodes.append(Node(package=PACKAGE, executable="bag_recorder", name="bag_recorder", namespace="rig", output="screen",
                       parameters=[{"bag_path": LaunchConfiguration("bag_path")}], condition=recording))
+    # TF of the rig's frames (REP 105): static ones and the piston rod from /rig/joint_states
+    urdf = Path(get_package_share_directory(PACKAGE)) / "config" / "rig.urdf"
+    nodes.append(Node(package="robot_state_publisher", executable="robot_state_publisher", namespace="rig",
+                      output="screen", parameters=[{"robot_description": urdf.read_text()}],
+                      condition=IfCondition(LaunchConfiguration("tf"))))
     return LaunchDescription([
         DeclareLaunchArgument("scenario", default_value="constant_force",
                               description="a scenario of config/scenarios (constant_force, stiffness_change, "
@@ -54,6 +63,8 @@ def generate_launch_description() -> LaunchDescription:
                               description="a servo-valve profile of config/valve (ideal, realistic, 100hz)"),
         DeclareLaunchArgument("simulator", default_value="true",
                               description="start bench_simulator (false on a real rig with its hardware driver)"),
+        DeclareLaunchArgument("tf", default_value="true",
+                              description="start robot_state_publisher with config/rig.urdf (the rig's TF)"),
         DeclareLaunchArgument("bag_path", default_value="",
                               description="record the run into this new rosbag2 directory (empty: no recording)"),
         *nodes,

@@ -4,6 +4,9 @@
 #
 # "named values": a sensor_msgs/JointState whose `name` lists quantities and whose `position` holds
 # their values (same index, SI units as listed); used where common_interfaces has no stamped vector.
+# frame_id: the header.frame_id (REP 105), a link of config/rig.urdf: rig_base (the load frame, x along the stroke
+# toward the specimen), cylinder (fixed to it), piston_rod (the prismatic joint `piston`, x_p), load_cell (on the rod
+# end, measuring F_1 along x). robot_state_publisher with that URDF gives their TF from /rig/joint_states.
 namespace: /rig
 qos:
   control:   {reliability: reliable, durability: volatile, history: keep_last, depth: 1000}
@@ -21,6 +24,7 @@ topics:
     fields: {clock: "sim time t_k = k T_s (s) of the newest sample, at the simulator's clock_publish_frequency (1 kHz: every 5th sample of 0.2 ms)"}
   - name: /rig/joint_states
     type: sensor_msgs/msg/JointState
+    frame_id: rig_base
     publisher: bench_simulator
     subscribers: [impedance_controller, rbf_observer, position_controller]
     qos: control
@@ -28,6 +32,7 @@ topics:
     fields: {header.stamp: "t_k", name: "[piston]", position: "[x_p] LVDT (m)"}
   - name: /rig/load_cell
     type: geometry_msgs/msg/WrenchStamped
+    frame_id: load_cell
     publisher: bench_simulator
     subscribers: [impedance_controller]
     qos: control
@@ -35,6 +40,7 @@ topics:
     fields: {header.stamp: "t_k", wrench.force.x: "F_1 contact force (N)"}
   - name: /rig/pressure_a
     type: sensor_msgs/msg/FluidPressure
+    frame_id: cylinder
     publisher: bench_simulator
     subscribers: [position_controller, impedance_controller]
     qos: control
@@ -42,6 +48,7 @@ topics:
     fields: {header.stamp: "t_k", fluid_pressure: "P_A cap-side chamber (Pa)"}
   - name: /rig/pressure_b
     type: sensor_msgs/msg/FluidPressure
+    frame_id: cylinder
     publisher: bench_simulator
     subscribers: [position_controller, impedance_controller]
     qos: control
@@ -58,6 +65,7 @@ topics:
       named values: "position (m), velocity (m/s), acceleration (m/s^2), load_pressure (Pa), force (N), stiffness K_m (N/m), contact_position x_e (m)"
   - name: /rig/force_reference
     type: geometry_msgs/msg/WrenchStamped
+    frame_id: load_cell
     publisher: impedance_controller
     subscribers: []
     qos: control

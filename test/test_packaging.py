@@ -12,7 +12,8 @@ ROOT = Path(__file__).resolve().parent.parent
 ROSDEP_PYTHON_KEYS = {"python3-numpy", "python3-yaml", "python3-matplotlib", "python3-rosbags-pip", "python3-pytest",
                       "python3-pytest-xdist", "mcap-ros2-support"}
 ROS_PACKAGES = {"rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic_msgs", "std_srvs", "rcl_interfaces",
-                "builtin_interfaces", "rosgraph_msgs", "launch", "launch_ros"}
+                "builtin_interfaces", "rosgraph_msgs", "launch", "launch_ros", "ament_index_python",
+                "robot_state_publisher"}
 
 
 def _own_keys() -> dict:
@@ -67,3 +68,26 @@ def test_launch_path_parts_are_single_substitutions():
     for call in calls:
         (parts,) = call.args
         assert isinstance(parts, ast.List) and not any(isinstance(p, ast.List) for p in parts.elts)
+
+
+def test_the_urdf_holds_every_frame_the_messages_name():
+    """config/rig.urdf (installed; robot_state_publisher in the launch file): one tree from rig_base, every contract
+    frame_id a link of it, and the joint /rig/joint_states names a prismatic joint along the stroke (x)."""
+    from hydraulic_loading.contract import topics
+
+    robot = ET.parse(ROOT / "config" / "rig.urdf").getroot()
+    links = {link.get("name") for link in robot.iter("link")}
+    joints = {j.get("name"): j for j in robot.iter("joint")}
+    children = {j.find("child").get("link"): j.find("parent").get("link") for j in joints.values()}
+    for link in links - {"rig_base"}:  # every link reaches the root
+        seen = link
+        while seen != "rig_base":
+            seen = children[seen]
+    frames = {t.name: t.frame_id for t in topics() if t.frame_id}
+    assert {"/rig/load_cell", "/rig/pressure_a", "/rig/joint_states"} <= set(frames)
+    assert set(frames.values()) <= links
+    piston = joints["piston"]
+    assert piston.get("type") == "prismatic" and piston.find("axis").get("xyz") == "1 0 0"
+    launch = (ROOT / "launch" / "rig.launch.py").read_text()
+    assert "robot_state_publisher" in launch and '"config" / "rig.urdf"' in launch
+    assert 'glob("config/*.urdf")' in (ROOT / "setup.py").read_text()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..contract import NAMED_VALUES, SERIES_TOPICS
+from ..contract import NAMED_VALUES, SERIES_TOPICS, frame_of
 
 FIXED = (*SERIES_TOPICS, "/clock")  # the rig's topics with a fixed CDR layout (bags.layout)
 
@@ -18,16 +18,19 @@ def encoder(name: str, msgtype: str, record: Any) -> Any:
 
     names = list(NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ()))
     n = 0 if msgtype == "rosgraph_msgs/msg/Clock" else (len(names) if msgtype == "sensor_msgs/msg/JointState" else 1)
-    pack = FixedLayout.probe(msgtype, n, names).packer()
+    frame = frame_of(name)
+    pack = FixedLayout.probe(msgtype, n, names, frame).packer()
     joint = msgtype == "sensor_msgs/msg/JointState"
+    stamped = msgtype != "rosgraph_msgs/msg/Clock"
 
     def full(msg: Any) -> None:
         sec, nsec = stamp_of(msgtype, msg)
         values = values_of(msgtype, msg)
-        if len(values) == n and (not joint or list(msg.name) == names):
+        got = msg.header.frame_id if stamped else ""
+        if len(values) == n and (not joint or list(msg.name) == names) and got == frame:
             record(sec * 1_000_000_000 + nsec, pack(sec, nsec, values))
         else:
-            raw = build(msgtype, sec, nsec, values, list(msg.name) if joint else ())
+            raw = build(msgtype, sec, nsec, values, list(msg.name) if joint else (), got)
             record(sec * 1_000_000_000 + nsec, bytes(TYPESTORE.serialize_cdr(raw, msgtype)))
 
     if not joint:
@@ -35,7 +38,7 @@ def encoder(name: str, msgtype: str, record: Any) -> Any:
 
     def encode_joint(msg: Any) -> None:  # the hot path: the named-values JointStates of the rig
         st, values = msg.header.stamp, msg.position
-        if len(values) == n and msg.name == names:
+        if len(values) == n and msg.name == names and msg.header.frame_id == frame:
             sec, nsec = st.sec, st.nanosec
             record(sec * 1_000_000_000 + nsec, pack(sec, nsec, values))
         else:

@@ -27,14 +27,15 @@ def _time(sec: int, nanosec: int) -> Any:
     return TYPESTORE.types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
 
 
-def _header(sec: int, nanosec: int) -> Any:
-    return TYPESTORE.types["std_msgs/msg/Header"](stamp=_time(sec, nanosec), frame_id="")
+def _header(sec: int, nanosec: int, frame_id: str = "") -> Any:
+    return TYPESTORE.types["std_msgs/msg/Header"](stamp=_time(sec, nanosec), frame_id=frame_id)
 
 
-def build(msgtype: str, sec: int, nanosec: int, values: Sequence[float], names: Sequence[str] = ()) -> Any:
+def build(msgtype: str, sec: int, nanosec: int, values: Sequence[float], names: Sequence[str] = (),
+          frame_id: str = "") -> Any:
     """A rosbags message of one of the contract's types with its numeric fields set from ``values``."""
     t = TYPESTORE.types
-    h = _header(sec, nanosec)
+    h = _header(sec, nanosec, frame_id)
     if msgtype == "sensor_msgs/msg/JointState":
         empty = np.array([], dtype=np.float64)
         return t[msgtype](header=h, name=list(names), position=np.array(values, dtype=np.float64), velocity=empty, effort=empty)
@@ -79,8 +80,8 @@ class FixedLayout:
     value_offsets: list[int]
 
     @classmethod
-    def probe(cls, msgtype: str, n_values: int, names: Sequence[str] = ()) -> FixedLayout:
-        data = bytes(TYPESTORE.serialize_cdr(build(msgtype, _SEC, _NSEC, _F64[:n_values], names), msgtype))
+    def probe(cls, msgtype: str, n_values: int, names: Sequence[str] = (), frame_id: str = "") -> FixedLayout:
+        data = bytes(TYPESTORE.serialize_cdr(build(msgtype, _SEC, _NSEC, _F64[:n_values], names, frame_id), msgtype))
 
         def find(pattern: bytes) -> int:
             i = data.find(pattern)

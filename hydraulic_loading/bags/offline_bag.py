@@ -80,7 +80,7 @@ def write_bag(result: Any, bag: Path) -> Path:
         for name in SERIES_TOPICS:
             msgtype = topic(name).type
             names = NAMED_VALUES.get(name, ("piston",) if msgtype == "sensor_msgs/msg/JointState" else ())
-            layout = FixedLayout.probe(msgtype, values[name].shape[1], names)
+            layout = FixedLayout.probe(msgtype, values[name].shape[1], names, topic(name).frame_id)
             conn = w.add_connection(name, msgtype, typestore=TYPESTORE, offered_qos_profiles=topic_qos(name))
             per_topic.append((conn, layout.encode(sec, nsec, values[name])))
         trips = {int(round(tr["time"] / period)): tr for tr in result.extra.get("trips", [])}

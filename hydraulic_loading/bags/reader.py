@@ -81,7 +81,8 @@ def _columns(bag: BagContents, topic_name: str) -> tuple[np.ndarray, np.ndarray]
     if msgtype == "sensor_msgs/msg/JointState" and tuple(first.name) != tuple(names):
         raise BagError(f"{topic_name}: names {list(first.name)} differ from the contract's {list(names)}")
     n_values = len(names) if msgtype == "sensor_msgs/msg/JointState" else 1
-    layout = FixedLayout.probe(msgtype, n_values, names)
+    frame = first.header.frame_id if hasattr(first, "header") else ""
+    layout = FixedLayout.probe(msgtype, n_values, names, frame)
     got = layout.decode(raws)
     if got is not None:
         return got

@@ -35,9 +35,14 @@ class StampedPublisher:
     """
 
     def __init__(self, publisher: Any, msg: Any) -> None:
+        from ..contract import frame_of
+
         self.publisher = publisher
         self.msg = msg
         self._stamp = msg.header.stamp
+        # a composed process's RigPublisher names its contract topic; a DDS publisher its resolved name
+        name = publisher.topic if hasattr(publisher, "dds") else getattr(publisher, "topic_name", "")
+        msg.header.frame_id = frame_of(name)  # the contract's frame (REP 105)
 
     def publish_stamped(self, ns: int) -> None:
         self._stamp.sec = ns // 1_000_000_000

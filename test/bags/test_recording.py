@@ -84,6 +84,11 @@ def test_rosbags_and_mcap_ros2_read_the_same_values(recorded):
     est_rosbags = [list(m.position) for m in contents.decoded("/rig/state_estimate")]
     est_mcap = [list(m.ros_msg.position) for m in read_ros2_messages(str(mcap_file), topics=["/rig/state_estimate"])]
     assert est_rosbags == est_mcap
+    # REP 105 frames (msg_defs/contract.yaml, links of config/rig.urdf), as recorded from the graph
+    frames = {name: {m.ros_msg.header.frame_id for m in read_ros2_messages(str(mcap_file), topics=[name])}
+              for name in ("/rig/load_cell", "/rig/pressure_a", "/rig/joint_states", "/rig/force_reference")}
+    assert frames == {"/rig/load_cell": {"load_cell"}, "/rig/pressure_a": {"cylinder"},
+                      "/rig/joint_states": {"rig_base"}, "/rig/force_reference": {"load_cell"}}
 
 
 def test_manifest_is_complete(recorded):
