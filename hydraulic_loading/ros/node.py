@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-import queue
-import threading
 import time
 from dataclasses import dataclass
 from typing import Any
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterEvent
 from rclpy.node import Node
-from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.parameter import parameter_value_to_python
 from rclpy.task import Future
 
 from ..contract import PACING, sample_stamp_ns, topic
@@ -19,16 +16,13 @@ from ..core.config import PART_TYPES, RigConfig
 from ..core.control.ramp import StagedChanges
 from ..core.params import ParameterError, RunParams, get_leaf, leaves, param, renamed
 from ..core.validation.envelope import check_tightening
-from ..operator import Caller, OperatorServer, socket_path
 from . import inprocess
 from .inprocess import RigPublisher
+from .operator_node import OperatorChannelNode
 from .params import NodeParameters
 from .qos import for_topic, profile
 
 NAMESPACE = "rig"
-LOCKED = ("operator lock: protection settings and reset come only from the rig's console "
-          "(hydraulic-loading operator set NODE NAME VALUE, hydraulic-loading reset: the rig's user on its machine; "
-          "docs/security.md)")
 
 
 @dataclass(frozen=True)
@@ -46,7 +40,7 @@ STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",), "inner": ("law"
 RIG_NAMES = frozenset(RigConfig().flat())  # every parameter of the rig (all parts), as the nodes name them
 
 
-class RigNode(Node):
+class RigNode(OperatorChannelNode, Node):
     """Declares ``parts`` (+ NodeParams) as parameters; ``step_boundary(dt)`` applies staged changes."""
 
     def __init__(self, name: str, parts: dict[str, tuple[str, Any]], node_params: Any = None) -> None:
@@ -64,102 +58,17 @@ class RigNode(Node):
         self._peers: dict[str, Any] = {n: p.value for n, p in self._parameter_overrides.items()
                                        if n in RIG_NAMES and n not in own}
         self.params = NodeParameters(self, all_parts, self._cross_check)
+        self._peer_clients: dict[str, Any] = {}
         self.create_subscription(ParameterEvent, "/parameter_events", self._on_peer_event, 1000)
         self._staged = StagedChanges(self.params.values)
         self._envelope = self.params.values.get("safety")  # the test's limits at its start: live, only tighter
         self.exit_code = 0
         self.finished: Future | None = None  # set by the process's main: completing it ends the spin
-        self.operator: OperatorServer | None = None
-        self._operator_unlocked = False
-        self._operator_queue: queue.SimpleQueue[tuple[dict[str, Any], Caller, threading.Event, dict[str, Any]]] = (
-            queue.SimpleQueue())
-        if "safety" in parts:  # the node that holds the protections takes the operator's requests
-            from rclpy.clock import Clock, ClockType
-
-            self.operator = OperatorServer(socket_path(self.get_fully_qualified_name()), self._on_operator_request)
-            self.create_timer(0.05, self._serve_operator, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.start_operator_channel("safety" in parts)  # the node holding safety.* serves the operator channel
         self._started = True
 
-    # -- the operator channel -----------------------------------------------------------------
-    @property
-    def operator_locked(self) -> bool:
-        """Protection settings and reset only from the operator channel (``safety.operator_lock``)."""
-        safety = self.params.values.get("safety")
-        return bool(safety is not None and safety.operator_lock)
-
-    def reset_latched(self) -> tuple[bool, str]:
-        """Clear the latched safety action; the node holding the protections overrides this."""
-        return False, "this node holds no safety action"
-
-    def refuse_locked(self, what: str, who: str) -> str:
-        """Record a request the operator lock refused; the reason to answer with."""
-        self.record_operator(what, who, False, LOCKED)
-        return LOCKED
-
-    def record_operator(self, what: str, who: str, accepted: bool, message: str) -> None:
-        """Every protection-relevant attempt: logged and published on /diagnostics (so it is in the bag)."""
-        text = f"operator: {what} from {who}: {'accepted' if accepted else 'refused'} ({message})"
-        if accepted:
-            self.get_logger().info(text)
-        else:
-            self.get_logger().warning(text)
-        pub = getattr(self, "p_diag", None)
-        if pub is None:
-            return
-        status = DiagnosticStatus(
-            level=DiagnosticStatus.OK if accepted else DiagnosticStatus.WARN,
-            name=f"operator: {self.get_name()}", hardware_id="rig", message=text,
-            values=[KeyValue(key="request", value=what), KeyValue(key="from", value=who),
-                    KeyValue(key="accepted", value=str(accepted).lower()), KeyValue(key="reason", value=message),
-                    KeyValue(key="time", value=f"{self.get_clock().now().nanoseconds * 1e-9:.6f}")])
-        arr = DiagnosticArray(status=[status])
-        arr.header.stamp = self.get_clock().now().to_msg()
-        pub.publish(arr)
-
-    def _on_operator_request(self, request: dict[str, Any], caller: Caller) -> dict[str, Any]:
-        """The channel's thread: hand the request to the executor and wait for its answer."""
-        done, box = threading.Event(), {}
-        self._operator_queue.put((request, caller, done, box))
-        if not done.wait(30.0):
-            return {"ok": False, "message": "the node did not take the request within 30 s (is it stopped?)"}
-        return box["answer"]
-
-    def _serve_operator(self) -> None:
-        while True:
-            try:
-                request, caller, done, box = self._operator_queue.get_nowait()
-            except queue.Empty:
-                return
-            try:
-                box["answer"] = self._operator_action(request, caller)
-            except Exception as exc:  # a bad request is an answer, never a dead node
-                box["answer"] = {"ok": False, "message": f"{type(exc).__name__}: {exc}"}
-            done.set()
-
-    def _operator_action(self, request: dict[str, Any], caller: Caller) -> dict[str, Any]:
-        action, who = request["action"], f"the operator channel, {caller}"
-        if action == "reset":
-            ok, message = self.reset_latched()
-            self.record_operator("reset", who, ok, message)
-        elif action == "set":
-            name, value = request.get("name"), request.get("value")
-            if not isinstance(name, str) or not self.has_parameter(name):
-                return {"ok": False, "message": f"{self.get_name()} has no parameter {name!r}"}
-            self._operator_unlocked = True
-            try:
-                result = self.set_parameters([Parameter(name, value=value)])[0]
-            finally:
-                self._operator_unlocked = False
-            ok, message = result.successful, ("Set parameter successful" if result.successful else result.reason)
-            self.record_operator(f"set {name} {value!r}", who, ok, message)
-        else:
-            return {"ok": False, "message": f"unknown action {action!r} (reset, set)"}
-        return {"ok": ok, "message": message}
-
     def destroy_node(self) -> None:
-        if self.operator is not None:
-            self.operator.close()
-            self.operator = None
+        self.close_operator_channel()
         super().destroy_node()
 
     # -- parameters -------------------------------------------------------------------------
@@ -194,12 +103,36 @@ class RigNode(Node):
             raise ParameterError(exc.name, f"{exc.reason}{owner}") from None
 
     def _on_peer_event(self, event: ParameterEvent) -> None:
-        """A peer's accepted change: remember it for the checks that span the rig."""
+        """A peer's accepted change, for the checks that span the rig. /parameter_events authenticates nobody, so
+        the event only says which values to ask for: they are taken from the named node's own parameter service."""
         if event.node == self.get_fully_qualified_name() or not event.node.startswith("/" + NAMESPACE + "/"):
             return
-        for p in (*event.new_parameters, *event.changed_parameters):
-            if p.name in RIG_NAMES and p.name not in self._own:
-                self._peers[p.name] = parameter_value_to_python(p.value)
+        claimed = {p.name: parameter_value_to_python(p.value) for p in (*event.new_parameters, *event.changed_parameters)
+                   if p.name in RIG_NAMES and p.name not in self._own}
+        if not claimed:
+            return
+        from rclpy.parameter_client import AsyncParameterClient
+
+        client = self._peer_clients.get(event.node)
+        if client is None:
+            client = self._peer_clients[event.node] = AsyncParameterClient(self, event.node)
+        names = sorted(claimed)
+        client.get_parameters(names).add_done_callback(lambda f: self._peer_values(event.node, names, claimed, f))
+
+    def _peer_values(self, node: str, names: list[str], claimed: dict[str, Any], future: Future) -> None:
+        """The named node's answer: its values are the ones held; an event it does not confirm is logged."""
+        answer = future.result()
+        if answer is None:
+            return
+        for name, value in zip(names, answer.values, strict=False):
+            actual = parameter_value_to_python(value)
+            if actual is None:  # the node has no such parameter
+                continue
+            if actual != claimed[name]:
+                self.get_logger().warning(
+                    f"/parameter_events said {node} set {name} = {claimed[name]!r}; the node holds {actual!r} "
+                    "(a forged or stale event): its own value is used")
+            self._peers[name] = actual
 
     def part(self, name: str) -> Any:
         return self.params.values[name]

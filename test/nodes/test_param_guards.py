@@ -108,3 +108,43 @@ def test_sigint_mid_run_leaves_no_fatal_or_traceback(tmp_path, domain):
             assert graph.exit_codes[c.name] == want, (c.name, graph.exit_codes, text[-1000:])
             if want:
                 assert "the run ended early at step" in text
+
+
+FORGER = """
+import time
+import rclpy
+from rcl_interfaces.msg import Parameter, ParameterEvent, ParameterType, ParameterValue
+rclpy.init()
+node = rclpy.create_node("forger")
+pub = node.create_publisher(ParameterEvent, "/parameter_events", 10)
+time.sleep(1.0)  # discovery
+event = ParameterEvent(node="/rig/impedance_controller", changed_parameters=[Parameter(
+    name="outer.scheduled.integral_bandwidth",
+    value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=1.0))])
+for _ in range(10):
+    pub.publish(event)
+    time.sleep(0.1)
+time.sleep(1.0)
+"""
+
+
+def test_a_forged_parameter_event_does_not_open_the_guard(tmp_path, domain):
+    """A /parameter_events message claiming the force integral's bandwidth is 1 rad/s (it is 100): the position
+    controller asks the impedance controller itself, so a command filter that limit-cycles the force loop at the real
+    integral stays refused (the event alone let it through), and the forged claim is logged."""
+    from hydraulic_loading.runs.launch import ros_env, start_graph
+
+    _, path = load_scenario("constant_force", {"duration": 100.0})
+    graph = start_graph(path, {"duration": 100.0, "use_sim_time": True}, ros_env(domain), tmp_path, False)
+    try:
+        assert _param(domain, "get", "position_controller", "inner.command_filter_bandwidth").returncode == 0
+        forged = subprocess.run([sys.executable, "-c", FORGER], env=env_for(domain), capture_output=True, text=True,
+                                timeout=60)
+        assert forged.returncode == 0, forged.stderr
+        time.sleep(1.0)
+        got = _param(domain, "set", "position_controller", "inner.command_filter_bandwidth", "100.0")
+    finally:
+        graph.stop()
+    assert "Setting parameter failed" in got.stderr and "limit-cycles" in got.stderr, got.stderr
+    log = (tmp_path / "position_controller.log").read_text()
+    assert "/parameter_events said /rig/impedance_controller set outer.scheduled.integral_bandwidth = 1.0" in log
