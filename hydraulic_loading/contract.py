@@ -134,6 +134,9 @@ def sample_stamp_ns(k: int, period: float) -> int:
     return int(round(k * period * 1e9))
 
 
+CLOCK_PUBLISH_FREQUENCY = 1000.0  # Hz of sim time: the simulator's default clock_publish_frequency
+
+
 def clock_tick(ns: int, frequency: float, last: int) -> int:
     """The /clock tick a sample stamped ``ns`` falls in at ``frequency`` (Hz) of sim time: /clock is published when
     it differs from ``last``, the tick published before. ``frequency`` 0 means every sample (and every resend)."""

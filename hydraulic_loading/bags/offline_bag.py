@@ -10,7 +10,7 @@ import numpy as np
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
 
-from ..contract import NAMED_VALUES, SERIES_TOPICS, topic
+from ..contract import CLOCK_PUBLISH_FREQUENCY, NAMED_VALUES, SERIES_TOPICS, topic
 from ..jsonio import dumps
 from .finalize import mark_distro, topic_qos
 from .layout import TYPESTORE, FixedLayout
@@ -75,6 +75,10 @@ def write_bag(result: Any, bag: Path) -> Path:
         clock = w.add_connection("/clock", "rosgraph_msgs/msg/Clock", typestore=TYPESTORE,
                                  offered_qos_profiles=topic_qos("/clock"))
         clock_raw = FixedLayout.probe("rosgraph_msgs/msg/Clock", 0).encode(sec, nsec, np.zeros((len(ns), 0)))
+        # /clock at the simulator's rate, as the graph publishes it (a tick's first sample)
+        ticks = ns // max(1, round(1e9 / CLOCK_PUBLISH_FREQUENCY))
+        clock_at = np.ones(len(ns), dtype=bool)
+        clock_at[1:] = ticks[1:] != ticks[:-1]
         values = _topic_values(s, result.config.nominal.supply_pressure)
         per_topic = []
         for name in SERIES_TOPICS:
@@ -83,16 +87,31 @@ def write_bag(result: Any, bag: Path) -> Path:
             layout = FixedLayout.probe(msgtype, values[name].shape[1], names, topic(name).frame_id)
             conn = w.add_connection(name, msgtype, typestore=TYPESTORE, offered_qos_profiles=topic_qos(name))
             per_topic.append((conn, layout.encode(sec, nsec, values[name])))
-        trips = {int(round(tr["time"] / period)): tr for tr in result.extra.get("trips", [])}
+        trips: dict[int, list[dict[str, Any]]] = {}
+        for tr in result.extra.get("trips", []):
+            trips.setdefault(int(round(tr["time"] / period)), []).append(tr)
+        # as the graph: /diagnostics once a second of sim time and at each trip, the latched /rig/safety_status at
+        # the start and at each trip
         diag = w.add_connection("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", typestore=TYPESTORE,
-                                offered_qos_profiles=topic_qos("/diagnostics")) if trips else None  # none empty
+                                offered_qos_profiles=topic_qos("/diagnostics"))
+        status = w.add_connection("/rig/safety_status", "diagnostic_msgs/msg/DiagnosticStatus", typestore=TYPESTORE,
+                                  offered_qos_profiles=topic_qos("/rig/safety_status"))
+        every = max(1, round(1.0 / period))
+        latched: list[dict[str, Any]] = []
         write = w.write
         for i, t in enumerate(ns.tolist()):
-            write(clock, t, clock_raw[i])
+            if clock_at[i]:
+                write(clock, t, clock_raw[i])
             for conn, raws in per_topic:
                 write(conn, t, raws[i])
-            if diag is not None and i in trips:
-                write(diag, t, _trip_message(trips[i], t))
+            if i in trips:
+                for tr in trips[i]:
+                    write(diag, t, _trip_message(tr, t))
+                latched.extend(trips[i])
+            if i == 0 or i in trips:
+                write(status, t, _status_message(latched, t))
+            if i % every == 0 or i == len(ns) - 1:
+                write(diag, t, _progress_message(int(k[i]), result.config.run.steps, t))
     finally:
         w.close()
     mark_distro(bag)
@@ -105,6 +124,37 @@ def write_run(result: Any, out: Path) -> Path:
     bag = write_bag(result, out / BAG_NAME)
     (out / "metrics.json").write_text(dumps(result.summary(), indent=1))
     return bag
+
+
+def _stamp(t_ns: int) -> Any:
+    return TYPESTORE.types["builtin_interfaces/msg/Time"](sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+
+
+def _status_message(trips: list[dict[str, Any]], t_ns: int) -> bytes:
+    """The latched /rig/safety_status after ``trips``: the most severe action so far, as the supervisor latches it."""
+    from ..core.params import SEVERITY
+
+    t = TYPESTORE.types
+    action = max((tr["action"] for tr in trips), key=lambda a: SEVERITY[a], default="none")
+    level = {"none": 0, "indicate": 1}.get(action, 2)
+    values = [t["diagnostic_msgs/msg/KeyValue"](key="action", value=action),
+              t["diagnostic_msgs/msg/KeyValue"](key="trips", value=str(len(trips)))]
+    msg = t["diagnostic_msgs/msg/DiagnosticStatus"](
+        level=level, name="impedance_controller: safety", hardware_id="rig",
+        message=f"{action}: {trips[-1]['message'] if trips else 'no trip'}", values=values)
+    return bytes(TYPESTORE.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticStatus"))
+
+
+def _progress_message(k: int, steps: int, t_ns: int) -> bytes:
+    """The runner's progress on /diagnostics, in the shape of the bench simulator's (pacing, step, steps_total)."""
+    t = TYPESTORE.types
+    kv = t["diagnostic_msgs/msg/KeyValue"]
+    status = t["diagnostic_msgs/msg/DiagnosticStatus"](
+        level=0, name="offline runner: pacing", message=f"offline: step {k}/{steps}", hardware_id="rig",
+        values=[kv(key="pacing", value="offline"), kv(key="step", value=str(k)), kv(key="steps_total", value=str(steps))])
+    msg = t["diagnostic_msgs/msg/DiagnosticArray"](header=t["std_msgs/msg/Header"](stamp=_stamp(t_ns), frame_id=""),
+                                                  status=[status])
+    return bytes(TYPESTORE.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticArray"))
 
 
 def _trip_message(trip: dict[str, Any], t_ns: int) -> bytes:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..contract import CLOCK_PUBLISH_FREQUENCY
 from ..core.params import param
 from ..ros.node import NodeParams
 
@@ -22,5 +23,6 @@ class SimulatorParams(NodeParams):
         0, "lockstep: pause while a recorder lags more than this many samples behind (0: no flow control)", "", 0, 10**9
     )
     clock_publish_frequency: float = param(
-        1000.0, "publish /clock at this rate of sim time, at most once a step (0: every step)", "Hz", 0.0, 1e6,
+        CLOCK_PUBLISH_FREQUENCY, "publish /clock at this rate of sim time, at most once a step (0: every step)", "Hz",
+        0.0, 1e6,
     )

@@ -220,6 +220,17 @@ def test_offline_and_graph_bags_give_the_same_metrics(recorded, tmp_path):
     off, graph = (np.array([list(m.position) for m in open_bag(x).decoded("/rig/valve_command")])
                   for x in (off_bag, graph_bag))
     assert off.shape == graph.shape and np.allclose(off, graph, rtol=1e-9, atol=1e-9)
+    # the same topics at the same rates: /clock at the simulator's 1 kHz, the latched safety status, /diagnostics
+    from rosbags.rosbag2 import Reader
+
+    def counts(bag: Path) -> dict[str, int]:
+        with Reader(bag) as r:
+            return {c.topic: c.msgcount for c in r.connections if c.topic not in ("/rosout", "/parameter_events")}
+
+    co, cg = counts(off_bag), counts(graph_bag)
+    assert set(co) == set(cg), set(co) ^ set(cg)
+    assert {t: n for t, n in co.items() if t != "/diagnostics"} == {t: n for t, n in cg.items() if t != "/diagnostics"}
+    assert co["/diagnostics"] >= 1 and cg["/diagnostics"] >= 1  # once a second: of sim time offline, of wall time live
 
 
 def _log_times(bag: Path) -> dict[str, list[int]]:
