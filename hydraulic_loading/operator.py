@@ -117,7 +117,8 @@ class OperatorServer:
             self.path.unlink()
 
 
-def _read_json(conn: socket.socket) -> dict[str, Any]:
+def _read_object(conn: socket.socket) -> Any:
+    """One JSON line (at most MAX_REQUEST bytes) from ``conn``; None when nothing came."""
     buf = b""
     while not buf.endswith(b"\n"):
         chunk = conn.recv(4096)
@@ -125,8 +126,12 @@ def _read_json(conn: socket.socket) -> dict[str, Any]:
             break
         buf += chunk
         if len(buf) > MAX_REQUEST:
-            raise ValueError(f"request longer than {MAX_REQUEST} bytes")
-    doc = json.loads(buf.decode() or "null")
+            raise ValueError(f"longer than {MAX_REQUEST} bytes")
+    return json.loads(buf.decode() or "null")
+
+
+def _read_json(conn: socket.socket) -> dict[str, Any]:
+    doc = _read_object(conn)
     if not isinstance(doc, dict) or not isinstance(doc.get("action"), str):
         raise ValueError("a request is a JSON object with an 'action'")
     return doc
@@ -143,20 +148,11 @@ def request(path: Path, payload: dict[str, Any], timeout: float = 30.0) -> dict[
                                 "rig's machine as the rig's user, in its ROS_DOMAIN_ID") from None
         s.sendall((json.dumps(payload) + "\n").encode())
         try:
-            answer = _read_json_answer(s)
+            answer = _read_object(s)
         except TimeoutError:
             raise OperatorError(f"the node did not answer on {path} within {timeout:g} s") from None
-    return answer
-
-
-def _read_json_answer(s: socket.socket) -> dict[str, Any]:
-    buf = b""
-    while not buf.endswith(b"\n"):
-        chunk = s.recv(4096)
-        if not chunk:
-            break
-        buf += chunk
-    doc = json.loads(buf.decode() or "null")
-    if not isinstance(doc, dict):
+        except ValueError:
+            answer = None
+    if not isinstance(answer, dict):
         raise OperatorError("the operator channel gave no answer")
-    return doc
+    return answer

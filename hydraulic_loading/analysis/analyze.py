@@ -79,29 +79,23 @@ def inferred_period(contents: Any) -> float:
     return float(np.median(np.diff(np.sort(ns)))) * 1e-9
 
 
+def _statuses(contents: Any, prefix: str) -> list[tuple[str, str, dict[str, str]]]:
+    """(name after ``prefix``, message, values) of the /diagnostics statuses named ``prefix``..."""
+    return [(st.name[len(prefix):], st.message, {kv.key: kv.value for kv in st.values})
+            for msg in contents.decoded("/diagnostics") for st in msg.status if st.name.startswith(prefix)]
+
+
 def safety_trips(contents: Any) -> list[dict[str, Any]]:
     """Safety trips recorded on /diagnostics (graph and offline bags alike)."""
-    out = []
-    for msg in contents.decoded("/diagnostics"):
-        for st in msg.status:
-            if st.name.startswith("safety: "):
-                values = {kv.key: kv.value for kv in st.values}
-                out.append({"source": st.name[len("safety: "):], "time_s": float(values.get("time", "nan")),
-                            "action": values.get("action"), "cycles": values.get("cycles"), "message": st.message})
-    return out
+    return [{"source": name, "time_s": float(v.get("time", "nan")), "action": v.get("action"),
+             "cycles": v.get("cycles"), "message": message} for name, message, v in _statuses(contents, "safety: ")]
 
 
 def operator_events(contents: Any) -> list[dict[str, Any]]:
     """Protection-relevant requests (reset, safety.* changes) recorded on /diagnostics: who, what, the answer."""
-    out = []
-    for msg in contents.decoded("/diagnostics"):
-        for st in msg.status:
-            if st.name.startswith("operator: "):
-                values = {kv.key: kv.value for kv in st.values}
-                out.append({"node": st.name[len("operator: "):], "time_s": float(values.get("time", "nan")),
-                            "request": values.get("request"), "from": values.get("from"),
-                            "accepted": values.get("accepted") == "true", "reason": values.get("reason")})
-    return out
+    return [{"node": name, "time_s": float(v.get("time", "nan")), "request": v.get("request"), "from": v.get("from"),
+             "accepted": v.get("accepted") == "true", "reason": v.get("reason")}
+            for name, _, v in _statuses(contents, "operator: ")]
 
 
 def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:

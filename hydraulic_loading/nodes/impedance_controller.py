@@ -136,16 +136,6 @@ class ImpedanceControllerNode(RigNode):
             else:
                 self.get_logger().error(text)
 
-    def on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
-        """std_srvs/Trigger: clear the latched action (the trips stay in the history); under the operator lock
-        only the operator channel may (``reset_latched``)."""
-        if self.operator_locked:
-            response.success, response.message = False, self.refuse_locked("reset", "a ROS client (~/reset)")
-            return response
-        response.success, response.message = self.reset_latched()
-        self.record_operator("reset", "a ROS client (~/reset)", True, response.message)
-        return response
-
     def reset_latched(self) -> tuple[bool, str]:
         was = self.supervisor.action
         self.supervisor.reset()

@@ -202,16 +202,6 @@ class RealtimeController(RigNode):
             values=[KeyValue(key=k, value=f"{v:.6g}" if isinstance(v, float) else str(v)) for k, v in kv.items()])
         self.p_diag.publish(DiagnosticArray(status=[status]))
 
-    def on_reset(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
-        """std_srvs/Trigger: the loop clears the latched action at its next monitor tick (the trips stay); under the
-        operator lock only the operator channel may (``reset_latched``)."""
-        if self.operator_locked:
-            response.success, response.message = False, self.refuse_locked("reset", "a ROS client (~/reset)")
-            return response
-        response.success, response.message = self.reset_latched()
-        self.record_operator("reset", "a ROS client (~/reset)", True, response.message)
-        return response
-
     def reset_latched(self) -> tuple[bool, str]:
         self._send(("reset",))
         return True, f"reset sent (was {self.action})"

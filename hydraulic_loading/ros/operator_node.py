@@ -32,6 +32,16 @@ class OperatorChannelNode:
             self.operator = OperatorServer(socket_path(self.get_fully_qualified_name()), self._on_operator_request)
             self.create_timer(0.05, self._serve_operator, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
+    def on_reset(self, request: Any, response: Any) -> Any:
+        """The std_srvs/Trigger ``~/reset`` service: clear the latched action (the trips stay in the history); under
+        the operator lock only the operator channel may (``reset_latched``)."""
+        if self.operator_locked:
+            response.success, response.message = False, self.refuse_locked("reset", "a ROS client (~/reset)")
+            return response
+        response.success, response.message = self.reset_latched()
+        self.record_operator("reset", "a ROS client (~/reset)", True, response.message)
+        return response
+
     def close_operator_channel(self) -> None:
         if self.operator is not None:
             self.operator.close()
