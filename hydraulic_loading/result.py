@@ -21,6 +21,14 @@ class RunResult:
     wall_time_s: float
     extra: dict[str, Any] = field(default_factory=dict)
 
+    @property
+    def ran_s(self) -> float:
+        """Simulated time the run covered (shorter than run.duration when a stop or a procedure's end ended it)."""
+        t = self.series.get("time")
+        if t is None or t.size == 0:
+            return 0.0
+        return float(t[-1]) + self.config.run.control_period
+
     def summary(self) -> dict[str, Any]:
         """The JSON object ``simulate --json`` prints."""
         run = self.config.run
@@ -31,8 +39,9 @@ class RunResult:
             "valve_natural_frequency_hz": self.config.valve.natural_frequency,
             "control_period_s": run.control_period,
             "duration_s": run.duration,
+            "ran_s": self.ran_s,
             "wall_time_s": self.wall_time_s,
-            "real_time_factor": run.duration / self.wall_time_s if self.wall_time_s > 0 else None,
+            "real_time_factor": self.ran_s / self.wall_time_s if self.wall_time_s > 0 else None,
             "headline": self.metrics["headline"],
             "events": self.metrics["events"],
             "estimator": self.metrics["estimator"],

@@ -37,11 +37,18 @@ def grid(header: list[str], rows: list[list[str]], markdown: bool = False) -> st
     return "\n".join(out)
 
 
+def _ran(summary: dict[str, Any]) -> str:
+    ran, duration = summary.get("ran_s"), summary["duration_s"]
+    if ran is None or abs(ran - duration) < 1e-9 * max(1.0, duration):
+        return f"{duration:g} s"
+    return f"{ran:g} of {duration:g} s"
+
+
 def run_table(summary: dict[str, Any]) -> str:
     """A readable table of one run: headline, events, estimator, observer."""
     lines = [
         f"scenario {summary['scenario']}  damping {summary['damping']}  period {summary['control_period_s'] * 1e3:g} ms  "
-        f"duration {summary['duration_s']:g} s  wall {summary['wall_time_s']:.2f} s  "
+        f"duration {_ran(summary)}  wall {summary['wall_time_s']:.2f} s  "
         f"({fmt(summary['real_time_factor'], 3)}x real time)",
         "",
         grid(["headline metric", "value", "unit"],

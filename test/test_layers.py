@@ -9,7 +9,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 PKG = ROOT / "hydraulic_loading"
 # the core's layers, lowest first: a module imports only from its own layer or a lower one
-CORE_LAYERS = [("schema",), ("params",), ("bench", "control"), ("validation",), ("config",), ("analysis",),
+CORE_LAYERS = [("schema",), ("params",), ("fatigue",), ("bench", "control"), ("validation",), ("config",), ("analysis",),
                ("stages", "loop")]
 SIBLINGS_APART = {("bench", "control"), ("control", "bench")}  # the bench's physics and the controllers
 

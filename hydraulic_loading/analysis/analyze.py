@@ -13,7 +13,7 @@ from ..contract import SERIES_TOPICS
 from ..core.analysis.fatigue import BasquinCurve, fatigue_summary
 from ..core.analysis.run_metrics import run_metrics
 from ..core.config import RigConfig
-from ..core.control.spectra import build_spectrum
+from ..core.control.procedure import build_programme
 from ..jsonio import dumps
 from ..tables import UNITS, fmt, grid
 
@@ -41,7 +41,7 @@ def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, A
                         f"the metrics cover {loss['analysed_s'][0]:.4f}-{loss['analysed_s'][1]:.4f} s")
     if series["time"].size < 2:
         raise BagError(f"bag '{path}' holds fewer than two complete samples")
-    spectrum = build_spectrum(config.spectrum)
+    spectrum = build_programme(config.spectrum)
     metrics = run_metrics(config, series, spectrum)
     rainflow = fatigue_summary(series, spectrum.cycles(float(series["time"][-1])), sn_curve)
     m = contents.manifest

@@ -41,6 +41,9 @@ def build_parser() -> argparse.ArgumentParser:
                            "load cell for this long before the programme (spectrum.start_time; the run, and the "
                            "plant's own events, move that much later; --duration stays the programme's)")
         p.add_argument("--control-period", type=float, help="control period in s (default: the scenario's)")
+        p.add_argument("--procedure", metavar="FILE", help="run this test procedure (YAML, docs/procedures.md) as "
+                       "the programme; the run ends with it (--duration: at most this long, default its "
+                       "max_duration)")
         p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter, e.g. outer.variable.range=1e5")
         p.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
         p.add_argument("--out", help="write the run (bag, metrics) into this new directory")

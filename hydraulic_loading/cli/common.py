@@ -68,13 +68,29 @@ def _overrides(args: argparse.Namespace, sources: dict[str, str] | None = None) 
 def _load(scenario: str, args: argparse.Namespace, extra: dict[str, Any] | None = None) -> tuple[Any, Any, dict]:
     """The scenario with the command line's overrides (and ``extra`` under them); errors name their source."""
     sources: dict[str, str] = {}
-    overrides = {**(extra or {}), **_overrides(args, sources)}
+    overrides = {**(extra or {}), **procedure_overrides(getattr(args, "procedure", None), sources),
+                 **_overrides(args, sources)}
     zero = getattr(args, "pre_test_zero", None)
     if zero is not None:
         overrides = pre_test_zero(scenario, overrides, zero, sources)
         sources.update({k: f"--pre-test-zero {zero:g}" for k in ("spectrum.start_time", *PLANT_EVENT_TIMES)})
     config, path = load_scenario(scenario, overrides, sources)
     return config, path, overrides
+
+
+def procedure_overrides(path: str | None, sources: dict[str, str]) -> dict[str, Any]:
+    """``--procedure FILE``: the programme, the run's length (its ``max_duration``) and its ``parameters``; the
+    command line's own overrides win."""
+    if not path:
+        return {}
+    from ..core.control.procedure import load_procedure
+
+    procedure = load_procedure(path)
+    out = {**procedure.parameters, "spectrum.kind": "procedure", "spectrum.procedure": str(Path(path).resolve()),
+           "duration": procedure.max_duration}
+    sources.update(dict.fromkeys(procedure.parameters, f"{path}: parameters"))
+    sources.update(dict.fromkeys(("spectrum.kind", "spectrum.procedure", "duration"), f"--procedure {path}"))
+    return out
 
 
 def _prepare_out(path: str | None) -> Path | None:
@@ -120,6 +136,12 @@ def outcome_code(summary: dict[str, Any]) -> int:
     if action not in ("none", "indicate"):
         print(f"hydraulic-loading: the run completed under a latched safety action: {action}", file=sys.stderr)
         return 5
+    procedure = summary.get("procedure")
+    if procedure is not None and procedure.get("ended") is None:
+        print(f"hydraulic-loading: the procedure did not end within the run's {summary.get('duration_s')} s (step "
+              f"{procedure['step']} of {procedure['steps']}, {procedure['state']}): give a longer --duration",
+              file=sys.stderr)
+        return 6
     return 0
 
 
@@ -146,7 +168,22 @@ def outcome_lines(summary: dict[str, Any]) -> list[str]:
     """How a run ended, for a person: every trip, then the latched safety action."""
     lines = [f"trip at t = {tr['time']:.4f} s: {tr['source']} -> {tr['action']} ({tr['message']})"
              for tr in summary.get("trips") or []]
-    return [*lines, f"latched safety action: {summary.get('safety_action') or 'none'}"]
+    return [*lines, *procedure_lines(summary.get("procedure")),
+            f"latched safety action: {summary.get('safety_action') or 'none'}"]
+
+
+def procedure_lines(p: dict[str, Any] | None) -> list[str]:
+    """A procedure's end and counts, for a person."""
+    if p is None:
+        return []
+    end = p["ended"] or f"not ended ({p['state']})"
+    lines = [f"procedure {p['procedure']}: {end}; step {p['step']} of {p['steps']} ({p['step_name']}); "
+             f"{p['cycles']:g} programmed full cycles, {p['measured_cycles']:g} rainflow cycles of the measured force"
+             + (f", Miner damage {p['damage']:.4g}" if p.get("damage") is not None else "")]
+    if p.get("stiffness_reference_n_per_m") is not None:
+        lines.append(f"procedure stiffness reference {p['stiffness_reference_n_per_m']:.1f} N/m, last cycle "
+                     f"{p['stiffness_drop_pct']:+.2f} % below it")
+    return lines
 
 
 def realtime_lines(summary: dict[str, Any]) -> list[str]:

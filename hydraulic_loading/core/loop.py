@@ -22,8 +22,9 @@ from .config import RigConfig
 from .control.force.controller import ImpedanceController, OuterOutput
 from .control.position.law import ValveCommand
 from .control.position.observer import StateEstimate
+from .control.procedure import build_programme
 from .control.safety import SafetySupervisor
-from .control.spectra import LoadSpectrum, build_spectrum
+from .control.spectra import LoadSpectrum
 from .stages import BenchStage, Feedback, InnerStage, ObserverStage, OuterStage
 
 __all__ = ["ControlCore", "ObserverStage", "RigLoop", "StepRecord"]
@@ -59,12 +60,13 @@ class ControlCore:
 
     def __init__(self, config: RigConfig, spectrum: LoadSpectrum | None = None) -> None:
         self.dt = config.run.control_period
-        self.outer_stage = OuterStage(config.outer, config.estimator, spectrum or build_spectrum(config.spectrum),
+        self.outer_stage = OuterStage(config.outer, config.estimator, spectrum or build_programme(config.spectrum),
                                       config.safety)
         self.observer = ObserverStage(config.observer, config.nominal)
         self.inner_stage = InnerStage(config.inner, self.dt, config.nominal)
         self.feedback = Feedback()
         self.stopped = False
+        self.finished = False  # the programme has ended (a procedure's end): the run ends, the valve not nulled
         # discretise now for the period, not at the first step (a realtime loop's first tick would pay for it)
         self.observer.observer.design(self.dt)
         command_filter = getattr(self.inner_stage.law, "filter", None)
@@ -84,6 +86,7 @@ class ControlCore:
         p_l = outer.sample.load_pressure
         valve = self.inner_stage.step(dt, x, est, out.position_command, out.feedforward, run, p_l)
         self.stopped = not run
+        self.finished = self.outer_stage.law.spectrum.finished
         self.observer.applied(valve.voltage, p_l)
         fb = self.feedback  # what the supervisor of the next sample knows (updated in place: no allocation)
         fb.velocity, fb.valve_saturated, fb.voltage = est.velocity, valve.saturated, valve.voltage
@@ -107,6 +110,7 @@ class RigLoop:
         self.outer_stage, self.observer, self.inner_stage = self.control.outer_stage, self.control.observer, \
             self.control.inner_stage
         self.stopped = False
+        self.finished = False
 
     # the stages' parts, by the names the runners and tests use
     @property
@@ -133,5 +137,6 @@ class RigLoop:
         reading = self.bench.sample()
         c = self.control.step(self.bench.k * self.dt, reading.sample)
         self.stopped = self.control.stopped
+        self.finished = self.control.finished
         self.bench.advance(c.valve.voltage)
         return StepRecord(reading.raw, reading.truth, c.outer, c.estimate, c.valve)

@@ -24,8 +24,9 @@ from .control.force.controller import ImpedanceController, OuterOutput
 from .control.position.factory import build_position_controller
 from .control.position.law import ControllerInputError, ValveCommand
 from .control.position.observer import RBFObserver, StateEstimate, load_flow_input
+from .control.procedure import ProcedureRunner, ProcedureSignals, build_programme
 from .control.safety import SafetySignals, SafetySupervisor
-from .control.spectra import LoadSpectrum, build_spectrum
+from .control.spectra import LoadSpectrum
 from .params import (
     EstimatorParams,
     FaultParams,
@@ -40,6 +41,8 @@ from .params import (
     SpectrumParams,
     ValveParams,
 )
+
+SPECIMEN_FAILURES = ("fracture", "stiffness drop")  # supervisor trips that end a procedure as a specimen failure
 
 
 @dataclass(slots=True)
@@ -188,7 +191,7 @@ class OuterStage:
 
     def __init__(self, outer: OuterParams, estimator: EstimatorParams, spectrum: SpectrumParams | LoadSpectrum,
                  safety: SafetyParams) -> None:
-        spec = spectrum if isinstance(spectrum, LoadSpectrum) else build_spectrum(spectrum)
+        spec = spectrum if isinstance(spectrum, LoadSpectrum) else build_programme(spectrum)
         self.law = ImpedanceController(outer, estimator, spec)
         self.law.set_protection(safety)
         self.supervisor = SafetySupervisor(safety, cycle_counter=spec.cycles)
@@ -217,8 +220,14 @@ class OuterStage:
         sig = SafetySignals(t, out.force, out.force_reference, x, feedback.velocity, used.pressure_a, used.pressure_b,
                             feedback.valve_saturated, out.stiffness, out.in_contact, force_noise=out.force_noise,
                             valve_voltage=feedback.voltage)
+        trips = len(sup.trips)
         action = sup.step(dt, sig)
         self.law.set_action(action, t, self.safety.unload_rate)
+        programme = self.law.spectrum
+        if isinstance(programme, ProcedureRunner):  # the procedure judges this sample, then moves on
+            failure = next((tr.source for tr in sup.trips[trips:] if tr.source in SPECIMEN_FAILURES), None)
+            programme.advance(dt, ProcedureSignals(t, out.force, x, out.stiffness, out.in_contact, out.force_noise,
+                                                   action, out.force_reference, failure))
         return OuterStep(out, used, run)
 
     def set_params(self, part: str, obj: object) -> None:
@@ -227,7 +236,7 @@ class OuterStage:
         elif part == "estimator":
             self.law.set_estimator_params(obj)  # type: ignore[arg-type]
         elif part == "spectrum":
-            self.law.spectrum = build_spectrum(obj)  # type: ignore[arg-type]
+            self.law.spectrum = build_programme(obj)  # type: ignore[arg-type]
             self.supervisor.cycle_counter = self.law.spectrum.cycles
         elif part == "safety":
             self.safety = obj  # type: ignore[assignment]

@@ -10,7 +10,8 @@ import numpy as np
 
 from ..core.analysis.run_metrics import run_events, run_metrics
 from ..core.config import RigConfig
-from ..core.control.spectra import LoadSpectrum, build_spectrum
+from ..core.control.procedure import ProcedureRunner, build_programme
+from ..core.control.spectra import LoadSpectrum
 from ..core.loop import RigLoop
 from ..result import RunResult
 from ..series import SERIES_FIELDS, row, to_series
@@ -25,7 +26,7 @@ def simulate(
     spectrum: LoadSpectrum | None = None,
 ) -> RunResult:
     """Run ``config`` offline to its duration and compute its metrics."""
-    spectrum = spectrum or build_spectrum(config.spectrum)
+    spectrum = spectrum or build_programme(config.spectrum)
     loop = RigLoop(config, spectrum)
     n = config.run.steps
     rows: list[tuple[float, ...]] = []
@@ -36,8 +37,8 @@ def simulate(
         append(row(step()))
         if progress is not None and k % every == 0:
             progress(k * config.run.control_period, config.run.duration)
-        if loop.stopped:
-            break  # a `stop` action ends the run
+        if loop.stopped or loop.finished:
+            break  # a `stop` action or the end of a procedure ends the run
     wall = time.perf_counter() - t0
     series = to_series(rows)
     if not np.all(np.isfinite(series["force"])):
@@ -47,6 +48,8 @@ def simulate(
     result.extra["trips"] = [asdict(tr) for tr in loop.safety.trips]
     result.extra["safety_action"] = loop.safety.action
     result.extra["invalid_samples"] = loop.safety.invalid_samples
+    if isinstance(spectrum, ProcedureRunner):
+        result.extra["procedure"] = spectrum.summary()
     result.metrics["detections"]["estimator_resets"] = getattr(loop.outer.estimator, "resets", 0)
     result.metrics["detections"]["force_offset_n"] = loop.outer.tare.offset
     result.metrics["detections"]["force_noise_n"] = loop.outer.tare.sigma

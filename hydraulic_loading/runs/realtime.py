@@ -11,7 +11,8 @@ from typing import Any
 
 from ..core.analysis.run_metrics import run_metrics
 from ..core.config import RigConfig
-from ..core.control.spectra import LoadSpectrum, build_spectrum
+from ..core.control.procedure import build_programme
+from ..core.control.spectra import LoadSpectrum
 from ..core.loop import ControlCore
 from ..hardware import HardwareError, load
 from ..hardware.interface import HardwareSample, SystemInterface
@@ -25,7 +26,7 @@ def run_realtime(config: RigConfig, hardware: str | SystemInterface = "simulated
                  clock: Callable[[], float] | None = None, sleep: Callable[[float], None] | None = None,
                  should_stop: Callable[[], bool] | None = None) -> RunResult:
     """Run ``config`` for its duration on ``hardware`` (a name from hardware.available(), or an instance)."""
-    spectrum = spectrum or build_spectrum(config.spectrum)
+    spectrum = spectrum or build_programme(config.spectrum)
     hw = load(hardware) if isinstance(hardware, str) else hardware
     hw.configure(config)
     core = ControlCore(config, spectrum)

@@ -154,7 +154,7 @@ class SpectrumParams:
 
     kind: str = param(
         "constant", "kind of load spectrum", "",
-        choices=("constant", "steps", "ramp", "sine", "block", "csv"),
+        choices=("constant", "steps", "ramp", "sine", "block", "csv", "procedure"),
     )
     level: float = param(1000.0, "constant level, ramp start, sine mean", "N", -1e7, 1e7)
     ramp_rate: float = param(0.0, "ramp slope", "N/s", -1e9, 1e9)
@@ -172,6 +172,7 @@ class SpectrumParams:
     segment_repeats: tuple = param((1,), "block program: repeat count per segment")
     program_repeats: int = param(1, "block program: repeats of the whole program", "", 1, 2**31 - 1)
     csv_path: str = param("", "CSV playback: file with two columns, time (s) and force (N)")
+    procedure: str = param("", "test procedure: a procedure file (YAML, docs/procedures.md) for kind 'procedure'")
     start_time: float = param(
         0.0, "pre-test zero: the programme starts at this bench time; until then F_r = 0 and the actuator holds",
         "s", 0.0, 1e6)

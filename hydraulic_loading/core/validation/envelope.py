@@ -27,11 +27,11 @@ def check_programme(run: RunParams, plant: PlantParams, outer: OuterParams, spec
                     safety: SafetyParams) -> None:
     """The programme's force and the bench's start within the contact-force limits; the approach no faster than
     the piston can move."""
-    from ..control.spectra import build_spectrum
+    from ..control.procedure import build_programme
     from ..params import series_stiffness
 
     s, p = safety, plant
-    lo, hi = build_spectrum(spectrum).bounds(run.duration)
+    lo, hi = build_programme(spectrum).bounds(run.duration)
     name = {"steps": "spectrum.step_values", "block": "spectrum.segment_levels", "csv": "spectrum.csv_path"}.get(
         spectrum.kind, "spectrum.level")
     if hi > s.contact_force_high or lo < s.contact_force_low:

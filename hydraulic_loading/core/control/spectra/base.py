@@ -37,6 +37,16 @@ class LoadSpectrum:
         """Bench time at which the programme starts (before it: a pre-test zero, F_r = 0)."""
         return 0.0
 
+    @property
+    def finished(self) -> bool:
+        """The programme has ended and the run with it (a procedure's end; a spectrum runs to run.duration)."""
+        return False
+
+    @property
+    def stateful(self) -> bool:
+        """F_r depends on what happened (a procedure), not on time alone: there are no load events to judge."""
+        return False
+
 
 @dataclass(frozen=True)
 class Delayed(LoadSpectrum):

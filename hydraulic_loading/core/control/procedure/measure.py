@@ -1,0 +1,88 @@
+"""What a procedure measures of the specimen: reversals of the measured force, their rainflow count and damage, and
+the stiffness per cycle against its reference."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+from ...fatigue import BasquinCurve, ReversalDetector, StreamingRainflow
+from .spec import StiffnessReference
+
+GATE_SIGMAS = 12.0  # reversal gate in units of the load cell's measured noise (as core.analysis.fatigue)
+
+
+class _Sample(Protocol):
+    time: float
+    force: float
+    stiffness: float
+    in_contact: bool
+
+
+@dataclass
+class MeasuredCycles:
+    """Reversals of the measured F_1 (a gate of GATE_SIGMAS x the load cell's noise), their streaming rainflow
+    count and Miner damage, and each programme cycle's mean stiffness estimate against the reference (the mean over
+    ``reference.cycles`` cycles after the first ``reference.skip``)."""
+
+    curve: BasquinCurve | None
+    reference_cycles: StiffnessReference
+    detector: ReversalDetector | None = None
+    rainflow: StreamingRainflow = field(init=False)
+    reversals: int = 0
+    step_reversals: int = 0
+    _total: float = 0.0
+    _samples: int = 0
+    seen: int = 0
+    _ref_sum: float = 0.0
+    _ref_n: int = 0
+    reference: float | None = None
+    last_mean: float | None = None
+    last_drop: float | None = None  # set at each cycle once there is a reference; the end condition takes it
+
+    def __post_init__(self) -> None:
+        self.rainflow = StreamingRainflow(self.curve)
+
+    def start(self, noise: float, scale: float) -> None:
+        """The programme starts: the gate from the load cell's noise measured so far (a floor of 1e-6 of the
+        programme's largest force where there is none)."""
+        self.detector = ReversalDetector(max(GATE_SIGMAS * noise, 1e-6 * scale, 1e-9))
+
+    def sample(self, s: _Sample, in_cycle: bool) -> None:
+        """One sample: a reversal it confirms; its stiffness estimate toward the cycle's mean when ``in_cycle``."""
+        assert self.detector is not None
+        rev = self.detector.step(s.time, s.force)
+        if rev is not None:
+            self.reversals += 1
+            self.step_reversals += 1
+            self.rainflow.add(rev.value)
+        if in_cycle and s.in_contact:
+            self._total += s.stiffness
+            self._samples += 1
+
+    def cycle_done(self) -> None:
+        """A full-amplitude programme cycle ended: its mean stiffness, the reference, the drop below it."""
+        if self._samples:
+            mean = self._total / self._samples
+            self.seen += 1
+            self.last_mean = mean
+            ref = self.reference_cycles
+            if self.reference is None and self.seen > ref.skip:
+                self._ref_sum += mean
+                self._ref_n += 1
+                if self._ref_n >= ref.cycles:
+                    self.reference = self._ref_sum / self._ref_n
+            if self.reference is not None and self.reference > 0.0:
+                self.last_drop = (1.0 - mean / self.reference) * 100.0
+        self._total, self._samples = 0.0, 0
+
+    @property
+    def damage(self) -> float:
+        return self.rainflow.damage
+
+    def status(self) -> dict[str, Any]:
+        drop = None if self.reference is None or self.last_mean is None else \
+            (1.0 - self.last_mean / self.reference) * 100.0
+        return {"measured_cycles": self.rainflow.cycles, "reversals": self.reversals,
+                "damage": self.rainflow.damage if self.curve is not None else None,
+                "stiffness_reference_n_per_m": self.reference, "stiffness_drop_pct": drop}
