@@ -20,6 +20,7 @@ class RunResult:
     metrics: dict[str, Any]
     wall_time_s: float
     extra: dict[str, Any] = field(default_factory=dict)
+    procedure_log: list[tuple[float, dict[str, Any]]] = field(default_factory=list)  # /rig/procedure_status's
 
     @property
     def ran_s(self) -> float:

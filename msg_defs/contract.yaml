@@ -126,6 +126,16 @@ topics:
       level: "OK / WARN (indicate) / ERROR (hold, unload, stop)"
       message: "the latched action and the newest trip"
       values: "action, trips, invalid_samples, and per trip: source, time (s), value, bound, action, cycles"
+  - name: /rig/procedure_status
+    type: diagnostic_msgs/msg/DiagnosticStatus
+    publisher: impedance_controller
+    subscribers: [bench_simulator]
+    qos: latched
+    optional: true
+    fields:
+      level: "OK (running, returning) / WARN (held, unloading, interlock, ended) / ERROR (ended by a specimen failure)"
+      message: "step i/n name: state, or how the procedure ended"
+      values: "procedure, state, step, steps, step_name, step_kind, step_time_s, step_cycles, taper_in_cycles, taper_out_cycles, cycles (programmed full cycles), measured_cycles (rainflow of F_1), reversals, damage, stiffness_reference_n_per_m, stiffness_drop_pct, ended, failure_cycle; published at each change of step or state and once a second of sim time, only while the programme is a procedure (spectrum.kind procedure); the simulator ends the run when state is ended"
   - name: /diagnostics
     type: diagnostic_msgs/msg/DiagnosticArray
     publisher: bench_simulator

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..bags.finalize import BagError
-from ..bags.reader import bag_series, open_bag
+from ..bags.reader import bag_series, open_bag, recorded_procedure
 from ..bags.run_config import config_from_manifest, parameter_changes
 from ..contract import SERIES_TOPICS
 from ..core.analysis.fatigue import BasquinCurve, fatigue_summary
@@ -16,6 +16,7 @@ from ..core.config import RigConfig
 from ..core.control.procedure import build_programme
 from ..jsonio import dumps
 from ..tables import UNITS, fmt, grid
+from .procedure import RecordedProgramme, procedure_report_lines
 
 
 def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, Any]:
@@ -23,7 +24,7 @@ def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, A
     measured force (with ``sn_curve``, the Miner damage)."""
     t0 = time.perf_counter()
     # only what the analysis reads (skipping /clock and /rosout saves ~10 % of the reading)
-    wanted = {*SERIES_TOPICS, "/rig/run_manifest", "/diagnostics", "/parameter_events"}
+    wanted = {*SERIES_TOPICS, "/rig/run_manifest", "/diagnostics", "/parameter_events", "/rig/procedure_status"}
     contents = open_bag(Path(path), topics=wanted)
     warnings: list[str] = []
     if contents.manifest:
@@ -41,9 +42,14 @@ def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, A
                         f"the metrics cover {loss['analysed_s'][0]:.4f}-{loss['analysed_s'][1]:.4f} s")
     if series["time"].size < 2:
         raise BagError(f"bag '{path}' holds fewer than two complete samples")
-    spectrum = build_programme(config.spectrum)
-    metrics = run_metrics(config, series, spectrum)
-    rainflow = fatigue_summary(series, spectrum.cycles(float(series["time"][-1])), sn_curve)
+    procedure = recorded_procedure(contents)
+    if config.spectrum.kind == "procedure":
+        metrics = run_metrics(config, series, RecordedProgramme(config.spectrum.start_time))
+        rainflow = fatigue_summary(series, None if procedure is None else procedure.get("cycles"), sn_curve)
+    else:
+        spectrum = build_programme(config.spectrum)
+        metrics = run_metrics(config, series, spectrum)
+        rainflow = fatigue_summary(series, spectrum.cycles(float(series["time"][-1])), sn_curve)
     m = contents.manifest
     summary = {
         "bag": str(path),
@@ -51,7 +57,9 @@ def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, A
         "damping": config.outer.damping_mode,
         "control_period_s": config.run.control_period,
         "duration_s": float(series["time"][-1] + config.run.control_period),
-        "planned_duration_s": config.run.duration,
+        # a procedure that ended ended the run: its bag is all there is
+        "planned_duration_s": config.run.duration if procedure is None or procedure.get("ended") is None else
+        float(series["time"][-1] + config.run.control_period),
         "manifest": {k: m.get(k) for k in ("source", "pacing", "seed", "version", "git_revision", "host")},
         "loss": loss,
         "parameter_changes": parameter_changes(contents),
@@ -59,6 +67,7 @@ def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, A
         "operator_events": operator_events(contents),
         **metrics,
         "rainflow": rainflow,
+        "procedure": procedure,
         "warnings": warnings,
         "analyze_time_s": time.perf_counter() - t0,
     }
@@ -153,7 +162,7 @@ def report_markdown(summary: dict[str, Any], plots: dict[str, Path]) -> str:
         sn = rf["sn_curve"]
         lines.append(f"- Miner damage {rf['damage_applied']:.4g} applied, {fmt(rf.get('damage_programmed'))} "
                      f"programmed (Basquin F_f' {sn['strength_coefficient_n']:g} N, b {sn['exponent']:g})")
-    lines += ["", "## Plots", ""]
+    lines += ["", *procedure_report_lines(s.get("procedure")), "## Plots", ""]
     for name, path in plots.items():
         lines += [f"### {name}", "", f"![{name}]({path.name})", ""]
     return "\n".join(lines)

@@ -98,6 +98,12 @@ def write_bag(result: Any, bag: Path) -> Path:
                                   offered_qos_profiles=topic_qos("/rig/safety_status"))
         every = max(1, round(1.0 / period))
         latched: list[dict[str, Any]] = []
+        procedure: dict[int, list[dict[str, Any]]] = {}
+        for t_s, st in result.procedure_log:
+            procedure.setdefault(int(round(t_s / period)), []).append(st)
+        p_conn = None if not procedure else w.add_connection(
+            "/rig/procedure_status", "diagnostic_msgs/msg/DiagnosticStatus", typestore=TYPESTORE,
+            offered_qos_profiles=topic_qos("/rig/procedure_status"))
         write = w.write
         for i, t in enumerate(ns.tolist()):
             if clock_at[i]:
@@ -110,6 +116,9 @@ def write_bag(result: Any, bag: Path) -> Path:
                 latched.extend(trips[i])
             if i == 0 or i in trips:
                 write(status, t, _status_message(latched, t))
+            if p_conn is not None and i in procedure:
+                for st in procedure[i]:
+                    write(p_conn, t, _procedure_message(st))
             if i % every == 0 or i == len(ns) - 1:
                 write(diag, t, _progress_message(int(k[i]), result.config.run.steps, t))
     finally:
@@ -142,6 +151,18 @@ def _status_message(trips: list[dict[str, Any]], t_ns: int) -> bytes:
     msg = t["diagnostic_msgs/msg/DiagnosticStatus"](
         level=level, name="impedance_controller: safety", hardware_id="rig",
         message=f"{action}: {trips[-1]['message'] if trips else 'no trip'}", values=values)
+    return bytes(TYPESTORE.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticStatus"))
+
+
+def _procedure_message(status: dict[str, Any]) -> bytes:
+    """A procedure status as the impedance controller publishes it on /rig/procedure_status."""
+    from ..core.control.procedure import status_fields
+
+    t = TYPESTORE.types
+    level, message, values = status_fields(status)
+    msg = t["diagnostic_msgs/msg/DiagnosticStatus"](
+        level=level, name="impedance_controller: procedure", hardware_id="rig", message=message,
+        values=[t["diagnostic_msgs/msg/KeyValue"](key=a, value=b) for a, b in values])
     return bytes(TYPESTORE.serialize_cdr(msg, "diagnostic_msgs/msg/DiagnosticStatus"))
 
 

@@ -11,6 +11,7 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 
 from ..contract import NAMED_VALUES, SERIES_TOPICS, topic
+from ..core.control.procedure import status_from_fields
 from ..series import SERIES_FIELDS
 from .finalize import BagError
 from .layout import TYPESTORE, FixedLayout
@@ -155,3 +156,15 @@ def bag_series(bag: BagContents, period: float) -> tuple[dict[str, np.ndarray], 
             "samples_lost": int(n_expected - common.size), "gaps_s": gaps,
             "analysed_s": [float(common[0] * period), float((common[-1] + 1) * period)] if common.size else None}
     return {f: np.asarray(series[f], dtype=float) for f in SERIES_FIELDS}, loss
+
+
+def recorded_procedure(contents: Any) -> dict[str, Any] | None:
+    """The last /rig/procedure_status of a bag as a dict (numbers as numbers, '' as None), with how many there were
+    and the states it went through; None if the bag has none."""
+    msgs = contents.decoded("/rig/procedure_status") if contents.raw.get("/rig/procedure_status") else []
+    if not msgs:
+        return None
+    out = status_from_fields([(kv.key, kv.value) for kv in msgs[-1].values])
+    out["statuses"] = len(msgs)
+    out["level"] = int(msgs[-1].level)
+    return out

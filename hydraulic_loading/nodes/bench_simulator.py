@@ -54,14 +54,15 @@ class BenchSimulator(RigNode):
         self.started = False
         self.out = BenchPublishers(self)
         self.p_clock = self.out.clock  # contract_complete counts its readers
-        # composed with the position controller, the valve command comes in-process and the next step is a task of the
-        # executor, so services, timers and DDS callbacks are served between steps (stepping inside starved `param`)
+        # composed with the position controller the valve command comes in-process; the next step is an executor task
         self._valve_in: tuple[int, float] | None = None
         bus = inprocess.current()
         self._valve_local = bus is not None and bus.local("/rig/valve_command")
         self.sub(JointState, "/rig/valve_command", self.on_valve)
         self.sub(JointState, "/rig/recorder_status", self.on_recorder)
         self.create_subscription(DiagnosticStatus, "safety_status", self.on_safety, for_topic("/rig/safety_status"))
+        self.create_subscription(DiagnosticStatus, "procedure_status", self.on_procedure,
+                                 for_topic("/rig/procedure_status"))
         self.safety_action = "none"
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._start_t0 = time.monotonic()
@@ -71,10 +72,8 @@ class BenchSimulator(RigNode):
         self.t_diag = self.create_timer(1.0, self.publish_diagnostics, clock=steady)
         self.t_foreign = self.create_timer(1.0, self.check_foreign, clock=steady)
         self._steady = steady
-        self.get_logger().info(
-            f"bench simulator: {self.part('run').scenario}, {self.n_steps} steps of {self.period * 1e3:g} ms, "
-            f"pacing {self.part('node').pacing}"
-        )
+        self.get_logger().info(f"bench simulator: {self.part('run').scenario}, {self.n_steps} steps of "
+                               f"{self.period * 1e3:g} ms, pacing {self.part('node').pacing}")
 
     # -- start ------------------------------------------------------------------------------
     def try_start(self) -> None:
@@ -118,7 +117,6 @@ class BenchSimulator(RigNode):
     def publish_sample(self, due: int = 0) -> bool:
         """Publish sample k (realtime: the plant integrated up to sample ``due`` first); False if a dropout fault
         swallowed the sensor messages."""
-        # an injected sensor fault is what the rig's sensors would send
         r = self.stage.sample() if self.wall is None else self.wall.read(due)
         y, g = r.sample, r.truth
         ns = self.stamp_ns(self.k)
@@ -136,6 +134,11 @@ class BenchSimulator(RigNode):
             self.get_logger().error(f"safety stop: {msg.message}; valve null, the run ends")
             self.end_valve_null()
 
+    def on_procedure(self, msg: DiagnosticStatus) -> None:
+        """A test procedure that has ended ends the run after the sample it ended at (as offline)."""
+        if any(kv.key == "state" and kv.value == "ended" for kv in msg.values) and self.started:
+            self.n_steps = min(self.n_steps, self.k + 1)
+
     def advance(self, voltage: float) -> None:
         """Integrate one period with ``voltage`` held, then publish the next sample (or finish).
 
@@ -150,7 +153,6 @@ class BenchSimulator(RigNode):
             if self.k >= self.n_steps:
                 self.finish()
                 return
-            # the recorders can only be as far as the last sample the controllers got (a dropout publishes none)
             if self.part("node").pacing == "lockstep" and self.flow.pause(self._published_k + 1):
                 return  # flow control: resumed by on_recorder
             if self.publish_sample() or self.part("node").pacing == "realtime":
@@ -161,8 +163,7 @@ class BenchSimulator(RigNode):
                 voltage = 0.0
 
     def on_recorder(self, msg: JointState) -> None:
-        # its first status (last_sample -1) says: every recorded topic is matched; each recorder (bag recorder, run
-        # collector) names itself in frame_id
+        # the first status (last_sample -1): every recorded topic is matched; a recorder names itself in frame_id
         self.flow.status(msg.header.frame_id, int(read(msg, "/rig/recorder_status").last_sample))
         if self.flow.resume(self._published_k + 1):
             self.publish_sample()
@@ -208,7 +209,6 @@ class BenchSimulator(RigNode):
         silent = missing_controllers(self)
         decision = lockstep_watch(waited, self.part("node").lockstep_timeout, self._resends_k, bool(silent))
         if decision == Watch.END:
-            # the valve driver's own safe action: no controller, valve null; the run cannot go on
             self.get_logger().error(f"no valve command for sample {self.k}: {', '.join(silent)} left the graph; "
                                     "valve null, ending the run")
             self.held_voltage = 0.0
@@ -226,8 +226,7 @@ class BenchSimulator(RigNode):
             self.publish_sample()
 
     def check_foreign(self) -> None:
-        """A second publisher on the rig's topics (another rig in this ROS_DOMAIN_ID, a stray node): its messages
-        would mix with the rig's; valve null and the run ends (exit 7)."""
+        """A second publisher on the rig's topics (another rig on this domain): valve null, the run ends (exit 7)."""
         report = foreign_report(self) if self._finish_code is None else None
         if report is not None:
             self.get_logger().error(report)

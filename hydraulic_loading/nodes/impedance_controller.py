@@ -12,6 +12,7 @@ from std_srvs.srv import Trigger
 
 from ..contract import COMMAND_NAMES, IMPEDANCE_NAMES, read, sample_index, stamp_ns
 from ..core.bench.plant import SensorSample
+from ..core.control.procedure import ProcedureRunner, status_fields
 from ..core.params import EstimatorParams, OuterParams, SafetyParams, SpectrumParams
 from ..core.stages import Feedback, OuterStage
 from ..jsonio import dumps
@@ -38,6 +39,9 @@ class ImpedanceControllerNode(RigNode):
         self._latest: dict[str, Any] = {"velocity": 0.0, "saturated": False, "voltage": 0.0}
         self._n_trips = 0
         self.p_status = self.create_publisher(DiagnosticStatus, "safety_status", for_topic("/rig/safety_status"))
+        self.p_procedure = self.create_publisher(DiagnosticStatus, "procedure_status",
+                                                 for_topic("/rig/procedure_status"))
+        self._n_procedure = 0  # entries of the procedure's status log published
         self.p_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_service(Trigger, "~/reset", self.on_reset)
         self.sub(JointState, "/rig/state_estimate", lambda m: self._set("velocity", read(m, "/rig/state_estimate").velocity))
@@ -106,6 +110,14 @@ class ImpedanceControllerNode(RigNode):
         ), ns)
         if len(self.supervisor.trips) != self._n_trips or k == 0:
             self.publish_status(ns)
+        programme = self.stage.law.spectrum
+        if isinstance(programme, ProcedureRunner) and len(programme.status_log) > self._n_procedure:
+            for _, status in programme.status_log[self._n_procedure:]:
+                level, message, values = status_fields(status)
+                self.p_procedure.publish(DiagnosticStatus(level=level, name="impedance_controller: procedure",
+                                                          hardware_id="rig", message=message,
+                                                          values=[KeyValue(key=a, value=b) for a, b in values]))
+            self._n_procedure = len(programme.status_log)
         self.next_k = k + 1
 
     def publish_status(self, ns: int) -> None:
@@ -145,6 +157,8 @@ class ImpedanceControllerNode(RigNode):
 
     def apply_params(self, part: str, obj: Any) -> None:
         self.stage.set_params(part, obj)
+        if part == "spectrum":
+            self._n_procedure = 0  # a new programme: its status log starts again
 
 
 def main(args: list[str] | None = None) -> int:

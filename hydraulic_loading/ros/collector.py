@@ -8,12 +8,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from ..contract import RECORDER_NAMES, SERIES_TOPICS, SeriesAssembler, topic, trip_of
+from ..core.control.procedure import status_from_fields
 from .messages import NamedValuesPublisher, message_class
 from .qos import for_topic
 
@@ -31,6 +32,9 @@ class Collector(Node):
             cls = message_class(topic(name).type)
             self.subs.append(self.create_subscription(cls, name, self._cb(name), for_topic(name)))
         self.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
+        self.procedure: dict[str, Any] | None = None  # the newest /rig/procedure_status (a procedure's run)
+        self.create_subscription(DiagnosticStatus, "procedure_status", self._on_procedure,
+                                 for_topic("/rig/procedure_status"))
         self.p_status = NamedValuesPublisher(
             self.create_publisher(JointState, "recorder_status", for_topic("/rig/recorder_status")), RECORDER_NAMES
         )
@@ -60,6 +64,9 @@ class Collector(Node):
             return
         if all(sub.get_publisher_count() > 0 for sub in self.subs):
             self.p_status.publish((-1.0,), 0)
+
+    def _on_procedure(self, msg: DiagnosticStatus) -> None:
+        self.procedure = status_from_fields([(kv.key, kv.value) for kv in msg.values])
 
     def _on_diag(self, msg: DiagnosticArray) -> None:
         for st in msg.status:

@@ -90,7 +90,7 @@ def run_on_graph(
             finally:
                 rclpy.try_shutdown()  # whatever failed above, the next run in this process can init
         if record:
-            from ..bags.reader import bag_series, open_bag
+            from ..bags.reader import bag_series, open_bag, recorded_procedure
 
             if graph.exit_codes.get("bag_recorder") not in (0, None):
                 raise GraphError(f"bag_recorder exited with {graph.exit_codes['bag_recorder']}; see {log_dir}")
@@ -101,8 +101,9 @@ def run_on_graph(
                      for st in msg.status if st.name.startswith("safety: ")]
             status = contents.decoded("/rig/safety_status")
             safety = {kv.key: kv.value for kv in status[-1].values} if status else {}
+            procedure = recorded_procedure(contents)
         else:
-            trips, safety = collector.trips, {}
+            trips, safety, procedure = collector.trips, {}, collector.procedure
             # gaps where the bench published no sample: a late realtime tick skipped it, or a sensor dropout
             rows = collector.assembler.rows_in_order()
             series = to_series(rows) if rows else None
@@ -113,13 +114,15 @@ def run_on_graph(
         # count says how far it got
         step = diagnostics.get("step")
         ended_early = int(step) < n_steps if step is not None else len(series["time"]) < n_steps
+        ended_early = ended_early and (procedure is None or procedure.get("state") != "ended")  # a procedure's end
         if out is None and record:
             bag = None  # the temporary bag is gone with the run
     graph_wall = float(diagnostics.get("run_wall_s", "nan"))
+    ran = int(step) if step is not None else len(series["time"])  # steps the bench took
     result = RunResult(config, series, run_metrics(config, series), wall)
     result.extra = {
         "pacing": pacing, "composed": composed,
-        "steps_per_second": n_steps / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else n_steps / wall,
+        "steps_per_second": ran / graph_wall if math.isfinite(graph_wall) and graph_wall > 0 else ran / wall,
         "deadline_misses": int(diagnostics.get("deadline_misses", 0) or 0),
         "overruns": int(diagnostics.get("overruns", 0) or 0),  # realtime: ticks more than a period late
         "resends": int(diagnostics.get("resends", 0) or 0),  # lockstep: samples sent again (a command came late)
@@ -134,6 +137,8 @@ def run_on_graph(
         "safety_action": safety.get("action", trips[-1]["action"] if trips else "none"),
         "invalid_samples": int(safety["invalid_samples"]) if "invalid_samples" in safety else None,
     }
+    if procedure is not None:
+        result.extra["procedure"] = procedure
     return result
 
 

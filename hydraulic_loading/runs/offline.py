@@ -50,6 +50,7 @@ def simulate(
     result.extra["invalid_samples"] = loop.safety.invalid_samples
     if isinstance(spectrum, ProcedureRunner):
         result.extra["procedure"] = spectrum.summary()
+        result.procedure_log = spectrum.status_log
     result.metrics["detections"]["estimator_resets"] = getattr(loop.outer.estimator, "resets", 0)
     result.metrics["detections"]["force_offset_n"] = loop.outer.tare.offset
     result.metrics["detections"]["force_noise_n"] = loop.outer.tare.sigma

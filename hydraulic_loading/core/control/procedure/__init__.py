@@ -2,11 +2,11 @@
 measured force (docs/procedures.md)."""
 
 from .build import build_programme
-from .events import status_fields
+from .events import status_fields, status_from_fields
 from .load import ProcedureError, load_procedure
 from .runner import ProcedureRunner, ProcedureSignals, State
 from .spec import ACTIONS, CONDITIONS, STEP_KINDS, WAVEFORMS, EndCondition, Procedure, Step
 
 __all__ = ["ACTIONS", "CONDITIONS", "STEP_KINDS", "WAVEFORMS", "EndCondition", "Procedure", "ProcedureError",
            "ProcedureRunner", "ProcedureSignals", "State", "Step", "build_programme", "load_procedure",
-           "status_fields"]
+           "status_fields", "status_from_fields"]

@@ -44,3 +44,16 @@ def status_fields(status: dict[str, Any]) -> tuple[int, str, list[tuple[str, str
     message = status["ended"] or f"step {status['step']}/{status['steps']} {status['step_name']}: {state}"
     values = [(k, "" if v is None else f"{v:.12g}" if isinstance(v, float) else str(v)) for k, v in status.items()]
     return level, message, values
+
+
+INTEGERS = ("step", "steps", "step_cycles", "taper_in_cycles", "taper_out_cycles", "reversals")
+NUMBERS = ("step_time_s", "cycles", "measured_cycles", "damage", "stiffness_reference_n_per_m", "stiffness_drop_pct",
+           "failure_cycle")
+
+
+def status_from_fields(values: list[tuple[str, str]]) -> dict[str, Any]:
+    """A status back from /rig/procedure_status's key-value pairs (numbers as numbers, '' as None)."""
+    out: dict[str, Any] = {}
+    for key, text in values:
+        out[key] = None if text == "" else int(text) if key in INTEGERS else float(text) if key in NUMBERS else text
+    return out

@@ -1,0 +1,39 @@
+"""A procedure on the node graph: it ends the run where it ends offline, with the same numbers and status."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hydraulic_loading.bags.reader import open_bag, recorded_procedure
+from hydraulic_loading.cli.common import procedure_overrides
+from hydraulic_loading.runs.graph import run_on_graph
+from hydraulic_loading.runs.offline import simulate
+from hydraulic_loading.scenarios import load_scenario
+
+PROCEDURE = """
+name: graph
+max_duration: 5.0
+steps:
+  - {ramp: {level: 500, duration: 0.1}}
+  - {cycles: {mean: 500, amplitude: 100, frequency: 20, count: 4, taper_in: 1}}
+  - {dwell: {duration: 0.05}, end: [{force_below: -1.0e+6, action: next}]}
+"""
+
+
+def test_a_procedure_ends_the_graph_run_as_offline_and_its_status_is_recorded(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text(PROCEDURE)
+    overrides = procedure_overrides(str(path), {})
+    config, scenario = load_scenario("constant_force", overrides)
+    ref = simulate(config)
+    run = run_on_graph(config, scenario, overrides, "lockstep", True, tmp_path / "out", record=True)
+    assert ref.extra["procedure"]["ended"] == "completed" and ref.ran_s == pytest.approx(0.1 + 0.25 + 0.05, abs=1e-3)
+    assert run.extra["ended_early_at_s"] is None and len(run.series["time"]) == len(ref.series["time"])
+    assert np.max(np.abs(run.series["force"] - ref.series["force"])) <= 1e-6
+    got, want = run.extra["procedure"], ref.extra["procedure"]
+    for key in ("state", "step", "steps", "cycles", "measured_cycles", "reversals", "ended"):
+        assert got[key] == want[key], key
+    assert recorded_procedure(open_bag(Path(run.extra["bag"])))["ended"] == "completed"
