@@ -18,6 +18,7 @@ setup(
         (f"share/{PACKAGE}/config/sensors", glob("config/sensors/*.yaml")),
         (f"share/{PACKAGE}/config/valve", glob("config/valve/*.yaml")),
         (f"share/{PACKAGE}/config/tuning", glob("config/tuning/*.yaml")),
+        (f"share/{PACKAGE}/config/procedures", glob("config/procedures/*.yaml")),
         (f"share/{PACKAGE}/config/rosdep", glob("config/rosdep/*.yaml")),
         (f"share/{PACKAGE}/msg_defs", glob("msg_defs/*")),
         (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),

@@ -97,3 +97,36 @@ def test_a_diverging_estimate_stops_the_run_and_the_cli_says_so(capsys):
     assert _diverged({"trips": [{"source": "estimate diverged"}]}) == 4
     assert "diverged" in capsys.readouterr().err
     assert _diverged({"trips": [{"source": "velocity high"}]}) == 0
+
+
+def test_a_fracture_holds_the_piston_where_it_is_and_ends_the_procedure_at_its_cycle(tmp_path):
+    """A specimen breaks at 1.2 s: position hold at the piston (not an unload toward the stroke end, not the command
+    that ran ahead into the space the specimen left); in 10 Hz cycles the procedure records the cycle and ends."""
+    import numpy as np
+
+    from hydraulic_loading.cli.common import procedure_overrides
+    from hydraulic_loading.runs.offline import simulate
+    from hydraulic_loading.scenarios import load_scenario
+
+    fault = {"duration": 2.0, "fault.kind": "fracture", "fault.start": 1.2}
+    config, _ = load_scenario("constant_force", fault)
+    r = simulate(config)
+    s = r.series
+    fracture = next(tr for tr in r.extra["trips"] if tr["source"] == "fracture")
+    assert fracture["action"] == "hold" and r.extra["safety_action"] == "hold" and r.ran_s == pytest.approx(2.0)
+    after = s["time"] >= fracture["time"]
+    x_trip = float(s["position"][after][0])
+    # for the 0.8 s after it the piston stays within 0.3 mm of where it was (its speed at the trip carries it that
+    # far at most) and ends where it was
+    assert np.max(np.abs(s["position"][after] - x_trip)) < 3e-4 and abs(s["position"][-1] - x_trip) < 1e-5
+
+    path = tmp_path / "p.yaml"
+    path.write_text("steps:\n  - {ramp: {level: 600, duration: 0.5}}\n"
+                    "  - {cycles: {mean: 600, amplitude: 200, frequency: 10}}\n")
+    config, _ = load_scenario("constant_force", {**procedure_overrides(str(path), {}), **fault})
+    r = simulate(config)
+    procedure = r.extra["procedure"]
+    assert procedure["ended"] == f"specimen failure (fracture) at cycle {procedure['failure_cycle']:g}"
+    assert procedure["failure_cycle"] == 7  # 0.7 s of 10 Hz cycles after the 0.5 s ramp
+    fracture = next(tr for tr in r.extra["trips"] if tr["source"] == "fracture")
+    assert r.ran_s == pytest.approx(fracture["time"] + config.run.control_period, abs=1e-9)  # the test ended there

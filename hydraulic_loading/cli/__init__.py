@@ -41,7 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
                            "load cell for this long before the programme (spectrum.start_time; the run, and the "
                            "plant's own events, move that much later; --duration stays the programme's)")
         p.add_argument("--control-period", type=float, help="control period in s (default: the scenario's)")
-        p.add_argument("--procedure", metavar="FILE", help="run this test procedure (YAML, docs/procedures.md) as "
+        p.add_argument("--procedure", metavar="FILE", help="run this test procedure (a name from config/procedures or "
+                       "a YAML file, docs/procedures.md) as "
                        "the programme; the run ends with it (--duration: at most this long, default its "
                        "max_duration)")
         p.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter, e.g. outer.variable.range=1e5")

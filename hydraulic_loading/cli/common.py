@@ -84,9 +84,11 @@ def procedure_overrides(path: str | None, sources: dict[str, str]) -> dict[str, 
     if not path:
         return {}
     from ..core.control.procedure import load_procedure
+    from ..scenarios import _profile_file
 
-    procedure = load_procedure(path)
-    out = {**procedure.parameters, "spectrum.kind": "procedure", "spectrum.procedure": str(Path(path).resolve()),
+    found = _profile_file("procedures", path)  # a name from config/procedures, or a file
+    procedure = load_procedure(found or path)
+    out = {**procedure.parameters, "spectrum.kind": "procedure", "spectrum.procedure": str(Path(found or path).resolve()),
            "duration": procedure.max_duration}
     sources.update(dict.fromkeys(procedure.parameters, f"{path}: parameters"))
     sources.update(dict.fromkeys(("spectrum.kind", "spectrum.procedure", "duration"), f"--procedure {path}"))

@@ -223,9 +223,11 @@ class OuterStage:
         trips = len(sup.trips)
         action = sup.step(dt, sig)
         self.law.set_action(action, t, self.safety.unload_rate)
+        failure = next((tr.source for tr in sup.trips[trips:] if tr.source in SPECIMEN_FAILURES), None)
+        if failure is not None:
+            self.law.hold_at(x)  # a specimen failure under hold: position hold where the piston is
         programme = self.law.spectrum
         if isinstance(programme, ProcedureRunner):  # the procedure judges this sample, then moves on
-            failure = next((tr.source for tr in sup.trips[trips:] if tr.source in SPECIMEN_FAILURES), None)
             programme.advance(dt, ProcedureSignals(t, out.force, x, out.stiffness, out.in_contact, out.force_noise,
                                                    action, out.force_reference, failure))
         return OuterStep(out, used, run)

@@ -224,6 +224,8 @@ class FixedRateLoop:
                     self.stop_reason = f"safety stop: {core.outer_stage.supervisor.trips[-1].message}" \
                         if core.outer_stage.supervisor.trips else "safety stop"
                     break
+                if core.finished:
+                    break  # the procedure ended, and the run with it (no stop_reason: it ran to its end)
                 if self.should_stop():
                     self.stop_reason = "stopped by request"
                     break

@@ -11,7 +11,7 @@ from typing import Any
 
 from ..core.analysis.run_metrics import run_metrics
 from ..core.config import RigConfig
-from ..core.control.procedure import build_programme
+from ..core.control.procedure import ProcedureRunner, build_programme
 from ..core.control.spectra import LoadSpectrum
 from ..core.loop import ControlCore
 from ..hardware import HardwareError, load
@@ -69,6 +69,9 @@ def run_realtime(config: RigConfig, hardware: str | SystemInterface = "simulated
                                 "stop_reason": loop.stop_reason}
     result.metrics["detections"]["force_offset_n"] = core.outer_stage.law.tare.offset
     result.metrics["detections"]["force_noise_n"] = core.outer_stage.law.tare.sigma
+    if isinstance(spectrum, ProcedureRunner):
+        result.extra["procedure"] = spectrum.summary()
+        result.procedure_log = spectrum.status_log
     return result
 
 

@@ -81,7 +81,8 @@ class SafetyParams:
                                      "%", 1.0, 100.0)
     health_settle_time: float = param(0.3, "the stiffness reference is taken this long after first contact", "s",
                                       0.0, 1e3)
-    health_action: str = param("unload", "action on a stiffness drop or fracture", choices=ACTION_CHOICES)
+    health_action: str = param("hold", "action on a stiffness drop or fracture (hold: position hold where the piston "
+                               "is)", choices=ACTION_CHOICES)
     health_confirm_time: float = param(0.02, "a stiffness drop must last this long to trip", "s", 0.0, 1e3)
     force_error_delay: float = param(0.5, "the tracking-error limit is checked only this long after a jump of F_r",
                                      "s", 0.0, 1e3)

@@ -129,6 +129,13 @@ class ImpedanceController:
             self._unload_from = None
             self.law.resume()  # resume bumplessly from the command in force
 
+    def hold_at(self, position: float) -> None:
+        """Under a hold, hold the piston where it is (``position``, the measured x_p) instead of the command: after a
+        specimen failure the command has run ahead into the space the specimen left."""
+        if self._held is not None and self.action == SafetyAction.HOLD:
+            self._held = replace(self._held, position_command=position, reference_position=position)
+            self._last = self._held
+
     def _back_off_overload(self, dt: float, force: float) -> None:
         """``hold`` under force control: hold the position command, except while the measured force is more than
         ``contact_overshoot_pct`` (and 5 sigma_F) above the held reference; then back the command off (away from
