@@ -15,7 +15,7 @@ from ..scenarios import ScenarioError
 from .bags import cmd_analyze, cmd_bag_params, cmd_bag_recover, cmd_compare
 from .common import CORE_INPUT_ERRORS, DAMPING_CHOICES, CliError
 from .demo import cmd_demo, cmd_freqresp
-from .params import cmd_operator, cmd_param, cmd_reset
+from .params import cmd_operator, cmd_param, cmd_procedure, cmd_reset
 from .runs import cmd_paper, cmd_realtime, cmd_run, cmd_simulate, cmd_sweep
 
 
@@ -128,6 +128,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("value", help="the value, typed as rcl does (3.0 double, 3 integer)")
     p.add_argument("--timeout", type=float, default=10.0)
     p.set_defaults(func=cmd_operator)
+
+    p = sub.add_parser("procedure", help="hold, resume or end the step of a running procedure (the operator channel)")
+    p.add_argument("request", choices=("hold", "resume", "end-step"))
+    p.add_argument("--node", default="impedance_controller")
+    p.add_argument("--timeout", type=float, default=10.0)
+    p.set_defaults(func=cmd_procedure)
 
     p = sub.add_parser("paper", help="the paper's four cases under both damping laws, next to Tables 2-5")
     p.add_argument("--json", action="store_true")

@@ -112,22 +112,42 @@ def cmd_reset(args: argparse.Namespace) -> int:
     return _reset_over_ros(args)
 
 
-def cmd_operator(args: argparse.Namespace) -> int:
-    """``operator set NODE NAME VALUE``: a protection setting (safety.*) through the operator channel."""
+def _channel_request(node: str, payload: dict[str, Any], timeout: float) -> dict[str, Any]:
+    """One request over ``node``'s operator channel; a missing channel or a silent node is a CliError."""
     from ..operator import OperatorError, request, socket_path
-    from ..ros.param_tool import full_name, parse_value
+    from ..ros.param_tool import full_name
 
     try:
-        path = socket_path(full_name(args.node))
+        path = socket_path(full_name(node))
     except OperatorError as exc:
         raise CliError(str(exc)) from None
     if not path.exists():
-        raise CliError(f"{full_name(args.node)} has no operator channel here ({path}): run this on the rig's machine "
+        raise CliError(f"{full_name(node)} has no operator channel here ({path}): run this on the rig's machine "
                        "as the rig's user, with the rig's ROS_DOMAIN_ID")
     try:
-        answer = request(path, {"action": "set", "name": args.name, "value": parse_value(args.value)}, args.timeout)
+        return request(path, payload, timeout)
     except OperatorError as exc:
         raise CliError(str(exc)) from None
+
+
+def cmd_procedure(args: argparse.Namespace) -> int:
+    """``procedure hold|resume|end-step``: an operator's request to the running procedure (the operator channel);
+    refused (exit 1, the reason on stderr) when the procedure cannot take it now."""
+    answer = _channel_request(args.node, {"action": "procedure", "request": args.request.replace("-", "_")},
+                              args.timeout)
+    if not answer.get("ok"):
+        print(f"refused: {answer.get('message')}", file=sys.stderr)
+        return 1
+    print(answer.get("message"))
+    return 0
+
+
+def cmd_operator(args: argparse.Namespace) -> int:
+    """``operator set NODE NAME VALUE``: a protection setting (safety.*) through the operator channel."""
+    from ..ros.param_tool import parse_value
+
+    answer = _channel_request(args.node, {"action": "set", "name": args.name, "value": parse_value(args.value)},
+                              args.timeout)
     if not answer.get("ok"):  # as `param set`: the reason on stderr, exit code 0
         print(f"Setting parameter failed: {answer.get('message')}", file=sys.stderr)
     else:

@@ -155,6 +155,15 @@ class ImpedanceControllerNode(RigNode):
         self.publish_status(self.stamp_ns(self.next_k))
         return True, f"reset (was {was})"
 
+    def procedure_request(self, what: str) -> tuple[bool, str]:
+        programme = self.stage.law.spectrum
+        if not isinstance(programme, ProcedureRunner):
+            return False, "the programme is no procedure (spectrum.kind is not procedure)"
+        try:
+            return True, programme.request(what)
+        except ValueError as exc:
+            return False, str(exc)
+
     def apply_params(self, part: str, obj: Any) -> None:
         self.stage.set_params(part, obj)
         if part == "spectrum":

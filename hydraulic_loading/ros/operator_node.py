@@ -1,4 +1,5 @@
-"""The operator channel in a node's shell: protection-relevant requests (reset, safety.* changes) taken from the
+"""The operator channel in a node's shell: protection-relevant requests (reset, safety.* changes, a procedure's
+hold / resume / end of step) taken from the
 rig's console only (hydraulic_loading.operator), handed to the executor, every attempt logged and on /diagnostics."""
 
 from __future__ import annotations
@@ -56,6 +57,10 @@ class OperatorChannelNode:
     def reset_latched(self) -> tuple[bool, str]:
         """Clear the latched safety action; the node holding the protections overrides this."""
         return False, "this node holds no safety action"
+
+    def procedure_request(self, what: str) -> tuple[bool, str]:
+        """An operator's request to the running procedure (end_step, hold, resume); the node running it overrides."""
+        return False, f"{self.get_name()} runs no procedure"
 
     def refuse_locked(self, what: str, who: str) -> str:
         """Record a request the operator lock refused; the reason to answer with."""
@@ -118,7 +123,11 @@ class OperatorChannelNode:
                 self._operator_unlocked = False
             ok, message = result.successful, ("Set parameter successful" if result.successful else result.reason)
             self.record_operator(f"set {name} {value!r}", who, ok, message)
+        elif action == "procedure":
+            what = str(request.get("request"))
+            ok, message = self.procedure_request(what)
+            self.record_operator(f"procedure {what}", who, ok, message)
         else:
-            return {"ok": False, "message": f"unknown action {action!r} (reset, set)"}
+            return {"ok": False, "message": f"unknown action {action!r} (reset, set, procedure)"}
         return {"ok": ok, "message": message}
 

@@ -32,7 +32,8 @@ def recorded(tmp_path_factory, request):
 
 @pytest.fixture(scope="module")
 def recorded_with_change(tmp_path_factory):
-    """A recorded lockstep run with a live parameter change in the middle."""
+    """A recorded lockstep run (composed: a 3 s run takes seconds, separate ones a minute) with a live parameter
+    change in the middle."""
     out = tmp_path_factory.mktemp("rec_change")
     # 3 s of bench time: on a busy machine the `param set` process takes seconds to start, and it must land while
     # the run (and its recorder) is still going
@@ -42,7 +43,7 @@ def recorded_with_change(tmp_path_factory):
 
     def tuner(domain: int) -> None:
         def work() -> None:  # once the run has started (every subscriber matched, the recorder's too)
-            log = out / "logs" / "bench_simulator.log"
+            log = out / "logs" / "composed.log"
             wait_until(lambda: log.exists() and "graph complete: starting" in log.read_text(), 120.0)
             time.sleep(0.3)
             done["set"] = subprocess.run(
@@ -50,7 +51,7 @@ def recorded_with_change(tmp_path_factory):
                  "outer.variable.range", "150000.0"], env=env_for(domain), capture_output=True, text=True, timeout=60)
         threading.Thread(target=work, daemon=True).start()
 
-    res = run_on_graph(config, path, over, "lockstep", False, out, on_start=tuner, record=True)
+    res = run_on_graph(config, path, over, "lockstep", True, out, on_start=tuner, record=True)
     return res, Path(res.extra["bag"]), done
 
 
@@ -277,11 +278,11 @@ def test_each_topic_once_and_metadata_for_jazzy(recorded):
 
 
 def test_recording_is_loss_free_from_sample_0_under_load(tmp_path):
-    """Two recorded runs at once with a CPU hog beside them, ten times: every topic, /clock included, has
-    every sample from 0 (published == recorded)."""
+    """Two recorded runs at once with a CPU hog beside them, four times: every topic, /clock included, has
+    every sample from 0 (published == recorded); bench/lossfree.py runs 50 composed and 20 separate beside two."""
     hog = subprocess.Popen([sys.executable, "-c", "while True: pass"])
     try:
-        for rep in range(10):
+        for rep in range(4):
             procs = []
             for j in range(2):
                 out = tmp_path / f"r{rep}_{j}"

@@ -16,6 +16,7 @@ from ...params import SafetyAction
 from ..spectra.base import LoadSpectrum
 from .events import StepRecord
 from .measure import MeasuredCycles
+from .report import ProcedureReport
 from .spec import EndCondition, Procedure
 from .waveform import Derivatives, full_cycles, step_duration, step_value
 
@@ -49,7 +50,7 @@ class ProcedureSignals:
     failure: str | None = None
 
 
-class ProcedureRunner(LoadSpectrum):
+class ProcedureRunner(ProcedureReport, LoadSpectrum):
     """A ``LoadSpectrum`` whose F_r comes from a running procedure (core.control.procedure.spec)."""
 
     @property
@@ -110,11 +111,22 @@ class ProcedureRunner(LoadSpectrum):
         w = 2.0 * math.pi * step.frequency
         return w, w * self.tau - (0.5 * math.pi if step.waveform == "haversine" else 0.0), step.amplitude
 
-    def request(self, what: str) -> None:
-        """``end_step`` (fires the step's operator condition), ``hold`` or ``resume``; acted on at the next sample."""
-        if what not in ("end_step", "hold", "resume"):
+    def request(self, what: str) -> str:
+        """``end_step`` (fires the step's operator condition), ``hold`` or ``resume``, acted on at the next sample;
+        a request the procedure cannot take now raises ValueError with the reason. Returns what will happen."""
+        step = self.procedure.steps[self.index]
+        allowed = {"end_step": self.state == State.RUNNING and any(c.kind == "operator" for c in
+                                                                   step.end + self.procedure.end),
+                   "hold": self.state in (State.RUNNING, State.RETURNING),
+                   "resume": self.state in (State.HELD, State.UNLOADING)}
+        if what not in allowed:
             raise ValueError(f"unknown procedure request {what!r} (end_step, hold, resume)")
+        if not allowed[what]:
+            why = "has no operator end condition" if what == "end_step" and self.state == State.RUNNING else \
+                f"is {self.state}"
+            raise ValueError(f"cannot {what.replace('_', ' ')}: step {self.index + 1} ({step.name}) {why}")
         self._requests.append(what)
+        return f"{what.replace('_', ' ')} at the next sample (step {self.index + 1}, {step.name})"
 
     # -- one sample ------------------------------------------------------------------------------------------------
     def advance(self, dt: float, s: ProcedureSignals) -> None:
@@ -145,8 +157,9 @@ class ProcedureRunner(LoadSpectrum):
         if self.state == State.INTERLOCK:  # the supervisor was reset: back to the programme from the law's F_r
             self._return(s.time, s.force_reference)
         if "hold" in requests and self.state in (State.RUNNING, State.RETURNING):
-            self._pause(s.time, State.HELD, self._out[0])
+            self._pause(s.time, State.HELD, self._out[0], "operator")
         if "resume" in requests and self.state in (State.HELD, State.UNLOADING):
+            self.records[-1].events.append((s.time, "operator: resume"))
             self._return(s.time, self._out[0])
         if self.state == State.UNLOADING:
             v0, move = self._out[0], self.procedure.unload_rate * dt
@@ -277,23 +290,3 @@ class ProcedureRunner(LoadSpectrum):
             self._out = step_value(self.procedure.steps[self.index], self.tau, self._step_start)
             return
         self._out = (v + math.copysign(move, gap), math.copysign(self.procedure.return_rate, gap), 0.0, 0.0)
-
-    def status(self) -> dict[str, Any]:
-        """The procedure's state now (published on /rig/procedure_status and in the run's summary)."""
-        step = self.procedure.steps[self.index]
-        ti, full, to = full_cycles(step, self.tau) if self.state != State.WAITING else (0, 0, 0)
-        return {
-            "procedure": self.procedure.name, "state": self.state, "step": self.index + 1,
-            "steps": len(self.procedure.steps), "step_name": step.name, "step_kind": step.kind,
-            "step_time_s": self.tau, "step_cycles": full, "taper_in_cycles": ti, "taper_out_cycles": to,
-            "cycles": self.cycles(self.time), **self.measured.status(),
-            "ended": self.ended, "failure_cycle": self.failure_cycle,
-        }
-
-    def summary(self) -> dict[str, Any]:
-        """The status and every step's record."""
-        return {**self.status(), "source": self.procedure.source,
-                "step_records": [r.as_dict() for r in self.records[-200:]],
-                "step_records_total": len(self.records)}
-
-
