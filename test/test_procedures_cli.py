@@ -46,3 +46,56 @@ def test_a_procedure_that_does_not_end_in_time_exits_6_and_a_bad_file_exits_2_in
     proc = _cli("simulate", "constant_force", "--procedure", str(path))
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
     assert "steps[1].cycles.frequency: must be > 0 (got -20)" in proc.stderr
+
+
+RESUME = """
+name: resume
+max_duration: 20.0
+steps:
+  - {ramp: {level: 600, duration: 0.5}}
+  - {cycles: {mean: 600, amplitude: 200, frequency: 10, count: 60}}
+  - {ramp: {level: 0, duration: 0.5}}
+"""
+
+
+def test_sigkill_mid_block_then_resume_counts_every_programmed_cycle_once(tmp_path):
+    import os
+    import signal
+    import time
+
+    path = tmp_path / "p.yaml"
+    path.write_text(RESUME)
+    first = tmp_path / "first"
+    proc = subprocess.Popen([sys.executable, "-m", "hydraulic_loading", "simulate", "constant_force", "--procedure",
+                             str(path), "--sensors", "realistic", "--out", str(first)], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ck = first / "checkpoint.json"
+    deadline = time.monotonic() + 240
+    saved: dict = {}
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            saved = json.loads(ck.read_text())  # never torn: written beside and renamed
+        except (FileNotFoundError, json.JSONDecodeError):
+            saved = {}
+        if saved.get("index") == 1 and saved.get("last_full", 0) >= 10:  # in the middle of the block
+            break
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert saved.get("index") == 1 and 10 <= saved["last_full"] < 60, saved
+    second = tmp_path / "second"
+    done = _cli("simulate", "constant_force", "--procedure", str(path), "--sensors", "realistic", "--resume",
+                str(first), "--out", str(second), "--json")
+    assert done.returncode == 0, done.stderr
+    p = json.loads(done.stdout)["procedure"]
+    assert p["ended"] == "completed" and p["cycles"] == 60  # every programmed cycle once
+    # the measured force's rainflow continues the one before the kill: the 60 cycles of 400 N, the ramps' halves
+    # and the restart's unload and reload (the bench restarts from rest)
+    assert 60.0 <= p["measured_cycles"] <= 62.0
+    other = tmp_path / "other.yaml"
+    other.write_text(RESUME.replace("count: 60", "count: 70"))
+    refused = _cli("simulate", "constant_force", "--procedure", str(other), "--resume", str(first))
+    assert refused.returncode == 2 and "another procedure file" in refused.stderr
+    ck.write_text('{"version": 1, "digest": ')  # a torn file (not ours: ours are never torn)
+    torn = _cli("simulate", "constant_force", "--procedure", str(path), "--resume", str(first))
+    assert torn.returncode == 2 and "not valid JSON" in torn.stderr and torn.stderr.count("\n") == 1

@@ -51,6 +51,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("simulate", help="run a scenario offline (the whole loop in one process)")
     p.add_argument("scenario", help="scenario name from config/scenarios, or a YAML path")
+    p.add_argument("--resume", metavar="DIR", help="continue a procedure from the checkpoint its run left in its --out "
+                   "DIR (after a killed process or an interlock); give the same --procedure FILE")
     run_options(p)
     p.set_defaults(func=cmd_simulate)
 

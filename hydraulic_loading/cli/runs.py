@@ -8,6 +8,7 @@ from typing import Any
 
 from ..contract import Pacing
 from ..jsonio import dumps
+from ..runs.checkpoint import CHECKPOINT_NAME
 from ..runs.graph import run_on_graph
 from ..runs.launch import GraphError
 from ..scenarios import pre_test_zero
@@ -19,13 +20,36 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from ..runs.offline import simulate
 
     config, _, _ = _load(args.scenario, args)
+    resumed = _resumed(config, args.resume)
     out = _prepare_out(args.out)
     bar = Progress(f"simulate {config.run.scenario}", enabled=None if not args.json else False)
-    result = simulate(config, progress=bar.update)
+    procedure = config.spectrum.kind == "procedure"
+    result = simulate(config, progress=bar.update, spectrum=resumed,
+                      checkpoint=out / CHECKPOINT_NAME if out is not None and procedure else None)
     bar.close()
     summary = result.summary()
     _report(args, result, summary, out, outcome_lines(summary))
     return outcome_code(summary)
+
+
+def _resumed(config: Any, resume: str | None) -> Any:
+    """``--resume DIR``: the procedure restored from the checkpoint a run with ``--out DIR`` left (None without)."""
+    if not resume:
+        return None
+    from pathlib import Path
+
+    from ..core.control.procedure import build_programme
+    from ..core.control.procedure.checkpoint import restore
+    from ..runs.checkpoint import read_checkpoint
+
+    if config.spectrum.kind != "procedure":
+        raise CliError("--resume continues a test procedure: give the --procedure FILE it ran")
+    runner = build_programme(config.spectrum)
+    try:
+        restore(runner, read_checkpoint(Path(resume)))  # type: ignore[arg-type]
+    except (OSError, ValueError, KeyError) as exc:
+        raise CliError(f"--resume {resume}: {exc}") from None
+    return runner
 
 
 def cmd_paper(args: argparse.Namespace) -> int:

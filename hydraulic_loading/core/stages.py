@@ -194,6 +194,10 @@ class OuterStage:
         spec = spectrum if isinstance(spectrum, LoadSpectrum) else build_programme(spectrum)
         self.law = ImpedanceController(outer, estimator, spec)
         self.law.set_protection(safety)
+        saved = spec.resume_from.get("tare") if isinstance(spec, ProcedureRunner) and spec.resume_from else None
+        if saved:  # a resumed test keeps its load cell's zero: the specimen may be loaded now
+            tare = self.law.tare
+            tare.offset, tare.sigma, tare.n, tare.frozen = float(saved[0]), float(saved[1]), int(saved[2]), True
         self.supervisor = SafetySupervisor(safety, cycle_counter=spec.cycles)
         self.safety = safety
         self.last_valid: SensorSample | None = None
@@ -229,7 +233,7 @@ class OuterStage:
         programme = self.law.spectrum
         if isinstance(programme, ProcedureRunner):  # the procedure judges this sample, then moves on
             programme.advance(dt, ProcedureSignals(t, out.force, x, out.stiffness, out.in_contact, out.force_noise,
-                                                   action, out.force_reference, failure))
+                                                   action, out.force_reference, failure, self.law.tare.frozen))
         return OuterStep(out, used, run)
 
     def set_params(self, part: str, obj: object) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import asdict
+from pathlib import Path
 
 import numpy as np
 
@@ -15,6 +16,7 @@ from ..core.control.spectra import LoadSpectrum
 from ..core.loop import RigLoop
 from ..result import RunResult
 from ..series import SERIES_FIELDS, row, to_series
+from .checkpoint import CheckpointWriter
 
 __all__ = ["SERIES_FIELDS", "RunResult", "run_events", "run_metrics", "simulate", "to_series"]
 
@@ -24,10 +26,14 @@ def simulate(
     config: RigConfig,
     progress: Callable[[float, float], None] | None = None,
     spectrum: LoadSpectrum | None = None,
+    checkpoint: Path | None = None,
 ) -> RunResult:
-    """Run ``config`` offline to its duration and compute its metrics."""
+    """Run ``config`` offline to its duration and compute its metrics; a procedure's checkpoint goes to
+    ``checkpoint`` as the run goes (runs.checkpoint)."""
     spectrum = spectrum or build_programme(config.spectrum)
     loop = RigLoop(config, spectrum)
+    writer = CheckpointWriter(checkpoint, spectrum, loop.outer.tare) \
+        if checkpoint is not None and isinstance(spectrum, ProcedureRunner) else None
     n = config.run.steps
     rows: list[tuple[float, ...]] = []
     append, step = rows.append, loop.step
@@ -37,8 +43,12 @@ def simulate(
         append(row(step()))
         if progress is not None and k % every == 0:
             progress(k * config.run.control_period, config.run.duration)
+        if writer is not None:
+            writer.update(k * config.run.control_period)
         if loop.stopped or loop.finished:
             break  # a `stop` action or the end of a procedure ends the run
+    if writer is not None:
+        writer.update(n * config.run.control_period, force=True)
     wall = time.perf_counter() - t0
     series = to_series(rows)
     if not np.all(np.isfinite(series["force"])):

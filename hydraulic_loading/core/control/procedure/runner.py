@@ -48,6 +48,7 @@ class ProcedureSignals:
     action: str
     force_reference: float
     failure: str | None = None
+    noise_measured: bool = True  # the tare has measured the load cell's noise (it has frozen at contact)
 
 
 class ProcedureRunner(ProcedureReport, LoadSpectrum):
@@ -77,6 +78,7 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         self.status_log: list[tuple[float, dict[str, Any]]] = []  # (time, status) as /rig/procedure_status gives it
         self._status_key: tuple[int, str] | None = None
         self._status_time = -math.inf
+        self.resume_from: dict[str, Any] | None = None  # a checkpoint restored (core.control.procedure.checkpoint)
 
     # -- the LoadSpectrum interface: the state this sample's advance left -------------------------------------
     @property
@@ -141,8 +143,12 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
             self.status_log.append((s.time, self.status()))
 
     def _advance(self, dt: float, s: ProcedureSignals) -> None:
-        if self.state == State.WAITING:
+        if self.state == State.WAITING and self.resume_from is not None:  # a resumed test: back to where it was
+            self.measured.start(s.force_noise, 0.0, self.resume_from["measured"]["gate"])
+            self._return(s.time, s.force_reference)
+        elif self.state == State.WAITING:
             self._begin(0, s.time, 0.0, 0.0)
+        if self.measured.detector is None and s.noise_measured:  # the gate once the noise is known (no load before)
             self.measured.start(s.force_noise, max(map(abs, self.bounds(0.0))))
         self.measured.sample(s, self.state == State.RUNNING and self.procedure.steps[self.index].kind == "cycles")
         if s.failure is not None:

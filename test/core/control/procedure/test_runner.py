@@ -33,7 +33,9 @@ def _drive(r: ProcedureRunner, seconds: float, *, action=lambda t: "none", stiff
             r.request(pending.pop(when))
         ref = r.value(t)
         force = ref + NOISE * rng.standard_normal()
-        r.advance(DT, ProcedureSignals(t, force, 0.1, stiffness(t, r.cycles(t)), True, NOISE, action(t), ref))
+        k_now = stiffness(t, r.cycles(t))
+        position = 0.1 + (ref + 100.0) / k_now  # the specimen: x_p = x_e + F / K (the reading's noise is the cell's)
+        r.advance(DT, ProcedureSignals(t, force, position, k_now, True, NOISE, action(t), ref))
         for key, v in (("t", t), ("ref", ref), ("force", force), ("cycles", r.cycles(t))):
             out[key].append(v)
         if r.finished:
@@ -98,7 +100,7 @@ steps:
     assert r.ended == "completed" and s["ref"].max() <= 800.0  # back up at return_rate, on to the dwell
 
 
-def test_a_stiffness_drop_ends_the_test_at_the_cycle_where_the_cycle_mean_first_falls_below(tmp_path):
+def test_a_stiffness_drop_ends_the_test_at_the_first_cycle_whose_stiffness_is_below(tmp_path):
     r = _runner(tmp_path, """
 stiffness_reference: {skip: 5, cycles: 10}
 end: [{stiffness_drop_pct: 10, action: stop}]
@@ -106,12 +108,14 @@ steps:
   - {ramp: {level: 600, duration: 0.2}}
   - {cycles: {mean: 600, amplitude: 200, frequency: 10}}
 """)
-    # a specimen whose stiffness falls 0.5 % a cycle from cycle 40 on (of the cycles step: it starts at 0.2 s)
+    # a specimen whose stiffness falls 0.5 % at each cycle boundary from cycle 40 on (cycles of the cycles step: it
+    # starts at 0.2 s), constant within a cycle
     def k(t: float, n: float) -> float:
-        cycle = (t - 0.2) * 10.0
-        return 1e5 * (1.0 - 0.005 * max(0.0, cycle - 40.0))
+        cycle = math.floor((t - 0.2) * 10.0 + 1e-9)
+        return 1e5 * (1.0 - 0.005 * max(0, cycle - 40))
     _drive(r, 20.0, stiffness=k)
-    # the mean of cycle c (c = 1, 2, ...) over [c - 1, c): 1e5 (1 - 0.005 (c - 0.5 - 40)) past 41; 10 % at c = 60.5
+    # cycle c (c = 1, 2, ...) has 1e5 (1 - 0.005 (c - 1 - 40)): 10 % down first at c = 61; its least-squares slope of
+    # F over x_p is that stiffness to the load cell's noise
     assert r.ended is not None and r.ended.startswith("stiffness_drop_pct 10")
     assert r.failure_cycle is None and r.cycles(0.0) == 61
 
