@@ -107,7 +107,8 @@ class SafetySupervisor:
         self._tripped: set[str] = set()
         self._ref_last: float | None = None
         self._last_force: float | None = None
-        self._frozen = {name: _Frozen() for name in ("force", "pressure_a", "pressure_b")}
+        self._frozen = {name: _Frozen() for name in ("force", "pressure_a", "pressure_b", "position")}
+        self._noise = 0.0  # sigma_F of the last step: a stuck position sensor is one frozen while the load moves
         self._drop_time = 0.0
         self._ref_jump = -math.inf
         self._u_last: float | None = None
@@ -149,6 +150,14 @@ class SafetySupervisor:
                               f"{name} frozen at {value:.6g} {unit} for {fr[name].count} samples while the piston "
                               f"moved {moved * 1e3:.3f} mm")
                     return False
+            # the LVDT frozen while the load moved 12 sigma_F (1 N at least): the piston moved, its sensor did not
+            moved = fr["position"].update(position, force, p.stuck_samples)
+            if moved > max(12.0 * self._noise, 1.0):
+                self.invalid_samples += 1
+                self.trip(t, "stuck position", position, float(fr["position"].count), p.validity_action,
+                          self.cycles_at(t), f"position frozen at {position * 1e3:.4f} mm for "
+                          f"{fr['position'].count} samples while the load moved {moved:.1f} N")
+                return False
             if dt > 0.0 and last is not None and abs(force - last) > self.params.max_force_rate * dt:
                 self.invalid_samples += 1
                 self.trip(t, "implausible force", force - last, self.params.max_force_rate * dt,
@@ -182,6 +191,7 @@ class SafetySupervisor:
 
     def step(self, dt: float, s: SafetySignals) -> str:
         p, t = self.params, s.time
+        self._noise = s.force_noise
         if not (abs(s.velocity) <= DIVERGED_VELOCITY and math.isfinite(s.stiffness_estimate)):
             # an estimate ran away (an unstable setting, a numerical failure): whatever else trips, stop
             self.trip(t, "estimate diverged", s.velocity, DIVERGED_VELOCITY, SafetyAction.STOP, self.cycles_at(t),
