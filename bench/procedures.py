@@ -72,7 +72,7 @@ def stiffness_case(job: tuple[int, bool]) -> dict[str, Any]:
     p = r.extra["procedure"]
     t, k = r.series["time"], r.series["stiffness_true"]
     t0 = ZERO + RAMP
-    n = int((t[-1] - t0) * FREQ)
+    n = int(np.ceil((t[-1] - t0) * FREQ - 1e-6))  # the cycle the test ended in counts, to its last sample
     means = np.array([k[(t >= t0 + c / FREQ) & (t < t0 + (c + 1) / FREQ)].mean() for c in range(n)])
     ref = means[SKIP:SKIP + REF].mean()
     below = np.flatnonzero(means <= 0.9 * ref)

@@ -75,6 +75,15 @@ class ImpedanceControllerNode(RigNode):
 
     def _cross_check(self, values: dict[str, Any]) -> None:
         super()._cross_check(values)
+        stage = getattr(self, "stage", None)  # None while the node is being built
+        programme = None if stage is None else stage.law.spectrum
+        if (self._started and "spectrum" in values and values["spectrum"] != self.params.values["spectrum"]
+                and isinstance(programme, ProcedureRunner) and not programme.finished):
+            from ..core.params import ParameterError
+
+            raise ParameterError("spectrum.kind", f"procedure {programme.procedure.name!r} is running (step "
+                                 f"{programme.index + 1}): its programme cannot change under it (hold it with "
+                                 "`hydraulic-loading procedure hold`, or end the run and start the new one)")
         if self._started and "outer" in values:
             from ..core.validation.stability import check_damping
 

@@ -1,5 +1,6 @@
 """An operator's requests to a running procedure on the graph: refused with the reason when the procedure cannot take
-them, acted on at the next sample when it can, and every one in the bag's /diagnostics."""
+them, acted on at the next sample when it can, and every one in the bag's /diagnostics; its programme cannot be
+swapped under it by a parameter change."""
 
 from __future__ import annotations
 
@@ -42,6 +43,8 @@ def test_end_step_hold_and_resume_from_the_operator_channel(tmp_path):
         assert all("has no operator end condition" in a.stderr or "is waiting" in a.stderr for a in refused)
         resume_early = _cli(domain, "procedure", "resume")  # nothing is held
         assert resume_early.returncode == 1 and "cannot resume" in resume_early.stderr
+        swap = _cli(domain, "param", "set", "impedance_controller", "spectrum.level", "5.0", "--timeout", "30")
+        assert "Setting parameter failed" in swap.stderr and "is running" in swap.stderr, swap.stderr
         held = _cli(domain, "procedure", "hold")
         assert held.returncode == 0, held.stderr
         resumed = _cli(domain, "procedure", "resume")
