@@ -95,6 +95,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "interface of the realtime controller (simulated, topics, or a driver's entry-point name)")
     p.add_argument("--graph", action="store_true", help="--pacing realtime: run the node graph on the wall clock "
                    "instead of the realtime controller")
+    p.add_argument("--resume", metavar="DIR", help="continue a procedure from the checkpoint its run left in its --out "
+                   "DIR; give the same --procedure FILE")
     run_options(p)
     p.set_defaults(func=cmd_run)
 

@@ -137,8 +137,16 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     config, path, overrides = _load(args.scenario, args)
     if args.pacing == Pacing.REALTIME.value and not args.graph:
+        if args.resume:
+            raise CliError("--resume: the realtime controller does not resume a procedure yet (run it in lockstep)")
         return cmd_realtime(args, config)
+    if _resumed(config, args.resume) is not None:  # checked here: the impedance controller restores it at its start
+        from pathlib import Path
+
+        overrides = {**overrides, "resume_from": str(Path(args.resume).resolve() / CHECKPOINT_NAME)}
     out = _prepare_out(args.out)
+    if out is not None and config.spectrum.kind == "procedure":
+        overrides = {**overrides, "checkpoint_path": str(out.resolve() / CHECKPOINT_NAME)}
     bar = Progress(f"run {config.run.scenario}", enabled=None if not args.json else False)
     try:
         def announce(domain: int) -> None:

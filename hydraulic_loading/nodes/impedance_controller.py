@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -12,17 +13,26 @@ from std_srvs.srv import Trigger
 
 from ..contract import COMMAND_NAMES, IMPEDANCE_NAMES, read, sample_index, stamp_ns
 from ..core.bench.plant import SensorSample
-from ..core.control.procedure import ProcedureRunner, status_fields
-from ..core.params import EstimatorParams, OuterParams, SafetyParams, SpectrumParams
+from ..core.control.procedure import ProcedureRunner, build_programme, status_fields
+from ..core.control.procedure.checkpoint import restore
+from ..core.params import EstimatorParams, OuterParams, SafetyParams, SpectrumParams, param
 from ..core.stages import Feedback, OuterStage
 from ..jsonio import dumps
 from ..ros.messages import NamedValuesPublisher, StampedPublisher, stamp
-from ..ros.node import RigNode
+from ..ros.node import NodeParams, RigNode
 from ..ros.qos import for_topic
 from ..ros.sync import SampleSync
+from ..runs.checkpoint import CheckpointWriter, read_checkpoint
 from ._main import run_nodes
 
 SENSORS = ("joint_states", "load_cell", "pressure_a", "pressure_b")
+
+
+@dataclass(frozen=True)
+class ImpedanceNodeParams(NodeParams):
+    checkpoint_path: str = param("", "a procedure's checkpoint file, written at every change and every second ('': "
+                                 "none; docs/procedures.md)")
+    resume_from: str = param("", "continue the procedure from this checkpoint file at start ('': from its start)")
 
 
 class ImpedanceControllerNode(RigNode):
@@ -32,8 +42,14 @@ class ImpedanceControllerNode(RigNode):
             "estimator": ("estimator.", EstimatorParams()),
             "spectrum": ("spectrum.", SpectrumParams()),
             "safety": ("safety.", SafetyParams()),
-        })
-        self.stage = OuterStage(self.part("outer"), self.part("estimator"), self.part("spectrum"), self.part("safety"))
+        }, ImpedanceNodeParams())
+        programme = build_programme(self.part("spectrum"))
+        node = self.part("node")
+        if node.resume_from and isinstance(programme, ProcedureRunner):
+            restore(programme, read_checkpoint(Path(node.resume_from)))
+        self.stage = OuterStage(self.part("outer"), self.part("estimator"), programme, self.part("safety"))
+        self.checkpoint = CheckpointWriter(Path(node.checkpoint_path), programme, self.stage.law.tare) \
+            if node.checkpoint_path and isinstance(programme, ProcedureRunner) else None
         self.supervisor = self.stage.supervisor
         self.core = self.stage.law
         self._latest: dict[str, Any] = {"velocity": 0.0, "saturated": False, "voltage": 0.0}
@@ -127,6 +143,8 @@ class ImpedanceControllerNode(RigNode):
                                                           hardware_id="rig", message=message,
                                                           values=[KeyValue(key=a, value=b) for a, b in values]))
             self._n_procedure = len(programme.status_log)
+        if self.checkpoint is not None:
+            self.checkpoint.update(k * dt)
         self.next_k = k + 1
 
     def publish_status(self, ns: int) -> None:

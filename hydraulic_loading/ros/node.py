@@ -36,7 +36,8 @@ class NodeParams:
     watchdog_timeout: float = param(5.0, "lockstep: an input missing this long (wall clock) is stale", "s", 0.01, 600.0)
 
 
-STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing",), "inner": ("law",), "spectrum": ("start_time",)}
+STARTUP_ONLY = {"run": ("control_period",), "node": ("pacing", "checkpoint_path", "resume_from"), "inner": ("law",),
+                "spectrum": ("start_time",)}
 RIG_NAMES = frozenset(RigConfig().flat())  # every parameter of the rig (all parts), as the nodes name them
 
 
@@ -78,7 +79,8 @@ class RigNode(OperatorChannelNode, Node):
         if self._started:
             for part, names in STARTUP_ONLY.items():
                 for n in names:
-                    if part in values and get_leaf(values[part], n) != get_leaf(self.params.values[part], n):
+                    if (part in values and hasattr(values[part], n.split(".")[0])
+                            and get_leaf(values[part], n) != get_leaf(self.params.values[part], n)):
                         raise ParameterError(n, "can only be set at start (restart the node with the new value)")
             if "inner" in values and values["inner"].resolved_law != self.params.values["inner"].resolved_law:
                 raise ParameterError("inner.valve_natural_frequency", "this change would switch inner.law auto from "

@@ -37,3 +37,45 @@ def test_a_procedure_ends_the_graph_run_as_offline_and_its_status_is_recorded(tm
     for key in ("state", "step", "steps", "cycles", "measured_cycles", "reversals", "ended"):
         assert got[key] == want[key], key
     assert recorded_procedure(open_bag(Path(run.extra["bag"])))["ended"] == "completed"
+
+
+def test_a_killed_graph_run_resumes_from_its_checkpoint(tmp_path):
+    """SIGKILL of the whole composed rig in the middle of a block, then `run --resume`: the impedance controller
+    restores the procedure (and its tare) at its start, and every programmed cycle is counted once."""
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from ros.helpers import ROOT, env_for
+
+    path = tmp_path / "p.yaml"
+    path.write_text("max_duration: 10.0\nsteps:\n  - {ramp: {level: 500, duration: 0.3}}\n"
+                    "  - {cycles: {mean: 500, amplitude: 100, frequency: 20, count: 40}}\n"
+                    "  - {ramp: {level: 0, duration: 0.3}}\n")
+    env = {k: v for k, v in env_for(0).items() if k != "ROS_DOMAIN_ID"}
+    base = [sys.executable, "-m", "hydraulic_loading", "run", "constant_force", "--composed", "--procedure", str(path)]
+    first = tmp_path / "first"
+    proc = subprocess.Popen([*base, "--out", str(first)], env=env, cwd=ROOT, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    saved: dict = {}
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            saved = json.loads((first / "checkpoint.json").read_text())
+        except (FileNotFoundError, json.JSONDecodeError):
+            saved = {}
+        if saved.get("index") == 1 and saved.get("last_full", 0) >= 5:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)  # the run tool and the rig's process with it
+    proc.wait()
+    assert saved.get("index") == 1 and 5 <= saved["last_full"] < 40, saved
+    second = tmp_path / "second"
+    done = subprocess.run([*base, "--resume", str(first), "--out", str(second)], env=env, cwd=ROOT,
+                          capture_output=True, text=True, timeout=180)
+    assert done.returncode == 0, done.stderr[-2000:]
+    p = json.loads((second / "metrics.json").read_text())["procedure"]
+    assert p["ended"] == "completed" and p["cycles"] == 40
