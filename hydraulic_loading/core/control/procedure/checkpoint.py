@@ -10,7 +10,8 @@ from pathlib import Path
 from typing import Any
 
 from .events import StepRecord
-from .runner import ProcedureRunner, State
+from .runner import ProcedureRunner
+from .state import State
 
 VERSION = 1
 

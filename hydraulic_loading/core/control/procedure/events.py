@@ -48,7 +48,7 @@ def status_fields(status: dict[str, Any]) -> tuple[int, str, list[tuple[str, str
 
 INTEGERS = ("step", "steps", "step_cycles", "taper_in_cycles", "taper_out_cycles", "reversals")
 NUMBERS = ("step_time_s", "cycles", "measured_cycles", "damage", "stiffness_reference_n_per_m", "stiffness_drop_pct",
-           "failure_cycle")
+           "failure_cycle", "peak_valley_error_pct")
 
 
 def status_from_fields(values: list[tuple[str, str]]) -> dict[str, Any]:

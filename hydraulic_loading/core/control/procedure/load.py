@@ -21,7 +21,7 @@ STEP_KEYS = {
     "playout": {"csv", "repeat"},
 }
 TOP_KEYS = {"name", "steps", "end", "sn_curve", "stiffness_reference", "unload_rate", "return_rate", "max_duration",
-            "parameters"}
+            "parameters", "peak_valley_compensation"}
 
 
 class ProcedureError(ParameterError):
@@ -200,6 +200,10 @@ def load_procedure(path: str | Path) -> Procedure:
                                               integer=True)),
                                  int(r.number("stiffness_reference.cycles", sr.get("cycles", ref.cycles), 1, 10**9,
                                               integer=True)))
+    pvc = 0.0
+    if "peak_valley_compensation" in top:
+        block = r.mapping("peak_valley_compensation", top["peak_valley_compensation"], {"gain"})
+        pvc = r.number("peak_valley_compensation.gain", block.get("gain", 0.7), 0.0, 1.0, above=True)
     params = top.get("parameters") or {}
     if not isinstance(params, dict) or not all(isinstance(k, str) for k in params):
         raise r.fail("parameters", "expected a mapping of parameter names to values")
@@ -210,6 +214,7 @@ def load_procedure(path: str | Path) -> Procedure:
         unload_rate=r.number("unload_rate", top.get("unload_rate", 5000.0), 0.0, 1e9, above=True),
         return_rate=r.number("return_rate", top.get("return_rate", 2000.0), 0.0, 1e9, above=True),
         max_duration=r.number("max_duration", top.get("max_duration", 3600.0), 0.0, 1e9, above=True),
+        peak_valley_gain=pvc,
         parameters=dict(params), source=source)
 
 

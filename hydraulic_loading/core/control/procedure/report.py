@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from .compensation import PeakValleyCompensation
 from .events import StepRecord
 from .measure import MeasuredCycles
 from .spec import Procedure
@@ -22,6 +23,7 @@ class ProcedureReport:
     records: list[StepRecord]
     ended: str | None
     failure_cycle: float | None
+    pvc: PeakValleyCompensation | None
 
     def cycles(self, t: float) -> float:
         raise NotImplementedError
@@ -36,6 +38,8 @@ class ProcedureReport:
             "step_time_s": self.tau, "step_cycles": full, "taper_in_cycles": ti, "taper_out_cycles": to,
             "cycles": self.cycles(self.time), **self.measured.status(),
             "ended": self.ended, "failure_cycle": self.failure_cycle,
+            "peak_valley_error_pct": None if self.pvc is None or step.kind != "cycles" else
+            self.pvc.errors_pct.get((step.waveform, step.mean, step.amplitude, step.frequency)),
         }
 
     def summary(self) -> dict[str, Any]:

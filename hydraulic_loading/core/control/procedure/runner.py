@@ -9,46 +9,20 @@ runs: it pauses in a hold or an unload (the procedure's own or the supervisor's)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 from ...params import SafetyAction
 from ..spectra.base import LoadSpectrum
+from .compensation import PeakValleyCompensation
 from .events import StepRecord
 from .measure import MeasuredCycles
 from .report import ProcedureReport
-from .spec import EndCondition, Procedure
+from .spec import EndCondition, Procedure, Step
+from .state import ProcedureSignals, State
 from .waveform import Derivatives, full_cycles, step_duration, step_value
 
 STATUS_PERIOD = 1.0  # s of programme time: the status is published at every change of step or state and this often
 PAUSING = (SafetyAction.HOLD, SafetyAction.UNLOAD, SafetyAction.STOP)
-
-
-class State:
-    WAITING = "waiting"  # before the programme (a pre-test zero)
-    RUNNING = "running"
-    HELD = "held"  # the procedure's hold (or after its unload): F_r fixed, the clock paused
-    UNLOADING = "unloading"  # the procedure's unload: F_r ramps to 0
-    RETURNING = "returning"  # back to the programme after a hold or unload
-    INTERLOCK = "interlock"  # the supervisor's hold / unload / stop is in force
-    ENDED = "ended"
-
-
-@dataclass(slots=True)
-class ProcedureSignals:
-    """What the procedure judges at one sample: measured (tared) F_1 [N], x_p [m], K_m_hat [N/m], contact, the
-    load cell's noise [N], the supervisor's action and the F_r the law used, and a specimen failure if one tripped."""
-
-    time: float
-    force: float
-    position: float
-    stiffness: float
-    in_contact: bool
-    force_noise: float
-    action: str
-    force_reference: float
-    failure: str | None = None
-    noise_measured: bool = True  # the tare has measured the load cell's noise (it has frozen at contact)
 
 
 class ProcedureRunner(ProcedureReport, LoadSpectrum):
@@ -71,6 +45,7 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         self.cycles_done = 0  # full-amplitude programme cycles of the finished steps
         self._last_full = 0
         self.measured = MeasuredCycles(procedure.sn_curve, procedure.stiffness_reference)
+        self.pvc = PeakValleyCompensation(procedure.peak_valley_gain) if procedure.peak_valley_gain else None
         self.records: list[StepRecord] = []
         self.ended: str | None = None
         self.failure_cycle: float | None = None
@@ -102,7 +77,7 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         return self.procedure.bounds()
 
     def cyclic(self, t: float) -> tuple[float, float, float] | None:
-        if self.state != State.RUNNING:
+        if self.state != State.RUNNING or self.pvc is not None:  # peak/valley compensation drives the cycles
             return None
         step = self.procedure.steps[self.index]
         if step.kind != "cycles" or step.waveform == "triangle" or step.amplitude == 0.0:
@@ -189,14 +164,23 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         if self.tau >= length - 1e-12:  # the natural end: the next step takes the time left over (no bump)
             self._next(s.time, f"{step.kind} complete", self.tau - length)
             return
-        self._out = step_value(step, self.tau, self._step_start)
+        self._out = self._value(step, self.tau)
         _, full, _ = full_cycles(step, self.tau)
+        phase = step.frequency * (self.tau - dt)  # this sample's
+        if self.pvc is not None and step.kind == "cycles" and step.taper_in <= phase and \
+                (not step.count or phase < step.taper_in + step.count):
+            self.pvc.observe(step, step_value(step, self.tau - dt, self._step_start)[0], phase, s.force,
+                             full > self._last_full)
         if full > self._last_full:
             self.measured.cycle_done()
         self._last_full = full
         fired = self._fired_condition(s, operator)
         if fired is not None:
             self._act(s.time, fired)
+
+    def _value(self, step: Step, tau: float) -> Derivatives:
+        """F_r as the step is driven (peak/valley compensated) ``tau`` into it."""
+        return step_value(self.pvc.drive(step) if self.pvc is not None else step, tau, self._step_start)
 
     def _fired_condition(self, s: ProcedureSignals, operator: bool) -> EndCondition | None:
         step = self.procedure.steps[self.index]
@@ -245,8 +229,10 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         self._fired, self._last_full = set(), 0
         self.measured.step_reversals = 0
         step = self.procedure.steps[index]
-        self._out = step_value(step, tau, start_level)
+        self._out = self._value(step, tau)
         self.state = State.RUNNING
+        if self.pvc is not None:
+            self.pvc.restart()
         self.records.append(StepRecord(index + 1, step.name, step.kind, t))
 
     def _finish_record(self, t: float, reason: str) -> None:
@@ -259,7 +245,8 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
     def _next(self, t: float, reason: str, left_over: float | None) -> None:
         """The next step; ``left_over`` is the time past a natural end (None: an end condition cut the step)."""
         step = self.procedure.steps[self.index]
-        end_level = step.end_level(self._step_start) if left_over is not None else self._out[0]
+        end_level = (self.pvc.drive(step) if self.pvc else step).end_level(self._step_start) \
+            if left_over is not None else self._out[0]
         if left_over is not None:
             self.tau = step_duration(step)
         self._finish_record(t, reason)
@@ -288,11 +275,11 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         self._out = (from_value, 0.0, 0.0, 0.0)
 
     def _step_returning(self, dt: float, t: float) -> None:
-        target = step_value(self.procedure.steps[self.index], self.tau, self._step_start)[0]
+        target = self._value(self.procedure.steps[self.index], self.tau)[0]
         v = self._out[0]
         gap, move = target - v, self.procedure.return_rate * dt
         if abs(gap) <= move:
             self.state = State.RUNNING
-            self._out = step_value(self.procedure.steps[self.index], self.tau, self._step_start)
+            self._out = self._value(self.procedure.steps[self.index], self.tau)
             return
         self._out = (v + math.copysign(move, gap), math.copysign(self.procedure.return_rate, gap), 0.0, 0.0)

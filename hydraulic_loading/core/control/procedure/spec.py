@@ -114,6 +114,7 @@ class Procedure:
     unload_rate: float = 5000.0  # N/s: an ``unload`` action ramps F_r to zero this fast
     return_rate: float = 2000.0  # N/s: after a hold or an unload F_r returns to the programme this fast
     max_duration: float = 3600.0  # s: the run's length if the command line gives none
+    peak_valley_gain: float = 0.0  # per-cycle gain of peak/valley compensation of cycles steps (0: off)
     parameters: dict[str, object] = field(default_factory=dict)
     source: str = ""
 
