@@ -107,6 +107,7 @@ ESTIMATE_NAMES = NAMED_VALUES["/rig/state_estimate"]
 VALVE_NAMES = NAMED_VALUES["/rig/valve_command"]
 RECORDER_NAMES = NAMED_VALUES["/rig/recorder_status"]
 COMMAND_NAMES = NAMED_VALUES["/rig/position_command"]
+CYCLE_NAMES = NAMED_VALUES["/rig/cycle_records"]
 # one named tuple per named-values topic: read(msg, "/rig/valve_command").voltage, never a position in the list
 RECORDS: dict[str, Any] = {
     name: namedtuple("".join(w.capitalize() for w in name.rsplit("/", 1)[1].split("_")), names)  # type: ignore[misc]

@@ -21,6 +21,7 @@ class RunResult:
     wall_time_s: float
     extra: dict[str, Any] = field(default_factory=dict)
     procedure_log: list[tuple[float, dict[str, Any]]] = field(default_factory=list)  # /rig/procedure_status's
+    cycle_log: list[tuple[float, ...]] = field(default_factory=list)  # /rig/cycle_records': (t, values...)
 
     @property
     def ran_s(self) -> float:

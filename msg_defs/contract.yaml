@@ -136,6 +136,17 @@ topics:
       level: "OK (running, returning) / WARN (held, unloading, interlock, ended) / ERROR (ended by a specimen failure)"
       message: "step i/n name: state, or how the procedure ended"
       values: "procedure, state, step, steps, step_name, step_kind, step_time_s, step_cycles, taper_in_cycles, taper_out_cycles, cycles (programmed full cycles), measured_cycles (rainflow of F_1), reversals, damage, stiffness_reference_n_per_m, stiffness_drop_pct, ended, failure_cycle; published at each change of step or state and once a second of sim time, only while the programme is a procedure (spectrum.kind procedure); the simulator ends the run when state is ended"
+  - name: /rig/cycle_records
+    names: [cycle, step, peak, valley, programmed_peak, programmed_valley, stiffness]  # the JointState's name[] (position[] holds the values)
+    type: sensor_msgs/msg/JointState
+    frame_id: load_cell
+    publisher: impedance_controller
+    subscribers: []
+    qos: control
+    optional: true
+    fields:
+      header.stamp: "t_k of the cycle's last sample"
+      named values: "one per full-amplitude cycle of a procedure's cycles step: cycle (the programme's full cycles so far), step (1-based), peak and valley of the measured F_1 over the cycle (N), programmed_peak, programmed_valley (N), stiffness (the cycle's least-squares slope of F_1 over x_p, N/m; 0 if none)"
   - name: /diagnostics
     type: diagnostic_msgs/msg/DiagnosticArray
     publisher: bench_simulator

@@ -35,6 +35,7 @@ def test_a_procedure_ends_the_run_and_its_bag_and_report_say_how(tmp_path):
     got = json.loads(a.stdout)
     assert got["procedure"]["ended"] == "completed" and got["procedure"]["cycles"] == 5.0
     assert got["rainflow"]["programme_cycles"] == 5.0 and got["planned_duration_s"] == got["duration_s"]
+    assert got["procedure"]["cycle_records"] == 5  # one per full-amplitude cycle
 
 
 def test_a_procedure_that_does_not_end_in_time_exits_6_and_a_bad_file_exits_2_in_one_line(tmp_path):

@@ -24,7 +24,8 @@ def analyze_bag(path: Path, sn_curve: BasquinCurve | None = None) -> dict[str, A
     measured force (with ``sn_curve``, the Miner damage)."""
     t0 = time.perf_counter()
     # only what the analysis reads (skipping /clock and /rosout saves ~10 % of the reading)
-    wanted = {*SERIES_TOPICS, "/rig/run_manifest", "/diagnostics", "/parameter_events", "/rig/procedure_status"}
+    wanted = {*SERIES_TOPICS, "/rig/run_manifest", "/diagnostics", "/parameter_events", "/rig/procedure_status",
+              "/rig/cycle_records"}
     contents = open_bag(Path(path), topics=wanted)
     warnings: list[str] = []
     if contents.manifest:

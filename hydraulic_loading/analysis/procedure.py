@@ -35,7 +35,8 @@ def procedure_report_lines(p: dict[str, Any] | None) -> list[str]:
              f"- {p.get('procedure')}: {p.get('ended') or 'not ended (' + str(p.get('state')) + ')'}; step "
              f"{fmt(p.get('step'))} of {fmt(p.get('steps'))} ({p.get('step_name')})",
              f"- {fmt(p.get('cycles'))} programmed full cycles; {fmt(p.get('measured_cycles'))} rainflow cycles of the "
-             f"measured force as the procedure counted them ({fmt(p.get('reversals'))} reversals)"]
+             f"measured force as the procedure counted them ({fmt(p.get('reversals'))} reversals); "
+             f"{p.get('cycle_records', 0)} per-cycle peak/valley records on /rig/cycle_records"]
     if p.get("damage") is not None:
         lines.append(f"- Miner damage {p['damage']:.4g} (the procedure's S-N curve)")
     if p.get("stiffness_reference_n_per_m") is not None:

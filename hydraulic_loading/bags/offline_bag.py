@@ -101,6 +101,18 @@ def write_bag(result: Any, bag: Path) -> Path:
         procedure: dict[int, list[dict[str, Any]]] = {}
         for t_s, st in result.procedure_log:
             procedure.setdefault(int(round(t_s / period)), []).append(st)
+        cycles: dict[int, list[tuple[Any, bytes]]] = {}  # row -> the cycle records written with it
+        if result.cycle_log:  # a procedure's per-cycle records, at the times the controller published them
+            rows = np.asarray(result.cycle_log, dtype=float)
+            c_ns = np.rint(np.rint(rows[:, 0] / period) * period * 1e9).astype(np.int64)
+            c_layout = FixedLayout.probe("sensor_msgs/msg/JointState", rows.shape[1] - 1, NAMED_VALUES["/rig/cycle_records"],
+                                         topic("/rig/cycle_records").frame_id)
+            c_conn = w.add_connection("/rig/cycle_records", "sensor_msgs/msg/JointState", typestore=TYPESTORE,
+                                      offered_qos_profiles=topic_qos("/rig/cycle_records"))
+            k0 = int(k[0]) if k.size else 0
+            for t_ns, raw in zip(c_ns.tolist(), c_layout.encode(c_ns // 1_000_000_000, c_ns % 1_000_000_000, rows[:, 1:]),
+                                 strict=True):
+                cycles.setdefault(round(t_ns * 1e-9 / period) - k0, []).append((c_conn, raw))
         p_conn = None if not procedure else w.add_connection(
             "/rig/procedure_status", "diagnostic_msgs/msg/DiagnosticStatus", typestore=TYPESTORE,
             offered_qos_profiles=topic_qos("/rig/procedure_status"))
@@ -116,6 +128,8 @@ def write_bag(result: Any, bag: Path) -> Path:
                 latched.extend(trips[i])
             if i == 0 or i in trips:
                 write(status, t, _status_message(latched, t))
+            for conn, raw in cycles.get(i, ()):
+                write(conn, t, raw)
             if p_conn is not None and i in procedure:
                 for st in procedure[i]:
                     write(p_conn, t, _procedure_message(st))

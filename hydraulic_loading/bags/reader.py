@@ -166,5 +166,6 @@ def recorded_procedure(contents: Any) -> dict[str, Any] | None:
         return None
     out = status_from_fields([(kv.key, kv.value) for kv in msgs[-1].values])
     out["statuses"] = len(msgs)
+    out["cycle_records"] = len(contents.raw.get("/rig/cycle_records") or ())  # one per full cycle (/rig/cycle_records)
     out["level"] = int(msgs[-1].level)
     return out

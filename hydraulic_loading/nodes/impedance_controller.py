@@ -11,7 +11,7 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import FluidPressure, JointState
 from std_srvs.srv import Trigger
 
-from ..contract import COMMAND_NAMES, IMPEDANCE_NAMES, read, sample_index, stamp_ns
+from ..contract import COMMAND_NAMES, CYCLE_NAMES, IMPEDANCE_NAMES, read, sample_index, stamp_ns
 from ..core.bench.plant import SensorSample
 from ..core.control.procedure import ProcedureRunner, build_programme, status_fields
 from ..core.control.procedure.checkpoint import restore
@@ -71,6 +71,8 @@ class ImpedanceControllerNode(RigNode):
         self.p_cmd = NamedValuesPublisher(self.pub(JointState, "/rig/position_command"), COMMAND_NAMES)
         self.p_ref = StampedPublisher(self.pub(WrenchStamped, "/rig/force_reference"), WrenchStamped())
         self.p_state = NamedValuesPublisher(self.pub(JointState, "/rig/impedance_state"), IMPEDANCE_NAMES)
+        self.p_cycles = NamedValuesPublisher(self.pub(JointState, "/rig/cycle_records"), CYCLE_NAMES)
+        self._n_cycles = 0  # entries of the procedure's cycle log published
         self.sub(JointState, "/rig/joint_states", lambda m: self.on_input("joint_states", m, m.position[0]))
         self.sub(WrenchStamped, "/rig/load_cell", lambda m: self.on_input("load_cell", m, m.wrench.force.x))
         self.start_watchdog(["joint_states", "load_cell", "pressure_a", "pressure_b"])
@@ -143,6 +145,10 @@ class ImpedanceControllerNode(RigNode):
                                                           hardware_id="rig", message=message,
                                                           values=[KeyValue(key=a, value=b) for a, b in values]))
             self._n_procedure = len(programme.status_log)
+        if isinstance(programme, ProcedureRunner) and len(programme.cycle_log) > self._n_cycles:
+            for t, *values in programme.cycle_log[self._n_cycles:]:
+                self.p_cycles.publish(tuple(values), self.stamp_ns(round(t / dt)))
+            self._n_cycles = len(programme.cycle_log)
         if self.checkpoint is not None:
             self.checkpoint.update(k * dt)
         self.next_k = k + 1
@@ -194,7 +200,7 @@ class ImpedanceControllerNode(RigNode):
     def apply_params(self, part: str, obj: Any) -> None:
         self.stage.set_params(part, obj)
         if part == "spectrum":
-            self._n_procedure = 0  # a new programme: its status log starts again
+            self._n_procedure = self._n_cycles = 0  # a new programme: its logs start again
 
 
 def main(args: list[str] | None = None) -> int:

@@ -61,6 +61,7 @@ def simulate(
     if isinstance(spectrum, ProcedureRunner):
         result.extra["procedure"] = spectrum.summary()
         result.procedure_log = spectrum.status_log
+        result.cycle_log = spectrum.cycle_log
     result.metrics["detections"]["estimator_resets"] = getattr(loop.outer.estimator, "resets", 0)
     result.metrics["detections"]["force_offset_n"] = loop.outer.tare.offset
     result.metrics["detections"]["force_noise_n"] = loop.outer.tare.sigma

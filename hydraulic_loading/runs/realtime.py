@@ -72,6 +72,7 @@ def run_realtime(config: RigConfig, hardware: str | SystemInterface = "simulated
     if isinstance(spectrum, ProcedureRunner):
         result.extra["procedure"] = spectrum.summary()
         result.procedure_log = spectrum.status_log
+        result.cycle_log = spectrum.cycle_log
     return result
 
 

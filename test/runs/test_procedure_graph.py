@@ -36,7 +36,11 @@ def test_a_procedure_ends_the_graph_run_as_offline_and_its_status_is_recorded(tm
     got, want = run.extra["procedure"], ref.extra["procedure"]
     for key in ("state", "step", "steps", "cycles", "measured_cycles", "reversals", "ended"):
         assert got[key] == want[key], key
-    assert recorded_procedure(open_bag(Path(run.extra["bag"])))["ended"] == "completed"
+    recorded = recorded_procedure(open_bag(Path(run.extra["bag"])))
+    assert recorded["ended"] == "completed" and recorded["cycle_records"] == len(ref.cycle_log) == 4
+    for (_, *want), got in zip(ref.cycle_log, open_bag(Path(run.extra["bag"])).decoded("/rig/cycle_records"),
+                               strict=True):
+        assert np.allclose(list(got.position), want, rtol=1e-9, atol=1e-6)
 
 
 def test_a_killed_graph_run_resumes_from_its_checkpoint(tmp_path):

@@ -3,6 +3,7 @@ the stiffness per cycle (the slope of the measured force over the measured posit
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -43,6 +44,8 @@ class MeasuredCycles:
     reference: float | None = None
     last_mean: float | None = None
     last_drop: float | None = None  # set at each cycle once there is a reference; the end condition takes it
+    peak: float = -math.inf  # the measured force's highest and lowest over the running cycle
+    valley: float = math.inf
 
     def __post_init__(self) -> None:
         self.rainflow = StreamingRainflow(self.curve)
@@ -59,6 +62,8 @@ class MeasuredCycles:
             self.reversals += 1
             self.step_reversals += 1
             self.rainflow.add(rev.value)
+        if in_cycle:
+            self.peak, self.valley = max(self.peak, s.force), min(self.valley, s.force)
         if in_cycle and s.in_contact:
             x, f, m = s.position, s.force, self._sums
             m[0] += 1.0
@@ -67,12 +72,15 @@ class MeasuredCycles:
             m[3] += x * x
             m[4] += x * f
 
-    def cycle_done(self) -> None:
-        """A full-amplitude programme cycle ended: its stiffness, the reference, the drop below it."""
+    def cycle_done(self) -> tuple[float, float, float]:
+        """A full-amplitude programme cycle ended: its stiffness, the reference, the drop below it; returns the
+        cycle's (peak, valley, stiffness) (stiffness 0 without samples in contact)."""
         n, sx, sf, sxx, sxf = self._sums
+        peak, valley, stiffness = self.peak, self.valley, 0.0
+        self.peak, self.valley = -math.inf, math.inf
         var = sxx - sx * sx / n if n > 2 else 0.0
         if var > 0.0:
-            mean = (sxf - sx * sf / n) / var
+            mean = stiffness = (sxf - sx * sf / n) / var
             self.seen += 1
             self.last_mean = mean
             ref = self.reference_cycles
@@ -84,6 +92,7 @@ class MeasuredCycles:
             if self.reference is not None and self.reference > 0.0:
                 self.last_drop = (1.0 - mean / self.reference) * 100.0
         self._sums = [0.0] * 5
+        return peak, valley, stiffness
 
     @property
     def damage(self) -> float:

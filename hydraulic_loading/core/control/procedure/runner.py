@@ -54,6 +54,7 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         self._status_key: tuple[int, str] | None = None
         self._status_time = -math.inf
         self.resume_from: dict[str, Any] | None = None  # a checkpoint restored (core.control.procedure.checkpoint)
+        self.cycle_log: list[tuple[float, ...]] = []  # (t, cycle, step, peak, valley, programmed peak, valley, K)
 
     # -- the LoadSpectrum interface: the state this sample's advance left -------------------------------------
     @property
@@ -125,7 +126,10 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
             self._begin(0, s.time, 0.0, 0.0)
         if self.measured.detector is None and s.noise_measured:  # the gate once the noise is known (no load before)
             self.measured.start(s.force_noise, max(map(abs, self.bounds(0.0))))
-        self.measured.sample(s, self.state == State.RUNNING and self.procedure.steps[self.index].kind == "cycles")
+        step = self.procedure.steps[self.index]
+        phase = step.frequency * self.tau  # the running full-amplitude cycle's samples count toward its record
+        self.measured.sample(s, self.state == State.RUNNING and step.kind == "cycles" and step.taper_in <= phase and
+                             (not step.count or phase < step.taper_in + step.count))
         if s.failure is not None:
             self.failure_cycle = self.cycles(s.time)
             self._end(s.time, f"specimen failure ({s.failure}) at cycle {self.failure_cycle:g}")
@@ -157,26 +161,34 @@ class ProcedureRunner(ProcedureReport, LoadSpectrum):
         self._run(dt, s, "end_step" in requests)
 
     def _run(self, dt: float, s: ProcedureSignals, operator: bool) -> None:
-        steps = self.procedure.steps
         self.tau += dt
-        step = steps[self.index]
+        step = self.procedure.steps[self.index]
         length = step_duration(step)
+        _, full, _ = full_cycles(step, min(self.tau, length))
         if self.tau >= length - 1e-12:  # the natural end: the next step takes the time left over (no bump)
+            if full > self._last_full:
+                self._cycle_record(s, step, full)
             self._next(s.time, f"{step.kind} complete", self.tau - length)
             return
         self._out = self._value(step, self.tau)
-        _, full, _ = full_cycles(step, self.tau)
         phase = step.frequency * (self.tau - dt)  # this sample's
         if self.pvc is not None and step.kind == "cycles" and step.taper_in <= phase and \
                 (not step.count or phase < step.taper_in + step.count):
             self.pvc.observe(step, step_value(step, self.tau - dt, self._step_start)[0], phase, s.force,
                              full > self._last_full)
         if full > self._last_full:
-            self.measured.cycle_done()
+            self._cycle_record(s, step, full)
         self._last_full = full
         fired = self._fired_condition(s, operator)
         if fired is not None:
             self._act(s.time, fired)
+
+    def _cycle_record(self, s: ProcedureSignals, step: Step, full: int) -> None:
+        """A full-amplitude cycle ended: its stiffness and reference (the end condition's), its record."""
+        peak, valley, k = self.measured.cycle_done()
+        a = abs(step.amplitude)
+        self.cycle_log.append((s.time, float(self.cycles_done + full), float(self.index + 1), peak, valley,
+                               step.mean + a, step.mean - a, k))
 
     def _value(self, step: Step, tau: float) -> Derivatives:
         """F_r as the step is driven (peak/valley compensated) ``tau`` into it."""
