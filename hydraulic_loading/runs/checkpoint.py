@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from ..core.control.procedure import ProcedureRunner
-from ..core.control.procedure.checkpoint import checkpoint
+from ..core.control.procedure.checkpoint import checkpoint, procedure_digest
 
 CHECKPOINT_NAME = "checkpoint.json"
 EVERY_S = 60.0
@@ -36,6 +36,7 @@ class CheckpointWriter:
 
     def __init__(self, path: Path, runner: ProcedureRunner, tare: Any) -> None:
         self.path, self.runner, self.tare = path, runner, tare
+        self.digest = procedure_digest(runner.procedure.source)  # the file is read once, not at every write
         self._logged = 0
         self._at = -math.inf
         self.writes = 0
@@ -46,7 +47,7 @@ class CheckpointWriter:
             return
         self._logged, self._at = len(r.status_log), t
         tare = self.tare
-        write_atomically(self.path, checkpoint(r, (tare.offset, tare.sigma, tare.n)))
+        write_atomically(self.path, checkpoint(r, (tare.offset, tare.sigma, tare.n), self.digest))
         self.writes += 1
 
 

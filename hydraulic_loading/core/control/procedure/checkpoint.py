@@ -21,12 +21,15 @@ def procedure_digest(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def checkpoint(runner: ProcedureRunner, tare: tuple[float, float, int] | None = None) -> dict[str, Any]:
-    """Everything ``restore`` needs, JSON-serialisable; ``tare`` = (offset N, sigma N, readings)."""
+def checkpoint(runner: ProcedureRunner, tare: tuple[float, float, int] | None = None,
+               digest: str | None = None) -> dict[str, Any]:
+    """Everything ``restore`` needs, JSON-serialisable; ``tare`` = (offset N, sigma N, readings); ``digest`` the
+    procedure file's (read from it when not given)."""
     m = runner.measured
     rf = m.rainflow
     return {
-        "version": VERSION, "procedure": runner.procedure.name, "digest": procedure_digest(runner.procedure.source),
+        "version": VERSION, "procedure": runner.procedure.name,
+        "digest": digest if digest is not None else procedure_digest(runner.procedure.source),
         "time": runner.time, "state": runner.state, "index": runner.index, "tau": runner.tau,
         "step_start": runner._step_start, "fired": sorted(runner._fired), "cycles_done": runner.cycles_done,
         "last_full": runner._last_full, "ended": runner.ended, "failure_cycle": runner.failure_cycle,
